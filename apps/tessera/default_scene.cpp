@@ -1,0 +1,194 @@
+// The default scene: meshes generated here, one draw per object, rendered
+// with the Lit shader into RGBA8 with a D32F depth buffer.
+#include "default_scene.hpp"
+
+#include <cstring>
+#include <vector>
+
+#include "default_shaders.hpp"
+
+namespace tessera::app {
+
+namespace {
+
+struct Vertex {
+  Vec3f pos, normal, color;
+};
+
+struct Mesh {
+  std::vector<Vertex> vertices;
+  std::vector<uint32_t> indices;
+};
+
+Mesh make_floor(float half, int cells, Vec3f color) {
+  Mesh m;
+  for (int j = 0; j <= cells; ++j) {
+    for (int i = 0; i <= cells; ++i) {
+      float x = -half + 2 * half * float(i) / float(cells);
+      float z = -half + 2 * half * float(j) / float(cells);
+      m.vertices.push_back({{x, 0, z}, {0, 1, 0}, color});
+    }
+  }
+  for (int j = 0; j < cells; ++j) {
+    for (int i = 0; i < cells; ++i) {
+      uint32_t a = uint32_t(j * (cells + 1) + i), b = a + 1, c = a + uint32_t(cells) + 2, d = a + uint32_t(cells) + 1;
+      // Counter-clockwise seen from above (+y).
+      m.indices.insert(m.indices.end(), {a, d, c, a, c, b});
+    }
+  }
+  return m;
+}
+
+Mesh make_cube(Vec3f color) {
+  Mesh m;
+  const Vec3f n[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (const Vec3f& f : n) {
+    // Two axes spanning the face, so that (u, v, f) is right-handed.
+    Vec3f u = std::abs(f.y) > 0.5f ? Vec3f{1, 0, 0} : Vec3f{0, 1, 0};
+    Vec3f v = cross(f, u);
+    uint32_t base = uint32_t(m.vertices.size());
+    const float s[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    for (const auto& c : s) m.vertices.push_back({f * 0.5f + u * (0.5f * c[0]) + v * (0.5f * c[1]), f, color});
+    m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+  }
+  return m;
+}
+
+Mesh make_sphere(float radius, int slices, int stacks, Vec3f color) {
+  Mesh m;
+  for (int j = 0; j <= stacks; ++j) {
+    double phi = kPi * j / stacks;
+    for (int i = 0; i <= slices; ++i) {
+      double theta = 2 * kPi * i / slices;
+      Vec3f n{float(sin(phi) * cos(theta)), float(cos(phi)), float(-sin(phi) * sin(theta))};
+      m.vertices.push_back({n * radius, n, color});
+    }
+  }
+  for (int j = 0; j < stacks; ++j) {
+    for (int i = 0; i < slices; ++i) {
+      uint32_t a = uint32_t(j * (slices + 1) + i), b = a + 1, c = a + uint32_t(slices) + 2, d = a + uint32_t(slices) + 1;
+      m.indices.insert(m.indices.end(), {a, d, c, a, c, b});
+    }
+  }
+  return m;
+}
+
+Mesh make_torus(float major, float minor, int rings, int sides, Vec3f color) {
+  Mesh m;
+  for (int j = 0; j <= rings; ++j) {
+    double u = 2 * kPi * j / rings;
+    for (int i = 0; i <= sides; ++i) {
+      double v = 2 * kPi * i / sides;
+      Vec3f center{float(major * cos(u)), 0, float(major * sin(u))};
+      Vec3f n{float(cos(v) * cos(u)), float(sin(v)), float(cos(v) * sin(u))};
+      m.vertices.push_back({center + n * minor, n, color});
+    }
+  }
+  for (int j = 0; j < rings; ++j) {
+    for (int i = 0; i < sides; ++i) {
+      uint32_t a = uint32_t(j * (sides + 1) + i), b = a + 1, c = a + uint32_t(sides) + 2, d = a + uint32_t(sides) + 1;
+      m.indices.insert(m.indices.end(), {a, b, c, a, c, d});
+    }
+  }
+  return m;
+}
+
+template <class T>
+std::span<const std::byte> bytes(const std::vector<T>& v) {
+  return std::as_bytes(std::span<const T>(v));
+}
+
+struct Object {
+  Mesh mesh;
+  Mat4f model;
+  Vec4f params;
+  bool index16 = false;
+};
+
+}  // namespace
+
+Result<Image> render_default_scene(Device& device, const DefaultSceneOptions& options) {
+  auto color = device.create_texture({.width = options.width, .height = options.height,
+                                      .format = Format::kRGBA8_UNORM});
+  if (!color) return color.error();
+  auto depth = device.create_texture({.width = options.width, .height = options.height,
+                                      .format = Format::kD32_FLOAT});
+  if (!depth) return depth.error();
+  auto pipe = device.create_pipeline(Lit_program(), {.cull = Cull::kBack,
+                                                     .depth = {.test = true, .compare = Compare::kLess}});
+  if (!pipe) return pipe.error();
+
+  std::vector<Object> objects;
+  objects.push_back({make_floor(6.0f, 12, {0.85f, 0.82f, 0.75f}), Mat4f::identity(), {1.0f, 0.1f, 16, 0}});
+  objects.push_back({make_cube({0.85f, 0.25f, 0.2f}),
+                     translate({-1.7f, 0.6f, 0.2f}) * rotate(radians(30), {0, 1, 0}) * scale({1.2f, 1.2f, 1.2f}),
+                     {0, 0.4f, 32, 0}, true});
+  objects.push_back({make_sphere(0.85f, 64, 32, {0.2f, 0.45f, 0.9f}), translate({1.1f, 0.85f, 0.6f}),
+                     {0, 0.6f, 64, 0}});
+  objects.push_back({make_torus(0.9f, 0.3f, 64, 32, {0.95f, 0.75f, 0.25f}),
+                     translate({0.2f, 0.9f, -2.2f}) * rotate(radians(60), normalize({1, 0, 0.4f})),
+                     {0, 0.8f, 48, 0}});
+  objects.push_back({make_sphere(0.35f, 32, 16, {0.3f, 0.8f, 0.4f}), translate({-0.3f, 0.35f, 1.6f}),
+                     {0, 0.5f, 32, 0}});
+
+  const float aspect = float(options.width) / float(options.height);
+  const Vec3f eye{0.0f, 3.0f, 6.5f};
+  const Mat4f view_proj = perspective(radians(45), aspect, 0.1f, 100.0f) *
+                          look_at(eye, {0.0f, 0.4f, -0.3f}, {0, 1, 0});
+  const Vec3f light = normalize({0.5f, 1.0f, 0.35f});
+
+  struct Draw {
+    Buffer vb, ib;
+    IndexType type;
+    uint32_t count;
+    LitUniforms u;
+  };
+  std::vector<Draw> draws;
+  for (const Object& o : objects) {
+    auto vb = device.create_buffer({bytes(o.mesh.vertices)});
+    if (!vb) return vb.error();
+    Result<Buffer> ib = Buffer{};
+    if (o.index16) {
+      std::vector<uint16_t> i16(o.mesh.indices.begin(), o.mesh.indices.end());
+      ib = device.create_buffer({bytes(i16)});
+    } else {
+      ib = device.create_buffer({bytes(o.mesh.indices)});
+    }
+    if (!ib) return ib.error();
+    LitUniforms u;
+    u.view_proj = view_proj;
+    u.model = o.model;
+    u.light_dir = {light.x, light.y, light.z, 0};
+    u.eye = {eye.x, eye.y, eye.z, 1};
+    u.base_color = {1, 1, 1, 1};
+    u.params = o.params;
+    draws.push_back({*vb, *ib, o.index16 ? IndexType::kUint16 : IndexType::kUint32,
+                     uint32_t(o.mesh.indices.size()), u});
+  }
+
+  PassDesc pass;
+  pass.color[0] = {.texture = *color, .clear = true, .clear_color = {0.45f, 0.6f, 0.8f, 1.0f}};
+  pass.depth = {.texture = *depth, .clear = true, .clear_depth = 1.0f};
+  if (Status s = device.begin_pass(pass); !s) return s.error();
+  for (const Draw& d : draws) {
+    DrawDesc dd;
+    dd.vertex_buffers[0] = {d.vb, 0};
+    dd.index_buffer = d.ib;
+    dd.index_type = d.type;
+    dd.count = d.count;
+    dd.uniforms = as_bytes(d.u);
+    if (Status s = device.draw(*pipe, dd); !s) return s.error();
+  }
+  if (Status s = device.end_pass(); !s) return s.error();
+  auto image = device.read_image(*color);
+  for (const Draw& d : draws) {
+    (void)device.destroy(d.vb);
+    (void)device.destroy(d.ib);
+  }
+  (void)device.destroy(*pipe);
+  (void)device.destroy(*color);
+  (void)device.destroy(*depth);
+  return image;
+}
+
+}  // namespace tessera::app

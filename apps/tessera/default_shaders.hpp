@@ -1,0 +1,20 @@
+// Shaders of the default scene (default_shaders.cpp) and their uniforms.
+#pragma once
+
+#include "tessera/math.hpp"
+#include "tessera/program.hpp"
+
+namespace tessera::app {
+
+struct LitUniforms {
+  Mat4f view_proj;
+  Mat4f model;
+  Vec4f light_dir;   // towards the light, world space, w unused
+  Vec4f eye;         // camera position, world space
+  Vec4f base_color;  // multiplies the vertex colour
+  Vec4f params;      // x: checker scale (0: none), y: specular strength, z: shininess
+};
+
+Program Lit_program();
+
+}  // namespace tessera::app

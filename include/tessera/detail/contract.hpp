@@ -1,0 +1,155 @@
+// The contract between the library and the kernels compiled from a user's
+// shader: plain structs that the front end and back end fill and the
+// per-target vertex and fragment kernels (include/tessera/shader.hpp) read.
+// Target-independent; nothing here depends on the SIMD width.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "tessera/types.hpp"
+
+namespace tessera::detail {
+
+enum class Interp : uint8_t { kSmooth, kFlat, kNoPerspective };
+
+// The pixel layout of a tile buffer: 4 x 4 blocks, block-major, and inside
+// a block four 2 x 2 quads, quad-major. Lane l of a 16-pixel block is pixel
+// (kBlockLaneX[l], kBlockLaneY[l]); on SIMD lanes a quad is 4 adjacent lanes,
+// so derivatives are lane shuffles inside 128-bit blocks.
+inline constexpr int kBlockSize = 4;
+inline constexpr int kBlockPixels = 16;
+inline constexpr uint8_t kBlockLaneX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
+inline constexpr uint8_t kBlockLaneY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
+
+enum class ColorLayout : uint8_t { kRGBA8, kR8, kCount };
+enum class DepthLayout : uint8_t { kNone, kD32F, kD24S8, kCount };
+
+// What a shader declares, reflected from its types at registration.
+struct ShaderInfo {
+  const char* name = "";
+  uint32_t attribute_count = 0;
+  uint8_t attribute_components[kMaxVertexAttributes] = {};
+  uint32_t varying_count = 0;  // scalar components
+  Interp interp[kMaxVaryingComponents] = {};
+  uint32_t uniform_size = 0;
+  uint32_t color_outputs = 1;
+  bool writes_depth = false;
+  bool discards = false;
+  bool writes_sample_mask = false;
+};
+
+// One vertex attribute as the vertex kernel reads it.
+struct AttributeSource {
+  const std::byte* base = nullptr;  // element 0, component 0
+  size_t stride = 0;                // bytes between elements
+  VertexFormat format = VertexFormat::kFloat32x4;
+  bool per_instance = false;
+  uint32_t count = 0;               // elements readable from base
+};
+
+// Shade vertices [first, first + count) of one instance. Output is SoA:
+// component c (posClip x, y, z, w, then the varyings) of vertex i is at
+// out[c * out_stride + out_first + i]. out_stride leaves room for a whole
+// vector past the last vertex, so kernels store full vectors.
+struct VertexJob {
+  const AttributeSource* attributes = nullptr;
+  const std::byte* uniforms = nullptr;
+  uint32_t first = 0;
+  uint32_t count = 0;
+  uint32_t instance = 0;
+  float* out = nullptr;
+  size_t out_stride = 0;
+  size_t out_first = 0;
+};
+
+// A plane over the window: value(x, y) = c + a * (x - x0) + b * (y - y0),
+// with (x0, y0) the triangle's reference point (its snapped vertex 0) and
+// x, y a sample position in pixels.
+struct Plane {
+  float a = 0, b = 0, c = 0;
+};
+
+inline constexpr uint32_t kTriangleFrontFacing = 1u << 0;
+
+// Fixed-point edge functions and interpolation planes of one triangle, as
+// triangle setup (src/setup) leaves them for the rasterizer and the fragment
+// kernel. Edge i is inside where A*x + B*y + C >= 0 at a sample position
+// (x, y) in 1/256 pixel units; the top-left rule is folded into C.
+struct TriangleSetup {
+  int64_t edge_c[3];
+  int32_t edge_a[3];
+  int32_t edge_b[3];
+  int32_t min_x, min_y, max_x, max_y;  // pixel bounds, half-open, inside the scissor
+  float x0, y0;
+  Plane z;       // window depth
+  Plane inv_w;   // 1 / w_clip
+  uint32_t flags = 0;
+  uint32_t varying_count = 0;
+  // Followed in memory by varying_count Planes: for smooth varyings the plane
+  // of value / w, for no-perspective the value, for flat a = b = 0.
+  const Plane* varyings() const { return reinterpret_cast<const Plane*>(this + 1); }
+};
+static_assert(sizeof(TriangleSetup) % alignof(Plane) == 0);
+
+// A 4 x 4 block of a tile and the samples of it a triangle covers (bit l is
+// lane l of the block layout above).
+struct Block {
+  uint8_t bx = 0, by = 0;  // in blocks from the tile's origin
+  uint16_t mask = 0;
+};
+
+// The worker's buffers for the tile it owns, in the block layout above.
+struct TileBuffers {
+  int32_t x0 = 0, y0 = 0;        // tile origin in pixels
+  uint32_t blocks_x = 0, blocks_y = 0;
+  void* color[kMaxColorTargets] = {};  // uint32_t RGBA8 or uint8_t R8 per pixel
+  float* depth32 = nullptr;      // D32F
+  uint32_t* depth24 = nullptr;   // D24: 24-bit unsigned in a 32-bit lane
+  uint8_t* stencil = nullptr;
+  float* hiz_max = nullptr;      // per block, over its depth samples
+  float* hiz_min = nullptr;
+};
+
+// Per-draw state the fragment kernel branches on (not specialised on).
+struct FragmentState {
+  uint32_t color_count = 0;  // attachments written: min(pass, shader outputs)
+  bool depth_test = false;
+  bool depth_write = false;
+  // Compare as three bits: passes when (fragment < stored and less) or
+  // (== and equal) or (> and greater).
+  bool depth_less = false, depth_equal = false, depth_greater = false;
+};
+
+struct WorkerStats {
+  uint64_t primitives_in = 0;
+  uint64_t primitives_culled = 0;
+  uint64_t primitives_clipped = 0;
+  uint64_t vertices_shaded = 0;
+  uint64_t fragments_shaded = 0;
+  uint64_t fragments_depth_rejected = 0;
+  uint64_t pixels_written = 0;
+  uint64_t texels_fetched = 0;
+};
+
+struct FragmentJob {
+  const TriangleSetup* tri = nullptr;
+  const Block* blocks = nullptr;
+  uint32_t block_count = 0;
+  TileBuffers* tile = nullptr;
+  const std::byte* uniforms = nullptr;
+  const FragmentState* state = nullptr;
+  WorkerStats* stats = nullptr;
+};
+
+using VertexKernel = void (*)(const VertexJob&);
+using FragmentKernel = void (*)(const FragmentJob&);
+
+// The kernels of one shader compiled for one SIMD target.
+struct TargetKernels {
+  int64_t target = 0;  // Highway target bit
+  VertexKernel vertex = nullptr;
+  FragmentKernel fragment[size_t(ColorLayout::kCount)][size_t(DepthLayout::kCount)] = {};
+};
+
+}  // namespace tessera::detail

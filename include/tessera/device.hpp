@@ -1,0 +1,68 @@
+// The Device: owns resources (buffers, textures, pipelines), records passes
+// and draws, and runs them through the pipeline's stages on its threads.
+// Nothing here is global: two devices share nothing. Calls on one Device
+// must come from one thread at a time.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "tessera/image.hpp"
+#include "tessera/program.hpp"
+#include "tessera/result.hpp"
+#include "tessera/types.hpp"
+
+namespace tessera {
+
+namespace detail {
+class DeviceImpl;
+}
+
+class Device {
+ public:
+  // Fails for an impossible thread count or tile size, or a SIMD target
+  // this CPU or build does not have.
+  static Result<Device> create(const DeviceDesc& desc = {});
+
+  Device(Device&&) noexcept;
+  Device& operator=(Device&&) noexcept;
+  ~Device();
+
+  Result<Buffer> create_buffer(const BufferDesc& desc);
+  Result<Texture> create_texture(const TextureDesc& desc);
+  // The program's Attributes fields must match desc's vertex attributes.
+  Result<Pipeline> create_pipeline(const Program& program, const PipelineDesc& desc);
+  Status destroy(Buffer buffer);
+  Status destroy(Texture texture);
+  Status destroy(Pipeline pipeline);
+  // Replaces a buffer's contents; the size must stay within the buffer.
+  Status update_buffer(Buffer buffer, size_t offset, std::span<const std::byte> data);
+
+  // A pass renders draws into its attachments; end_pass runs it to completion.
+  Status begin_pass(const PassDesc& desc);
+  Status draw(Pipeline pipeline, const DrawDesc& desc);
+  Status end_pass();
+
+  // Texture contents as stored: RGBA8 4 bytes, R8 1, D32F a float, D24S8 a
+  // uint32 (depth << 8 | stencil) per pixel, rows top to bottom.
+  Status read_texture(Texture texture, std::span<std::byte> out) const;
+  // A colour texture as an image (RGBA8: 4 channels, R8: 1).
+  Result<Image> read_image(Texture texture) const;
+
+  // Statistics since the last reset_stats(), summed over all workers.
+  FrameStats stats() const;
+  void reset_stats();
+
+  uint32_t thread_count() const;
+  SimdTarget simd_target() const;
+  // Tile size chosen for the last pass.
+  uint32_t last_tile_size() const;
+
+ private:
+  explicit Device(std::unique_ptr<detail::DeviceImpl> impl);
+  std::unique_ptr<detail::DeviceImpl> impl_;
+};
+
+}  // namespace tessera

@@ -1,0 +1,1218 @@
+// The shading language and the kernels it compiles into. A shader is a C++
+// type whose vertex and fragment functions are templates over the SIMD lane
+// type D, written on GLSL-like values (Float<D>, Vec3<D>, dot, mix, ...).
+// This header is included once per SIMD target through Highway's
+// foreach_target.h; TESSERA_REGISTER_SHADER then instantiates the vertex and
+// fragment kernels of a shader for every target and returns them as one
+// tessera::Program. See docs/shaders.md for a complete example.
+//
+//   #undef HWY_TARGET_INCLUDE
+//   #define HWY_TARGET_INCLUDE "my_shader.cpp"   // this file, as included
+//   #include <hwy/foreach_target.h>
+//   #include <tessera/shader.hpp>
+//   HWY_BEFORE_NAMESPACE();
+//   namespace app::HWY_NAMESPACE {
+//   using namespace tessera::HWY_NAMESPACE;
+//   struct Tint { ... };                        // the shader
+//   }  // namespace app::HWY_NAMESPACE
+//   HWY_AFTER_NAMESPACE();
+//   TESSERA_REGISTER_SHADER(app, Tint)            // defines app::Tint_program()
+
+// ---- Target-independent part -------------------------------------------------
+#ifndef TESSERA_SHADER_HPP_ONCE_
+#define TESSERA_SHADER_HPP_ONCE_
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <type_traits>
+
+#include "tessera/detail/contract.hpp"
+#include "tessera/math.hpp"
+#include "tessera/program.hpp"
+
+namespace tessera {
+
+// What a fragment shader does besides writing colours; a shader declares
+// `static constexpr tessera::ShaderFeatures kFeatures{...}` when it differs
+// from the defaults. Anything that can kill a fragment after shading makes
+// the depth write late.
+struct ShaderFeatures {
+  uint32_t color_outputs = 1;       // 1..8
+  bool writes_depth = false;        // FragmentOut::depth replaces the interpolated depth
+  bool discards = false;            // FragmentOut::discard is read
+  bool writes_sample_mask = false;  // FragmentOut::sample_mask is read
+};
+
+namespace detail {
+
+// Aggregate reflection: the number of fields of an aggregate and a visit of
+// each in declaration order, through structured bindings.
+struct AnyField {
+  template <class T>
+  operator T() const noexcept;  // never defined: unevaluated use only
+};
+
+template <class T, class... A>
+constexpr size_t field_count() {
+  if constexpr (requires { T{A{}..., AnyField{}}; }) {
+    return field_count<T, A..., AnyField>();
+  } else {
+    return sizeof...(A);
+  }
+}
+
+inline constexpr size_t kMaxReflectedFields = 12;
+
+template <class T, class F>
+void for_each_field(T& t, F&& f) {
+  constexpr size_t n = field_count<std::remove_const_t<T>>();
+  static_assert(n <= kMaxReflectedFields, "at most 12 fields in Attributes and Varyings");
+  if constexpr (n == 1) {
+    auto& [a] = t;
+    f(a);
+  } else if constexpr (n == 2) {
+    auto& [a, b] = t;
+    f(a), f(b);
+  } else if constexpr (n == 3) {
+    auto& [a, b, c] = t;
+    f(a), f(b), f(c);
+  } else if constexpr (n == 4) {
+    auto& [a, b, c, d] = t;
+    f(a), f(b), f(c), f(d);
+  } else if constexpr (n == 5) {
+    auto& [a, b, c, d, e] = t;
+    f(a), f(b), f(c), f(d), f(e);
+  } else if constexpr (n == 6) {
+    auto& [a, b, c, d, e, g] = t;
+    f(a), f(b), f(c), f(d), f(e), f(g);
+  } else if constexpr (n == 7) {
+    auto& [a, b, c, d, e, g, h] = t;
+    f(a), f(b), f(c), f(d), f(e), f(g), f(h);
+  } else if constexpr (n == 8) {
+    auto& [a, b, c, d, e, g, h, i] = t;
+    f(a), f(b), f(c), f(d), f(e), f(g), f(h), f(i);
+  } else if constexpr (n == 9) {
+    auto& [a, b, c, d, e, g, h, i, j] = t;
+    f(a), f(b), f(c), f(d), f(e), f(g), f(h), f(i), f(j);
+  } else if constexpr (n == 10) {
+    auto& [a, b, c, d, e, g, h, i, j, k] = t;
+    f(a), f(b), f(c), f(d), f(e), f(g), f(h), f(i), f(j), f(k);
+  } else if constexpr (n == 11) {
+    auto& [a, b, c, d, e, g, h, i, j, k, l] = t;
+    f(a), f(b), f(c), f(d), f(e), f(g), f(h), f(i), f(j), f(k), f(l);
+  } else if constexpr (n == 12) {
+    auto& [a, b, c, d, e, g, h, i, j, k, l, m] = t;
+    f(a), f(b), f(c), f(d), f(e), f(g), f(h), f(i), f(j), f(k), f(l), f(m);
+  }
+}
+
+template <class S>
+constexpr ShaderFeatures features_of() {
+  if constexpr (requires { S::kFeatures; }) {
+    return S::kFeatures;
+  } else {
+    return ShaderFeatures{};
+  }
+}
+
+}  // namespace detail
+}  // namespace tessera
+
+#endif  // TESSERA_SHADER_HPP_ONCE_
+
+// ---- Per-target part (re-included for each SIMD target) ----------------------
+#if defined(TESSERA_SHADER_HPP_TARGET_) == defined(HWY_TARGET_TOGGLE)
+#ifdef TESSERA_SHADER_HPP_TARGET_
+#undef TESSERA_SHADER_HPP_TARGET_
+#else
+#define TESSERA_SHADER_HPP_TARGET_
+#endif
+
+#include <hwy/highway.h>
+
+HWY_BEFORE_NAMESPACE();
+namespace tessera::HWY_NAMESPACE {
+
+namespace hn = hwy::HWY_NAMESPACE;
+
+// The lane type shaders are compiled with: up to 16 floats, one 4 x 4 block
+// (four quads) on AVX-512, two quads on AVX2, one on SSE4 and NEON.
+using Lanes = hn::CappedTag<float, 16>;
+
+template <class D>
+struct Mask;
+template <class D>
+struct Int;
+
+// One float per lane.
+template <class D>
+struct Float {
+  using V = hn::Vec<D>;
+  static constexpr int kComponents = 1;
+  V v;
+
+  Float() : v(hn::Zero(D())) {}
+  Float(V x) : v(x) {}
+  Float(float s) : v(hn::Set(D(), s)) {}
+  Float& operator[](int) { return *this; }
+  const Float& operator[](int) const { return *this; }
+
+  Float& operator+=(Float b) { return *this = Float(hn::Add(v, b.v)); }
+  Float& operator-=(Float b) { return *this = Float(hn::Sub(v, b.v)); }
+  Float& operator*=(Float b) { return *this = Float(hn::Mul(v, b.v)); }
+  Float& operator/=(Float b) { return *this = Float(hn::Div(v, b.v)); }
+};
+
+// One boolean per lane.
+template <class D>
+struct Mask {
+  hn::Mask<D> m;
+  static Mask none() { return {hn::FirstN(D(), 0)}; }
+  static Mask all() { return {hn::FirstN(D(), hn::MaxLanes(D()))}; }
+};
+
+// One 32-bit signed integer per lane.
+template <class D>
+struct Int {
+  using DI = hn::RebindToSigned<D>;
+  using V = hn::Vec<DI>;
+  V v;
+  Int() : v(hn::Zero(DI())) {}
+  Int(V x) : v(x) {}
+  Int(int32_t s) : v(hn::Set(DI(), s)) {}
+};
+
+// Operators are namespace-scope templates rather than hidden friends: GCC
+// does not give friends defined in a class template the target attributes
+// of the enclosing pragma region, and Highway's ops need them.
+template <class D>
+Float<D> operator+(Float<D> a, Float<D> b) {
+  return hn::Add(a.v, b.v);
+}
+template <class D>
+Float<D> operator+(Float<D> a, float b) {
+  return hn::Add(a.v, hn::Set(D(), b));
+}
+template <class D>
+Float<D> operator+(float a, Float<D> b) {
+  return hn::Add(hn::Set(D(), a), b.v);
+}
+template <class D>
+Float<D> operator-(Float<D> a, Float<D> b) {
+  return hn::Sub(a.v, b.v);
+}
+template <class D>
+Float<D> operator-(Float<D> a, float b) {
+  return hn::Sub(a.v, hn::Set(D(), b));
+}
+template <class D>
+Float<D> operator-(float a, Float<D> b) {
+  return hn::Sub(hn::Set(D(), a), b.v);
+}
+template <class D>
+Float<D> operator*(Float<D> a, Float<D> b) {
+  return hn::Mul(a.v, b.v);
+}
+template <class D>
+Float<D> operator*(Float<D> a, float b) {
+  return hn::Mul(a.v, hn::Set(D(), b));
+}
+template <class D>
+Float<D> operator*(float a, Float<D> b) {
+  return hn::Mul(hn::Set(D(), a), b.v);
+}
+template <class D>
+Float<D> operator/(Float<D> a, Float<D> b) {
+  return hn::Div(a.v, b.v);
+}
+template <class D>
+Float<D> operator/(Float<D> a, float b) {
+  return hn::Div(a.v, hn::Set(D(), b));
+}
+template <class D>
+Float<D> operator/(float a, Float<D> b) {
+  return hn::Div(hn::Set(D(), a), b.v);
+}
+template <class D>
+Float<D> operator-(Float<D> a) {
+  return hn::Neg(a.v);
+}
+template <class D>
+Mask<D> operator<(Float<D> a, Float<D> b) {
+  return {hn::Lt(a.v, b.v)};
+}
+template <class D>
+Mask<D> operator<(Float<D> a, float b) {
+  return {hn::Lt(a.v, hn::Set(D(), b))};
+}
+template <class D>
+Mask<D> operator<=(Float<D> a, Float<D> b) {
+  return {hn::Le(a.v, b.v)};
+}
+template <class D>
+Mask<D> operator<=(Float<D> a, float b) {
+  return {hn::Le(a.v, hn::Set(D(), b))};
+}
+template <class D>
+Mask<D> operator>(Float<D> a, Float<D> b) {
+  return {hn::Gt(a.v, b.v)};
+}
+template <class D>
+Mask<D> operator>(Float<D> a, float b) {
+  return {hn::Gt(a.v, hn::Set(D(), b))};
+}
+template <class D>
+Mask<D> operator>=(Float<D> a, Float<D> b) {
+  return {hn::Ge(a.v, b.v)};
+}
+template <class D>
+Mask<D> operator>=(Float<D> a, float b) {
+  return {hn::Ge(a.v, hn::Set(D(), b))};
+}
+template <class D>
+Mask<D> operator==(Float<D> a, Float<D> b) {
+  return {hn::Eq(a.v, b.v)};
+}
+template <class D>
+Mask<D> operator==(Float<D> a, float b) {
+  return {hn::Eq(a.v, hn::Set(D(), b))};
+}
+template <class D>
+Mask<D> operator!=(Float<D> a, Float<D> b) {
+  return {hn::Ne(a.v, b.v)};
+}
+template <class D>
+Mask<D> operator!=(Float<D> a, float b) {
+  return {hn::Ne(a.v, hn::Set(D(), b))};
+}
+template <class D>
+Mask<D> operator&(Mask<D> a, Mask<D> b) {
+  return {hn::And(a.m, b.m)};
+}
+template <class D>
+Mask<D> operator|(Mask<D> a, Mask<D> b) {
+  return {hn::Or(a.m, b.m)};
+}
+template <class D>
+Mask<D> operator^(Mask<D> a, Mask<D> b) {
+  return {hn::Xor(a.m, b.m)};
+}
+template <class D>
+Mask<D> operator!(Mask<D> a) {
+  return {hn::Not(a.m)};
+}
+template <class D>
+Int<D> operator+(Int<D> a, Int<D> b) {
+  return hn::Add(a.v, b.v);
+}
+template <class D>
+Int<D> operator-(Int<D> a, Int<D> b) {
+  return hn::Sub(a.v, b.v);
+}
+template <class D>
+Int<D> operator*(Int<D> a, Int<D> b) {
+  return hn::Mul(a.v, b.v);
+}
+template <class D>
+Int<D> operator&(Int<D> a, Int<D> b) {
+  return hn::And(a.v, b.v);
+}
+template <class D>
+Int<D> operator|(Int<D> a, Int<D> b) {
+  return hn::Or(a.v, b.v);
+}
+template <class D>
+Int<D> operator^(Int<D> a, Int<D> b) {
+  return hn::Xor(a.v, b.v);
+}
+
+template <class D>
+struct Vec2 {
+  using F = Float<D>;
+  static constexpr int kComponents = 2;
+  Float<D> x, y;
+  Vec2() = default;
+  explicit Vec2(Float<D> s) : x(s), y(s) {}
+  Vec2(Float<D> x_, Float<D> y_) : x(x_), y(y_) {}
+  Vec2(Vec2f h) : x(h.x), y(h.y) {}
+  Float<D>& operator[](int i) { return i == 0 ? x : y; }
+  const Float<D>& operator[](int i) const { return i == 0 ? x : y; }
+};
+
+template <class D>
+struct Vec3 {
+  using F = Float<D>;
+  static constexpr int kComponents = 3;
+  Float<D> x, y, z;
+  Vec3() = default;
+  explicit Vec3(Float<D> s) : x(s), y(s), z(s) {}
+  Vec3(Float<D> x_, Float<D> y_, Float<D> z_) : x(x_), y(y_), z(z_) {}
+  Vec3(Vec2<D> xy, Float<D> z_) : x(xy.x), y(xy.y), z(z_) {}
+  Vec3(Vec3f h) : x(h.x), y(h.y), z(h.z) {}
+  Float<D>& operator[](int i) { return i == 0 ? x : i == 1 ? y : z; }
+  const Float<D>& operator[](int i) const { return i == 0 ? x : i == 1 ? y : z; }
+  Vec2<D> xy() const { return {x, y}; }
+};
+
+template <class D>
+struct Vec4 {
+  using F = Float<D>;
+  static constexpr int kComponents = 4;
+  Float<D> x, y, z, w;
+  Vec4() = default;
+  explicit Vec4(Float<D> s) : x(s), y(s), z(s), w(s) {}
+  Vec4(Float<D> x_, Float<D> y_, Float<D> z_, Float<D> w_) : x(x_), y(y_), z(z_), w(w_) {}
+  Vec4(Vec3<D> xyz, Float<D> w_) : x(xyz.x), y(xyz.y), z(xyz.z), w(w_) {}
+  Vec4(Vec2<D> xy, Float<D> z_, Float<D> w_) : x(xy.x), y(xy.y), z(z_), w(w_) {}
+  Vec4(Vec4f h) : x(h.x), y(h.y), z(h.z), w(h.w) {}
+  Float<D>& operator[](int i) { return i == 0 ? x : i == 1 ? y : i == 2 ? z : w; }
+  const Float<D>& operator[](int i) const { return i == 0 ? x : i == 1 ? y : i == 2 ? z : w; }
+  Vec2<D> xy() const { return {x, y}; }
+  Vec3<D> xyz() const { return {x, y, z}; }
+  Vec3<D> rgb() const { return {x, y, z}; }
+};
+
+template <class T>
+inline constexpr bool kIsVec = false;
+template <class D>
+inline constexpr bool kIsVec<Vec2<D>> = true;
+template <class D>
+inline constexpr bool kIsVec<Vec3<D>> = true;
+template <class D>
+inline constexpr bool kIsVec<Vec4<D>> = true;
+template <class V>
+concept VecType = kIsVec<V>;
+
+// Component-wise arithmetic on vectors, with vectors or a Float broadcast.
+template <VecType V, class F>
+V map(const V& a, F&& f) {
+  V r;
+  for (int i = 0; i < V::kComponents; ++i) r[i] = f(a[i]);
+  return r;
+}
+template <VecType V, class F>
+V zip(const V& a, const V& b, F&& f) {
+  V r;
+  for (int i = 0; i < V::kComponents; ++i) r[i] = f(a[i], b[i]);
+  return r;
+}
+
+template <VecType V>
+V operator+(const V& a, const V& b) {
+  return zip(a, b, std::plus<>());
+}
+template <VecType V>
+V operator+(const V& a, const typename V::F& s) {
+  return map(a, [&](const typename V::F& p) { return p + s; });
+}
+template <VecType V>
+V operator+(const typename V::F& s, const V& a) {
+  return map(a, [&](const typename V::F& p) { return s + p; });
+}
+template <VecType V>
+V& operator+=(V& a, const V& b) {
+  return a = a + b;
+}
+template <VecType V>
+V operator-(const V& a, const V& b) {
+  return zip(a, b, std::minus<>());
+}
+template <VecType V>
+V operator-(const V& a, const typename V::F& s) {
+  return map(a, [&](const typename V::F& p) { return p - s; });
+}
+template <VecType V>
+V operator-(const typename V::F& s, const V& a) {
+  return map(a, [&](const typename V::F& p) { return s - p; });
+}
+template <VecType V>
+V& operator-=(V& a, const V& b) {
+  return a = a - b;
+}
+template <VecType V>
+V operator*(const V& a, const V& b) {
+  return zip(a, b, std::multiplies<>());
+}
+template <VecType V>
+V operator*(const V& a, const typename V::F& s) {
+  return map(a, [&](const typename V::F& p) { return p * s; });
+}
+template <VecType V>
+V operator*(const typename V::F& s, const V& a) {
+  return map(a, [&](const typename V::F& p) { return s * p; });
+}
+template <VecType V>
+V& operator*=(V& a, const V& b) {
+  return a = a * b;
+}
+template <VecType V>
+V operator/(const V& a, const V& b) {
+  return zip(a, b, std::divides<>());
+}
+template <VecType V>
+V operator/(const V& a, const typename V::F& s) {
+  return map(a, [&](const typename V::F& p) { return p / s; });
+}
+template <VecType V>
+V operator/(const typename V::F& s, const V& a) {
+  return map(a, [&](const typename V::F& p) { return s / p; });
+}
+template <VecType V>
+V& operator/=(V& a, const V& b) {
+  return a = a / b;
+}
+
+template <VecType V>
+V operator-(const V& a) {
+  return map(a, [](auto p) { return -p; });
+}
+
+// Uniform matrices are host values; each element is broadcast.
+template <class D>
+Vec4<D> operator*(const Mat4f& m, const Vec4<D>& v) {
+  Vec4<D> r;
+  for (int row = 0; row < 4; ++row) {
+    r[row] = Float<D>(m.m[0][row]) * v.x + Float<D>(m.m[1][row]) * v.y +
+             Float<D>(m.m[2][row]) * v.z + Float<D>(m.m[3][row]) * v.w;
+  }
+  return r;
+}
+// The upper 3 x 3 of m applied to a direction.
+template <class D>
+Vec3<D> transform_dir(const Mat4f& m, const Vec3<D>& v) {
+  Vec3<D> r;
+  for (int row = 0; row < 3; ++row) {
+    r[row] = Float<D>(m.m[0][row]) * v.x + Float<D>(m.m[1][row]) * v.y +
+             Float<D>(m.m[2][row]) * v.z;
+  }
+  return r;
+}
+
+// ---- GLSL built-ins --------------------------------------------------------------
+template <class D>
+Float<D> min(Float<D> a, Float<D> b) {
+  return hn::Min(a.v, b.v);
+}
+template <class D>
+Float<D> max(Float<D> a, Float<D> b) {
+  return hn::Max(a.v, b.v);
+}
+template <class D>
+Float<D> clamp(Float<D> x, Float<D> lo, Float<D> hi) {
+  return min(max(x, lo), hi);
+}
+template <class D>
+Float<D> saturate(Float<D> x) {
+  return clamp(x, Float<D>(0.0f), Float<D>(1.0f));
+}
+template <class D>
+Float<D> abs(Float<D> a) {
+  return hn::Abs(a.v);
+}
+template <class D>
+Float<D> floor(Float<D> a) {
+  return hn::Floor(a.v);
+}
+template <class D>
+Float<D> fract(Float<D> a) {
+  return a - floor(a);
+}
+template <class D>
+Float<D> sqrt(Float<D> a) {
+  return hn::Sqrt(a.v);  // exact IEEE square root on every target
+}
+template <class D>
+Float<D> inversesqrt(Float<D> a) {
+  return Float<D>(1.0f) / sqrt(a);  // never the approximate rsqrt
+}
+template <class D>
+Float<D> mix(Float<D> a, Float<D> b, Float<D> t) {
+  return a + (b - a) * t;
+}
+template <class D>
+Float<D> step(Float<D> edge, Float<D> x) {
+  return hn::IfThenElseZero(hn::Ge(x.v, edge.v), hn::Set(D(), 1.0f));
+}
+template <class D>
+Float<D> smoothstep(Float<D> e0, Float<D> e1, Float<D> x) {
+  Float<D> t = saturate((x - e0) / (e1 - e0));
+  return t * t * (Float<D>(3.0f) - Float<D>(2.0f) * t);
+}
+template <class D>
+Float<D> select(Mask<D> m, Float<D> yes, Float<D> no) {
+  return hn::IfThenElse(m.m, yes.v, no.v);
+}
+template <class D, VecType V>
+V select(Mask<D> m, const V& yes, const V& no) {
+  V r;
+  for (int i = 0; i < V::kComponents; ++i) r[i] = select(m, yes[i], no[i]);
+  return r;
+}
+template <VecType V>
+V min(const V& a, const V& b) {
+  return zip(a, b, [](auto p, auto q) { return min(p, q); });
+}
+template <VecType V>
+V max(const V& a, const V& b) {
+  return zip(a, b, [](auto p, auto q) { return max(p, q); });
+}
+template <VecType V, class F>
+V clamp(const V& x, F lo, F hi) {
+  return map(x, [&](auto p) { return clamp(p, decltype(p)(lo), decltype(p)(hi)); });
+}
+template <VecType V>
+V saturate(const V& x) {
+  return map(x, [](auto p) { return saturate(p); });
+}
+template <VecType V>
+V abs(const V& x) {
+  return map(x, [](auto p) { return abs(p); });
+}
+template <VecType V>
+V floor(const V& x) {
+  return map(x, [](auto p) { return floor(p); });
+}
+template <VecType V>
+V fract(const V& x) {
+  return map(x, [](auto p) { return fract(p); });
+}
+template <VecType V, class T>
+V mix(const V& a, const V& b, const T& t) {
+  if constexpr (VecType<T>) {
+    V r;
+    for (int i = 0; i < V::kComponents; ++i) r[i] = mix(a[i], b[i], t[i]);
+    return r;
+  } else {
+    return zip(a, b, [&](auto p, auto q) { return mix(p, q, decltype(p)(t)); });
+  }
+}
+template <VecType V>
+auto dot(const V& a, const V& b) {
+  auto s = a[0] * b[0];
+  for (int i = 1; i < V::kComponents; ++i) s = s + a[i] * b[i];
+  return s;
+}
+template <class D>
+Vec3<D> cross(const Vec3<D>& a, const Vec3<D>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <VecType V>
+auto length(const V& a) {
+  return sqrt(dot(a, a));
+}
+template <VecType V>
+V normalize(const V& a) {
+  return a * inversesqrt(dot(a, a));
+}
+template <VecType V>
+V reflect(const V& i, const V& n) {
+  return i - n * (decltype(i.x)(2.0f) * dot(n, i));
+}
+
+// exp2, log2, pow, sin and cos: the project's own, from + - * / and
+// bit operations only, so every target and machine gives the same bits.
+// Relative error below 2e-7 on the ranges that matter for shading.
+template <class D>
+Float<D> exp2(Float<D> x) {
+  const D d;
+  const hn::RebindToSigned<D> di;
+  Float<D> xc = clamp(x, Float<D>(-126.0f), Float<D>(126.0f));
+  Float<D> n = floor(xc);
+  // 2^f = e^(f ln 2) for f in [0, 1): Taylor series to degree 8 (error < 1e-7).
+  Float<D> g = (xc - n) * Float<D>(0.69314718055994531f);
+  Float<D> p(1.0f / 40320.0f);
+  p = p * g + Float<D>(1.0f / 5040.0f);
+  p = p * g + Float<D>(1.0f / 720.0f);
+  p = p * g + Float<D>(1.0f / 120.0f);
+  p = p * g + Float<D>(1.0f / 24.0f);
+  p = p * g + Float<D>(1.0f / 6.0f);
+  p = p * g + Float<D>(0.5f);
+  p = p * g + Float<D>(1.0f);
+  p = p * g + Float<D>(1.0f);
+  auto bits = hn::ShiftLeft<23>(hn::Add(hn::ConvertTo(di, n.v), hn::Set(di, 127)));
+  Float<D> scale(hn::BitCast(d, bits));
+  Float<D> r = p * scale;
+  r = select(Mask<D>{hn::Gt(x.v, hn::Set(d, 126.0f))}, Float<D>(HUGE_VALF), r);
+  r = select(Mask<D>{hn::Lt(x.v, hn::Set(d, -126.0f))}, Float<D>(0.0f), r);
+  return select(Mask<D>{hn::IsNaN(x.v)}, x, r);
+}
+
+template <class D>
+Float<D> log2(Float<D> x) {
+  const D d;
+  const hn::RebindToSigned<D> di;
+  auto bits = hn::BitCast(di, x.v);
+  auto e = hn::Sub(hn::ShiftRight<23>(hn::And(bits, hn::Set(di, 0x7F800000))), hn::Set(di, 127));
+  Float<D> m(hn::BitCast(d, hn::Or(hn::And(bits, hn::Set(di, 0x007FFFFF)), hn::Set(di, 0x3F800000))));
+  // Bring m into [sqrt(1/2), sqrt(2)) so t = (m - 1) / (m + 1) stays below 0.172.
+  Mask<D> big = m > Float<D>(1.41421356f);
+  m = select(big, m * Float<D>(0.5f), m);
+  Float<D> ef(hn::ConvertTo(d, e));
+  ef = select(big, ef + Float<D>(1.0f), ef);
+  Float<D> t = (m - Float<D>(1.0f)) / (m + Float<D>(1.0f));
+  Float<D> t2 = t * t;
+  // ln m = 2 (t + t^3/3 + t^5/5 + t^7/7 + t^9/9)
+  Float<D> p(1.0f / 9.0f);
+  p = p * t2 + Float<D>(1.0f / 7.0f);
+  p = p * t2 + Float<D>(1.0f / 5.0f);
+  p = p * t2 + Float<D>(1.0f / 3.0f);
+  p = p * t2 + Float<D>(1.0f);
+  Float<D> r = ef + (Float<D>(2.0f) * t * p) * Float<D>(1.44269504088896341f);
+  r = select(x == Float<D>(0.0f), Float<D>(-HUGE_VALF), r);
+  r = select(x < Float<D>(0.0f), Float<D>(NAN), r);
+  r = select(x == Float<D>(HUGE_VALF), x, r);
+  return select(Mask<D>{hn::IsNaN(x.v)}, x, r);
+}
+
+template <class D>
+Float<D> pow(Float<D> x, Float<D> y) {
+  return exp2(y * log2(x));
+}
+template <class D>
+Float<D> exp(Float<D> x) {
+  return exp2(x * Float<D>(1.44269504088896341f));
+}
+template <class D>
+Float<D> log(Float<D> x) {
+  return log2(x) * Float<D>(0.69314718055994531f);
+}
+
+namespace detail_trig {
+// x = k pi/2 + r with |r| <= pi/4; pi/2 in three parts (Cody-Waite).
+template <class D>
+Float<D> reduce(Float<D> x, hn::Vec<hn::RebindToSigned<D>>* quadrant) {
+  const hn::RebindToSigned<D> di;
+  Float<D> k = Float<D>(hn::Round(hn::Mul(x.v, hn::Set(D(), 0.636619772f))));
+  *quadrant = hn::ConvertTo(di, k.v);
+  Float<D> r = x - k * Float<D>(1.5703125f);
+  r = r - k * Float<D>(4.83751297e-04f);
+  r = r - k * Float<D>(7.54978995e-08f);
+  return r;
+}
+template <class D>
+Float<D> sin_poly(Float<D> r) {
+  Float<D> r2 = r * r;
+  Float<D> p(-1.0f / 5040.0f);
+  p = p * r2 + Float<D>(1.0f / 120.0f);
+  p = p * r2 + Float<D>(-1.0f / 6.0f);
+  return r + r * r2 * p;
+}
+template <class D>
+Float<D> cos_poly(Float<D> r) {
+  Float<D> r2 = r * r;
+  Float<D> p(1.0f / 40320.0f);
+  p = p * r2 + Float<D>(-1.0f / 720.0f);
+  p = p * r2 + Float<D>(1.0f / 24.0f);
+  p = p * r2 + Float<D>(-0.5f);
+  return Float<D>(1.0f) + r2 * p;
+}
+template <class D>
+Float<D> sincos(Float<D> x, int phase) {
+  const hn::RebindToSigned<D> di;
+  hn::Vec<hn::RebindToSigned<D>> q;
+  // Arguments beyond 2^20 lose all angular precision in float; clamp them so
+  // the quadrant fits an int on every target.
+  Float<D> xc = clamp(x, Float<D>(-1048576.0f), Float<D>(1048576.0f));
+  Float<D> r = reduce(xc, &q);
+  q = hn::Add(q, hn::Set(di, phase));
+  Float<D> s = sin_poly(r), c = cos_poly(r);
+  auto odd = hn::RebindMask(D(), hn::Eq(hn::And(q, hn::Set(di, 1)), hn::Set(di, 1)));
+  auto neg = hn::RebindMask(D(), hn::Eq(hn::And(q, hn::Set(di, 2)), hn::Set(di, 2)));
+  Float<D> v = select(Mask<D>{odd}, c, s);
+  v = select(Mask<D>{neg}, -v, v);
+  return select(Mask<D>{hn::IsNaN(x.v)}, x, v);
+}
+}  // namespace detail_trig
+
+template <class D>
+Float<D> sin(Float<D> x) {
+  return detail_trig::sincos(x, 0);
+}
+template <class D>
+Float<D> cos(Float<D> x) {
+  return detail_trig::sincos(x, 1);
+}
+
+// Screen-space derivatives across the 2 x 2 quad (lanes 0 1 / 2 3 of each
+// 128-bit block): the difference between horizontal, or vertical, neighbours.
+template <class D>
+Float<D> dFdx(Float<D> v) {
+  return hn::Sub(hn::DupOdd(v.v), hn::DupEven(v.v));
+}
+template <class D>
+Float<D> dFdy(Float<D> v) {
+  const D d;
+  const hn::RebindToSigned<D> di;
+  auto swapped = hn::Shuffle1032(v.v);  // lanes 2 3 0 1 of each quad
+  auto upper = hn::RebindMask(d, hn::Ne(hn::And(hn::Iota(di, 0), hn::Set(di, 2)), hn::Zero(di)));
+  return hn::IfThenElse(upper, hn::Sub(v.v, swapped), hn::Sub(swapped, v.v));
+}
+template <VecType V>
+V dFdx(const V& v) {
+  return map(v, [](auto p) { return dFdx(p); });
+}
+template <VecType V>
+V dFdy(const V& v) {
+  return map(v, [](auto p) { return dFdy(p); });
+}
+
+// Interpolation qualifiers for fields of a shader's Varyings struct; a plain
+// field is Smooth (perspective-correct).
+template <class T>
+struct Flat : T {
+  using T::T;
+  Flat() = default;
+  Flat(const T& t) : T(t) {}
+  static constexpr tessera::detail::Interp kInterp = tessera::detail::Interp::kFlat;
+};
+template <class T>
+struct NoPerspective : T {
+  using T::T;
+  NoPerspective() = default;
+  NoPerspective(const T& t) : T(t) {}
+  static constexpr tessera::detail::Interp kInterp = tessera::detail::Interp::kNoPerspective;
+};
+
+// What the fragment function sees besides its varyings.
+template <class D>
+struct FragmentIn {
+  Vec4<D> frag_coord;   // x + 0.5, y + 0.5 (pixel centre), window z, 1 / w_clip
+  Mask<D> front_facing;
+};
+
+// What it returns: colours for up to eight targets, and what kFeatures
+// says it writes besides.
+template <class D, int N = 1>
+struct FragmentOut {
+  Vec4<D> color[N];
+  Float<D> depth;
+  Mask<D> discard = Mask<D>::none();
+  Int<D> sample_mask = Int<D>(-1);
+};
+
+}  // namespace tessera::HWY_NAMESPACE
+
+// ---- Kernels -----------------------------------------------------------------
+namespace tessera::detail::HWY_NAMESPACE {
+
+namespace hn = hwy::HWY_NAMESPACE;
+using tessera::HWY_NAMESPACE::Float;
+using tessera::HWY_NAMESPACE::Lanes;
+using tessera::HWY_NAMESPACE::Mask;
+
+template <class T>
+constexpr Interp interp_of() {
+  if constexpr (requires { T::kInterp; }) {
+    return T::kInterp;
+  } else {
+    return Interp::kSmooth;
+  }
+}
+
+template <class T>
+constexpr int components_of_field() {
+  return std::remove_cvref_t<T>::kComponents;
+}
+
+template <class S>
+struct ShaderTypes {
+  using Attributes = typename S::template Attributes<Lanes>;
+  using Varyings = typename S::template Varyings<Lanes>;
+  using Uniforms = typename S::Uniforms;
+};
+
+template <class S>
+ShaderInfo make_info(const char* name) {
+  using T = ShaderTypes<S>;
+  ShaderInfo info;
+  info.name = name;
+  typename T::Attributes attrs;
+  for_each_field(attrs, [&](auto& f) {
+    info.attribute_components[info.attribute_count++] =
+        uint8_t(components_of_field<decltype(f)>());
+  });
+  typename T::Varyings vars;
+  for_each_field(vars, [&](auto& f) {
+    constexpr int n = components_of_field<decltype(f)>();
+    constexpr Interp mode = interp_of<std::remove_cvref_t<decltype(f)>>();
+    for (int i = 0; i < n; ++i) info.interp[info.varying_count++] = mode;
+  });
+  info.uniform_size = uint32_t(sizeof(typename T::Uniforms));
+  constexpr ShaderFeatures features = features_of<S>();
+  static_assert(features.color_outputs >= 1 && features.color_outputs <= kMaxColorTargets);
+  info.color_outputs = features.color_outputs;
+  info.writes_depth = features.writes_depth;
+  info.discards = features.discards;
+  info.writes_sample_mask = features.writes_sample_mask;
+  return info;
+}
+
+// Loads component `comp` of attribute `src` for N consecutive elements
+// starting at `first` (clamped to the readable range, so lanes past the end
+// read the last element instead of memory past the buffer).
+inline Float<Lanes> fetch_component(const AttributeSource& src, uint32_t first, uint32_t instance,
+                                    int comp) {
+  const Lanes d;
+  constexpr size_t N = hn::MaxLanes(d);
+  HWY_ALIGN float tmp[N];
+  const uint32_t last = src.count - 1;
+  if (src.per_instance) {
+    uint32_t e = instance < last ? instance : last;
+    const std::byte* p = src.base + size_t(e) * src.stride;
+    float value;
+    if (src.format == VertexFormat::kUnorm8x4) {
+      value = float(uint8_t(p[comp])) * (1.0f / 255.0f);
+    } else {
+      std::memcpy(&value, p + comp * 4, 4);
+    }
+    return Float<Lanes>(value);
+  }
+  for (size_t i = 0; i < N; ++i) {
+    uint32_t e = first + uint32_t(i);
+    e = e < last ? e : last;
+    const std::byte* p = src.base + size_t(e) * src.stride;
+    if (src.format == VertexFormat::kUnorm8x4) {
+      tmp[i] = float(uint8_t(p[comp])) * (1.0f / 255.0f);
+    } else {
+      std::memcpy(&tmp[i], p + comp * 4, 4);
+    }
+  }
+  return Float<Lanes>(hn::Load(d, tmp));
+}
+
+// Vertex kernel: attributes in, posClip and varyings out (SoA), N vertices
+// per step; lanes past the end compute duplicates that land in padding.
+template <class S>
+void run_vertex(const VertexJob& job) {
+  using T = ShaderTypes<S>;
+  const Lanes d;
+  constexpr size_t N = hn::MaxLanes(d);
+  const auto& uniforms = *reinterpret_cast<const typename T::Uniforms*>(job.uniforms);
+  for (uint32_t i = 0; i < job.count; i += uint32_t(N)) {
+    typename T::Attributes attrs;
+    uint32_t a = 0;
+    for_each_field(attrs, [&](auto& field) {
+      const AttributeSource& src = job.attributes[a++];
+      constexpr int n = components_of_field<decltype(field)>();
+      const int available = int(components_of(src.format));
+      for (int c = 0; c < n; ++c) {
+        // Missing components read as (0, 0, 0, 1), as in OpenGL.
+        field[c] = c < available ? fetch_component(src, job.first + i, job.instance, c)
+                                 : Float<Lanes>(c == 3 ? 1.0f : 0.0f);
+      }
+    });
+    typename T::Varyings vars;
+    tessera::HWY_NAMESPACE::Vec4<Lanes> pos = S::vertex(attrs, uniforms, vars);
+    float* out = job.out + job.out_first + i;
+    for (int c = 0; c < 4; ++c) hn::StoreU(pos[c].v, d, out + c * job.out_stride);
+    size_t comp = 4;
+    for_each_field(vars, [&](auto& field) {
+      constexpr int n = components_of_field<decltype(field)>();
+      for (int c = 0; c < n; ++c) hn::StoreU(field[c].v, d, out + (comp++) * job.out_stride);
+    });
+  }
+}
+
+// Per-lane pixel centres of the block layout (contract.hpp) and the
+// coverage bit of each lane.
+struct BlockLanes {
+  alignas(64) static constexpr float x[16] = {0.5f, 1.5f, 0.5f, 1.5f, 2.5f, 3.5f, 2.5f, 3.5f,
+                                              0.5f, 1.5f, 0.5f, 1.5f, 2.5f, 3.5f, 2.5f, 3.5f};
+  alignas(64) static constexpr float y[16] = {0.5f, 0.5f, 1.5f, 1.5f, 0.5f, 0.5f, 1.5f, 1.5f,
+                                              2.5f, 2.5f, 3.5f, 3.5f, 2.5f, 2.5f, 3.5f, 3.5f};
+  alignas(64) static constexpr int32_t bit[16] = {1 << 0,  1 << 1,  1 << 2,  1 << 3,
+                                                  1 << 4,  1 << 5,  1 << 6,  1 << 7,
+                                                  1 << 8,  1 << 9,  1 << 10, 1 << 11,
+                                                  1 << 12, 1 << 13, 1 << 14, 1 << 15};
+};
+
+template <ColorLayout CL>
+inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE::Vec4<Lanes>& c,
+                        hn::Mask<Lanes> live) {
+  const Lanes d;
+  const hn::RebindToSigned<Lanes> di;
+  // Round to nearest: clamp to [0, 1] (NaN to 0), scale by 255, add 0.5,
+  // truncate. Every step is exact or IEEE-rounded, the same on all targets.
+  auto to_u8 = [&](Float<Lanes> x) {
+    auto v = hn::IfThenZeroElse(hn::IsNaN(x.v), x.v);
+    v = hn::Min(hn::Max(v, hn::Zero(d)), hn::Set(d, 1.0f));
+    v = hn::Add(hn::Mul(v, hn::Set(d, 255.0f)), hn::Set(d, 0.5f));
+    return hn::ConvertTo(di, v);
+  };
+  if constexpr (CL == ColorLayout::kRGBA8) {
+    auto packed = hn::Or(hn::Or(to_u8(c.x), hn::ShiftLeft<8>(to_u8(c.y))),
+                         hn::Or(hn::ShiftLeft<16>(to_u8(c.z)), hn::ShiftLeft<24>(to_u8(c.w))));
+    int32_t* p = static_cast<int32_t*>(plane) + index;
+    auto old = hn::LoadU(di, p);
+    hn::StoreU(hn::IfThenElse(hn::RebindMask(di, live), packed, old), di, p);
+  } else {
+    constexpr size_t N = hn::MaxLanes(d);
+    HWY_ALIGN int32_t v[N];
+    HWY_ALIGN int32_t m[N];
+    hn::Store(to_u8(c.x), di, v);
+    hn::Store(hn::VecFromMask(di, hn::RebindMask(di, live)), di, m);
+    uint8_t* p = static_cast<uint8_t*>(plane) + index;
+    for (size_t i = 0; i < N; ++i)
+      if (m[i]) p[i] = uint8_t(v[i]);
+  }
+}
+
+// Fragment kernel: for each block a triangle covers in a tile, N lanes per
+// step: interpolate depth, test early where the shader allows, interpolate
+// the varyings (v = (v/w plane) / (1/w plane) for smooth ones), shade, test
+// late where it must, write depth and colour under the live mask.
+template <class S, ColorLayout CL, DepthLayout DL>
+void run_fragment(const FragmentJob& job) {
+  using T = ShaderTypes<S>;
+  using tessera::HWY_NAMESPACE::FragmentIn;
+  using tessera::HWY_NAMESPACE::Vec4;
+  const Lanes d;
+  const hn::RebindToSigned<Lanes> di;
+  constexpr size_t N = hn::MaxLanes(d);
+  static_assert(16 % N == 0, "a block is a whole number of steps");
+  using lanes = BlockLanes;
+  constexpr ShaderFeatures features = features_of<S>();
+  constexpr bool kLateDepth = features.writes_depth;
+  constexpr bool kLateWrite = features.writes_depth || features.discards || features.writes_sample_mask;
+
+  const TriangleSetup& tri = *job.tri;
+  const FragmentState& st = *job.state;
+  TileBuffers& tile = *job.tile;
+  const auto& uniforms = *reinterpret_cast<const typename T::Uniforms*>(job.uniforms);
+  const Plane* vplanes = tri.varyings();
+  const bool depth_on = DL != DepthLayout::kNone && st.depth_test;
+  const bool depth_write = depth_on && st.depth_write;
+  const auto m_less = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, st.depth_less ? -1 : 0)));
+  const auto m_equal = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, st.depth_equal ? -1 : 0)));
+  const auto m_greater = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, st.depth_greater ? -1 : 0)));
+  const Mask<Lanes> front{hn::RebindMask(
+      d, hn::MaskFromVec(hn::Set(di, (tri.flags & kTriangleFrontFacing) ? -1 : 0)))};
+
+  uint64_t shaded = 0, rejected = 0, written = 0;
+  for (uint32_t bi = 0; bi < job.block_count; ++bi) {
+    const Block blk = job.blocks[bi];
+    const size_t block_index = size_t(blk.by) * tile.blocks_x + blk.bx;
+    // Pixel-centre offsets from the reference point; the integer part is exact.
+    const float bx = float(tile.x0 + int32_t(blk.bx) * kBlockSize) - tri.x0;
+    const float by = float(tile.y0 + int32_t(blk.by) * kBlockSize) - tri.y0;
+    bool wrote_depth = false;
+    for (size_t step = 0; step < 16; step += N) {
+      const size_t index = block_index * kBlockPixels + step;
+      auto covered = hn::RebindMask(
+          d, hn::TestBit(hn::Set(di, int32_t(blk.mask)), hn::Load(di, lanes::bit + step)));
+      if (hn::AllFalse(d, covered)) continue;
+      Float<Lanes> xr = hn::Add(hn::Set(d, bx), hn::Load(d, lanes::x + step));
+      Float<Lanes> yr = hn::Add(hn::Set(d, by), hn::Load(d, lanes::y + step));
+      auto plane = [&](const Plane& p) {
+        return Float<Lanes>(p.c) + Float<Lanes>(p.a) * xr + Float<Lanes>(p.b) * yr;
+      };
+      // Window depth, clamped to [0, 1] as the depth range requires.
+      Float<Lanes> z = plane(tri.z);
+      z = hn::Min(hn::Max(z.v, hn::Zero(d)), hn::Set(d, 1.0f));
+
+      auto live = covered;
+      hn::Vec<decltype(di)> zq;  // D24: the quantised depth
+      auto depth_pass = [&](Float<Lanes> zf) {
+        if constexpr (DL == DepthLayout::kD32F) {
+          auto stored = hn::LoadU(d, tile.depth32 + index);
+          return hn::Or(hn::Or(hn::And(hn::Lt(zf.v, stored), m_less),
+                               hn::And(hn::Eq(zf.v, stored), m_equal)),
+                        hn::And(hn::Gt(zf.v, stored), m_greater));
+        } else {
+          // 24-bit unsigned values compare correctly as signed 32-bit.
+          zq = hn::ConvertTo(di, hn::Add(hn::Mul(zf.v, hn::Set(d, 16777215.0f)), hn::Set(d, 0.5f)));
+          auto stored = hn::LoadU(di, reinterpret_cast<const int32_t*>(tile.depth24) + index);
+          auto lt = hn::RebindMask(d, hn::Lt(zq, stored));
+          auto eq = hn::RebindMask(d, hn::Eq(zq, stored));
+          auto gt = hn::RebindMask(d, hn::Gt(zq, stored));
+          return hn::Or(hn::Or(hn::And(lt, m_less), hn::And(eq, m_equal)), hn::And(gt, m_greater));
+        }
+      };
+      auto write_depth = [&](Float<Lanes> zf, hn::Mask<Lanes> m) {
+        if constexpr (DL == DepthLayout::kD32F) {
+          float* p = tile.depth32 + index;
+          hn::StoreU(hn::IfThenElse(m, zf.v, hn::LoadU(d, p)), d, p);
+        } else if constexpr (DL == DepthLayout::kD24S8) {
+          int32_t* p = reinterpret_cast<int32_t*>(tile.depth24) + index;
+          hn::StoreU(hn::IfThenElse(hn::RebindMask(di, m), zq, hn::LoadU(di, p)), di, p);
+        }
+      };
+      if constexpr (DL != DepthLayout::kNone) {
+        if (depth_on && !kLateDepth) {
+          auto pass = depth_pass(z);
+          auto failed = hn::AndNot(pass, live);
+          rejected += hn::CountTrue(d, failed);
+          live = hn::And(live, pass);
+          if (hn::AllFalse(d, live)) continue;
+          if (depth_write && !kLateWrite) {
+            write_depth(z, live);
+            wrote_depth = true;
+          }
+        }
+      }
+
+      // Shade every lane of the quads (helper lanes included) so that
+      // derivatives are defined at triangle edges.
+      Float<Lanes> inv_w = plane(tri.inv_w);
+      Float<Lanes> w = Float<Lanes>(1.0f) / inv_w;
+      typename T::Varyings vars;
+      const Plane* vp = vplanes;
+      for_each_field(vars, [&](auto& field) {
+        constexpr int n = components_of_field<decltype(field)>();
+        constexpr Interp mode = interp_of<std::remove_cvref_t<decltype(field)>>();
+        for (int c = 0; c < n; ++c, ++vp) {
+          if constexpr (mode == Interp::kFlat) {
+            field[c] = Float<Lanes>(vp->c);
+          } else if constexpr (mode == Interp::kNoPerspective) {
+            field[c] = plane(*vp);
+          } else {
+            field[c] = plane(*vp) * w;
+          }
+        }
+      });
+      FragmentIn<Lanes> in;
+      in.frag_coord = Vec4<Lanes>(xr + Float<Lanes>(tri.x0), yr + Float<Lanes>(tri.y0), z, inv_w);
+      in.front_facing = front;
+      auto out = S::fragment(in, vars, uniforms);
+      shaded += hn::CountTrue(d, live);
+
+      if constexpr (features.discards) live = hn::AndNot(out.discard.m, live);
+      if constexpr (features.writes_sample_mask)
+        live = hn::And(live, hn::RebindMask(d, hn::TestBit(out.sample_mask.v, hn::Set(di, 1))));
+      if constexpr (DL != DepthLayout::kNone) {
+        if (depth_on && kLateWrite) {
+          Float<Lanes> zf = z;
+          if constexpr (kLateDepth) {
+            zf = hn::IfThenZeroElse(hn::IsNaN(out.depth.v), out.depth.v);
+            zf = hn::Min(hn::Max(zf.v, hn::Zero(d)), hn::Set(d, 1.0f));
+            auto pass = depth_pass(zf);
+            rejected += hn::CountTrue(d, hn::AndNot(pass, live));
+            live = hn::And(live, pass);
+          } else if constexpr (DL == DepthLayout::kD24S8) {
+            depth_pass(zf);  // recomputes zq for the write
+          }
+          if (depth_write) {
+            write_depth(zf, live);
+            wrote_depth = true;
+          }
+        }
+      }
+      if (hn::AllFalse(d, live)) continue;
+      for (uint32_t t = 0; t < st.color_count && t < features.color_outputs; ++t)
+        store_color<CL>(tile.color[t], index, out.color[t], live);
+      written += hn::CountTrue(d, live);
+    }
+    // Hierarchical depth: refresh the block's bounds where depth was written.
+    if (wrote_depth && tile.hiz_max != nullptr) {
+      float lo, hi;
+      if constexpr (DL == DepthLayout::kD32F) {
+        lo = hi = tile.depth32[block_index * kBlockPixels];
+        for (int l = 1; l < 16; ++l) {
+          float v = tile.depth32[block_index * kBlockPixels + l];
+          lo = v < lo ? v : lo;
+          hi = v > hi ? v : hi;
+        }
+      } else {
+        uint32_t ulo, uhi;
+        ulo = uhi = tile.depth24[block_index * kBlockPixels];
+        for (int l = 1; l < 16; ++l) {
+          uint32_t v = tile.depth24[block_index * kBlockPixels + l];
+          ulo = v < ulo ? v : ulo;
+          uhi = v > uhi ? v : uhi;
+        }
+        lo = float(ulo) / 16777215.0f;
+        hi = float(uhi) / 16777215.0f;
+      }
+      tile.hiz_min[block_index] = lo;
+      tile.hiz_max[block_index] = hi;
+    }
+  }
+  job.stats->fragments_shaded += shaded;
+  job.stats->fragments_depth_rejected += rejected;
+  job.stats->pixels_written += written;
+}
+
+template <class S>
+TargetKernels make_kernels(int64_t target) {
+  TargetKernels k;
+  k.target = target;
+  k.vertex = &run_vertex<S>;
+  constexpr auto C0 = size_t(ColorLayout::kRGBA8), C1 = size_t(ColorLayout::kR8);
+  constexpr auto Z0 = size_t(DepthLayout::kNone), Z1 = size_t(DepthLayout::kD32F),
+                 Z2 = size_t(DepthLayout::kD24S8);
+  k.fragment[C0][Z0] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kNone>;
+  k.fragment[C0][Z1] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD32F>;
+  k.fragment[C0][Z2] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD24S8>;
+  k.fragment[C1][Z0] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kNone>;
+  k.fragment[C1][Z1] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD32F>;
+  k.fragment[C1][Z2] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD24S8>;
+  return k;
+}
+
+}  // namespace tessera::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#endif  // per-target part
+
+// ---- Registration --------------------------------------------------------------
+// TESSERA_REGISTER_SHADER(NS, S) expands to nothing in the per-target passes
+// and, in the last pass, to `tessera::Program NS::S_program()`, whose table
+// holds the kernels of NS::N_<target>::S for every compiled target.
+#ifndef TESSERA_SHADER_HPP_TARGET_LIST_
+#define TESSERA_SHADER_HPP_TARGET_LIST_
+#if HWY_TARGETS & HWY_AVX3
+#define TESSERA_DETAIL_T_AVX3(X, NS, S) X(N_AVX3, HWY_AVX3, NS, S)
+#else
+#define TESSERA_DETAIL_T_AVX3(X, NS, S)
+#endif
+#if HWY_TARGETS & HWY_AVX2
+#define TESSERA_DETAIL_T_AVX2(X, NS, S) X(N_AVX2, HWY_AVX2, NS, S)
+#else
+#define TESSERA_DETAIL_T_AVX2(X, NS, S)
+#endif
+#if HWY_TARGETS & HWY_SSE4
+#define TESSERA_DETAIL_T_SSE4(X, NS, S) X(N_SSE4, HWY_SSE4, NS, S)
+#else
+#define TESSERA_DETAIL_T_SSE4(X, NS, S)
+#endif
+#if HWY_TARGETS & HWY_SSSE3
+#define TESSERA_DETAIL_T_SSSE3(X, NS, S) X(N_SSSE3, HWY_SSSE3, NS, S)
+#else
+#define TESSERA_DETAIL_T_SSSE3(X, NS, S)
+#endif
+#if HWY_TARGETS & HWY_NEON
+#define TESSERA_DETAIL_T_NEON(X, NS, S) X(N_NEON, HWY_NEON, NS, S)
+#else
+#define TESSERA_DETAIL_T_NEON(X, NS, S)
+#endif
+#if HWY_TARGETS & HWY_EMU128
+#define TESSERA_DETAIL_T_EMU128(X, NS, S) X(N_EMU128, HWY_EMU128, NS, S)
+#else
+#define TESSERA_DETAIL_T_EMU128(X, NS, S)
+#endif
+#define TESSERA_DETAIL_FOR_EACH_TARGET(X, NS, S)                                   \
+  TESSERA_DETAIL_T_AVX3(X, NS, S) TESSERA_DETAIL_T_AVX2(X, NS, S)                  \
+  TESSERA_DETAIL_T_SSE4(X, NS, S) TESSERA_DETAIL_T_SSSE3(X, NS, S)                 \
+  TESSERA_DETAIL_T_NEON(X, NS, S) TESSERA_DETAIL_T_EMU128(X, NS, S)
+#define TESSERA_DETAIL_KERNELS_ENTRY(TNS, TBIT, NS, S) \
+  ::tessera::detail::TNS::make_kernels<::NS::TNS::S>(TBIT),
+#endif  // TESSERA_SHADER_HPP_TARGET_LIST_
+
+#undef TESSERA_REGISTER_SHADER
+#if HWY_ONCE
+#define TESSERA_REGISTER_SHADER(NS, S)                                              \
+  namespace NS {                                                                    \
+  ::tessera::Program S##_program() {                                                \
+    static const ::tessera::detail::ShaderInfo info =                               \
+        ::tessera::detail::HWY_NAMESPACE::make_info<::NS::HWY_NAMESPACE::S>(#S);    \
+    static const ::tessera::detail::TargetKernels kernels[] = {                     \
+        TESSERA_DETAIL_FOR_EACH_TARGET(TESSERA_DETAIL_KERNELS_ENTRY, NS, S)};       \
+    return ::tessera::Program(&info, kernels);                                      \
+  }                                                                                 \
+  }
+#else
+#define TESSERA_REGISTER_SHADER(NS, S)
+#endif

@@ -1,0 +1,227 @@
+// Value types of the public API: formats, pipeline state enums, handles and
+// the descriptor structs that create resources, pipelines, passes and draws.
+// Every descriptor field has a default, so callers fill only what they need
+// with designated initializers.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <span>
+
+namespace tessera {
+
+inline constexpr uint32_t kMaxRenderTargetSize = 16384;
+inline constexpr uint32_t kMaxColorTargets = 8;
+inline constexpr uint32_t kMaxVertexBindings = 8;
+inline constexpr uint32_t kMaxVertexAttributes = 16;
+inline constexpr uint32_t kMaxUserClipPlanes = 8;
+inline constexpr uint32_t kMaxVaryingComponents = 32;
+
+enum class Format : uint8_t {
+  kUndefined,
+  kR8_UNORM,
+  kRGBA8_UNORM,
+  kD32_FLOAT,
+  kD24_UNORM_S8_UINT,
+};
+const char* to_string(Format f);
+uint32_t bytes_per_pixel(Format f);  // as read back by Device::read_texture
+inline bool is_depth_format(Format f) {
+  return f == Format::kD32_FLOAT || f == Format::kD24_UNORM_S8_UINT;
+}
+inline bool is_color_format(Format f) {
+  return f == Format::kR8_UNORM || f == Format::kRGBA8_UNORM;
+}
+
+enum class VertexFormat : uint8_t {
+  kFloat32x1,
+  kFloat32x2,
+  kFloat32x3,
+  kFloat32x4,
+  kUnorm8x4,  // four bytes mapped to [0, 1]
+};
+constexpr uint32_t components_of(VertexFormat f) {
+  switch (f) {
+    case VertexFormat::kFloat32x1: return 1;
+    case VertexFormat::kFloat32x2: return 2;
+    case VertexFormat::kFloat32x3: return 3;
+    case VertexFormat::kFloat32x4: return 4;
+    case VertexFormat::kUnorm8x4: return 4;
+  }
+  return 0;
+}
+constexpr uint32_t bytes_of(VertexFormat f) {
+  return f == VertexFormat::kUnorm8x4 ? 4 : 4 * components_of(f);
+}
+
+enum class Topology : uint8_t {
+  kPointList,
+  kLineList,
+  kLineStrip,
+  kTriangleList,
+  kTriangleStrip,
+  kTriangleFan,
+};
+
+enum class PolygonMode : uint8_t { kFill, kLine, kPoint };
+enum class Cull : uint8_t { kNone, kFront, kBack };
+enum class FrontFace : uint8_t { kCounterClockwise, kClockwise };
+enum class IndexType : uint8_t { kNone, kUint16, kUint32 };
+
+// Depth comparisons: a fragment passes when `fragment OP stored` holds.
+enum class Compare : uint8_t {
+  kNever,
+  kLess,
+  kEqual,
+  kLessEqual,
+  kGreater,
+  kNotEqual,
+  kGreaterEqual,
+  kAlways,
+};
+
+// Which SIMD instruction set the device runs its kernels with. kBest picks
+// the widest one that this CPU supports and this build compiled.
+enum class SimdTarget : uint8_t { kBest, kAVX512, kAVX2, kSSE4, kNEON };
+const char* to_string(SimdTarget t);
+
+// Typed handles: an index into the device's table and a generation that
+// catches use after destruction.
+template <class Tag>
+struct Handle {
+  uint32_t index = 0;
+  uint32_t generation = 0;  // 0 is never valid
+  bool valid() const { return generation != 0; }
+  friend bool operator==(Handle, Handle) = default;
+};
+struct BufferTag;
+struct TextureTag;
+struct PipelineTag;
+using Buffer = Handle<BufferTag>;
+using Texture = Handle<TextureTag>;
+using Pipeline = Handle<PipelineTag>;
+
+struct DeviceDesc {
+  uint32_t threads = 0;       // threads doing rendering work, the caller included; 0: all cores
+  uint32_t tile_size = 0;     // 0: chosen per pass from bytes per pixel; else 16..128, multiple of 16
+  SimdTarget simd = SimdTarget::kBest;
+  size_t bin_memory = 64u << 20;  // front-end output held before the back end must run
+};
+
+struct BufferDesc {
+  std::span<const std::byte> data;  // copied; size of the buffer
+};
+
+struct TextureDesc {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  Format format = Format::kRGBA8_UNORM;
+};
+
+struct VertexBinding {
+  uint32_t stride = 0;
+  bool per_instance = false;  // advance once per instance instead of per vertex
+};
+
+struct VertexAttribute {
+  uint32_t binding = 0;
+  VertexFormat format = VertexFormat::kFloat32x4;
+  uint32_t offset = 0;
+};
+
+struct Viewport {
+  float x = 0, y = 0, width = 0, height = 0;  // width 0: the whole target
+  float min_depth = 0, max_depth = 1;
+};
+
+struct Scissor {
+  int32_t x = 0, y = 0;
+  uint32_t width = 0, height = 0;  // 0: no scissor
+};
+
+struct DepthState {
+  bool test = false;
+  bool write = true;  // only with test on, as in Vulkan
+  Compare compare = Compare::kLess;
+};
+
+struct PipelineDesc {
+  Topology topology = Topology::kTriangleList;
+  PolygonMode polygon_mode = PolygonMode::kFill;
+  Cull cull = Cull::kNone;
+  FrontFace front_face = FrontFace::kCounterClockwise;
+  bool primitive_restart = false;  // index 0xFFFF / 0xFFFFFFFF starts a new strip or fan
+  float point_size = 1.0f;         // pixels
+  DepthState depth;
+  std::array<VertexBinding, kMaxVertexBindings> bindings{};
+  // Attribute i feeds field i of the shader's Attributes struct.
+  std::array<VertexAttribute, kMaxVertexAttributes> attributes{};
+  uint32_t attribute_count = 0;    // 0: one per field of the shader's Attributes
+  // User clip planes in clip space: a point is kept where dot(plane, posClip) >= 0.
+  std::array<std::array<float, 4>, kMaxUserClipPlanes> clip_planes{};
+  uint32_t clip_plane_count = 0;
+};
+
+struct ColorAttachment {
+  Texture texture;
+  bool clear = true;
+  std::array<float, 4> clear_color{0, 0, 0, 1};
+};
+
+struct DepthAttachment {
+  Texture texture;
+  bool clear = true;
+  float clear_depth = 1.0f;
+  uint8_t clear_stencil = 0;
+};
+
+struct PassDesc {
+  std::array<ColorAttachment, kMaxColorTargets> color{};
+  uint32_t color_count = 1;
+  DepthAttachment depth{};  // texture not valid: no depth buffer
+  Viewport viewport{};
+  Scissor scissor{};
+};
+
+struct VertexBufferView {
+  Buffer buffer;
+  size_t offset = 0;
+};
+
+struct DrawDesc {
+  std::array<VertexBufferView, kMaxVertexBindings> vertex_buffers{};
+  Buffer index_buffer{};
+  size_t index_offset = 0;
+  IndexType index_type = IndexType::kNone;
+  uint32_t first = 0;     // first index (indexed) or first vertex
+  uint32_t count = 0;     // indices or vertices
+  int32_t base_vertex = 0;
+  uint32_t instance_count = 1;
+  uint32_t first_instance = 0;
+  std::span<const std::byte> uniforms;  // must be sizeof(Shader::Uniforms); copied
+};
+
+// Reinterprets a uniforms struct for DrawDesc::uniforms.
+template <class T>
+std::span<const std::byte> as_bytes(const T& value) {
+  return std::as_bytes(std::span<const T, 1>(&value, 1));
+}
+
+// Per-frame pipeline statistics, summed over the workers.
+struct FrameStats {
+  uint64_t primitives_in = 0;
+  uint64_t primitives_culled = 0;   // by facing, zero area or outside the view
+  uint64_t primitives_clipped = 0;  // needed real clipping (near, far, w, user planes, guard band)
+  uint64_t vertices_shaded = 0;
+  uint64_t fragments_shaded = 0;    // covered pixels that ran the fragment shader
+  uint64_t fragments_depth_rejected = 0;  // rejected before shading (per pixel or per block)
+  uint64_t pixels_written = 0;
+  uint64_t texels_fetched = 0;
+  double front_end_ms = 0;
+  double back_end_ms = 0;
+  uint32_t flushes = 0;             // back-end runs; more than one when bin memory filled
+};
+
+}  // namespace tessera

@@ -1,0 +1,40 @@
+# The pipeline library, one object library per stage (ARCHITECTURE.md), and
+# the present library (PNG files) on top of it.
+
+function(tessera_stage name)
+  add_library(tessera_${name} OBJECT ${ARGN})
+  target_include_directories(tessera_${name} PRIVATE ${PROJECT_SOURCE_DIR}/src
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+  target_link_libraries(tessera_${name} PUBLIC PkgConfig::HWY Threads::Threads
+    tessera_image_flags PRIVATE tessera_warnings)
+endfunction()
+
+tessera_stage(core core/math.cpp core/errors.cpp core/thread_pool.cpp core/simd_targets.cpp)
+tessera_stage(vertex vertex/vertex_fetch.cpp)
+tessera_stage(assemble assemble/assembler.cpp)
+tessera_stage(clip clip/clipper.cpp)
+tessera_stage(setup setup/triangle_setup.cpp)
+tessera_stage(bin bin/binner.cpp)
+tessera_stage(raster raster/rasterizer.cpp)
+tessera_stage(output output/tile_buffer.cpp)
+tessera_stage(device device/device.cpp device/front_end.cpp device/back_end.cpp)
+
+add_library(tessera STATIC
+  $<TARGET_OBJECTS:tessera_core> $<TARGET_OBJECTS:tessera_vertex>
+  $<TARGET_OBJECTS:tessera_assemble> $<TARGET_OBJECTS:tessera_clip>
+  $<TARGET_OBJECTS:tessera_setup> $<TARGET_OBJECTS:tessera_bin>
+  $<TARGET_OBJECTS:tessera_raster> $<TARGET_OBJECTS:tessera_output>
+  $<TARGET_OBJECTS:tessera_device>)
+add_library(tessera::tessera ALIAS tessera)
+target_include_directories(tessera PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+# PUBLIC and exported (cmake/TesseraInstall.cmake): code compiled against the
+# installed package, users' shaders included, gets the same image flags.
+target_link_libraries(tessera PUBLIC PkgConfig::HWY Threads::Threads
+  tessera_image_flags)
+
+add_library(tessera_present STATIC present/png.cpp)
+add_library(tessera::present ALIAS tessera_present)
+target_include_directories(tessera_present PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(tessera_present PUBLIC tessera PRIVATE PkgConfig::SPNG tessera_warnings)

@@ -1,0 +1,72 @@
+// Binning by a counting sort over tiles (binner.hpp).
+#include "bin/binner.hpp"
+
+#include <algorithm>
+
+#include "setup/triangle_setup.hpp"
+
+namespace tessera::detail {
+
+void BinBatch::reset(uint32_t draw_index, size_t stride) {
+  draw = draw_index;
+  setup_stride = stride;
+  triangle_count = 0;
+  entries.clear();
+}
+
+TriangleSetup* BinBatch::next_triangle() {
+  const size_t need = size_t(triangle_count + 1) * setup_stride;
+  if (setups.size() < need) setups.resize(std::max(need, setups.size() * 2));
+  return reinterpret_cast<TriangleSetup*>(setups.data() + size_t(triangle_count) * setup_stride);
+}
+
+bool triangle_touches_tile(const TriangleSetup& tri, int32_t x0, int32_t y0, int32_t size) {
+  // Sample positions of the tile's first and last pixel centres.
+  const int64_t sx0 = int64_t(x0) * kSubpixelScale + kSubpixelHalf;
+  const int64_t sy0 = int64_t(y0) * kSubpixelScale + kSubpixelHalf;
+  const int64_t span = int64_t(size - 1) * kSubpixelScale;
+  for (int e = 0; e < 3; ++e) {
+    const int64_t a = tri.edge_a[e], b = tri.edge_b[e];
+    const int64_t best = a * (sx0 + (a > 0 ? span : 0)) + b * (sy0 + (b > 0 ? span : 0)) + tri.edge_c[e];
+    if (best < 0) return false;
+  }
+  return true;
+}
+
+namespace {
+
+// Tiles a triangle's bounds cover; those of triangles spanning more than a
+// few tiles are also tested against the edges.
+template <class F>
+void for_each_tile(const TriangleSetup& tri, const TileGrid& grid, F&& f) {
+  const int32_t s = int32_t(grid.tile_size);
+  const uint32_t tx0 = uint32_t(tri.min_x) / grid.tile_size, tx1 = uint32_t(tri.max_x - 1) / grid.tile_size;
+  const uint32_t ty0 = uint32_t(tri.min_y) / grid.tile_size, ty1 = uint32_t(tri.max_y - 1) / grid.tile_size;
+  const bool test_edges = (tx1 - tx0 + 1) * (ty1 - ty0 + 1) > 4;
+  for (uint32_t ty = ty0; ty <= ty1; ++ty) {
+    for (uint32_t tx = tx0; tx <= tx1; ++tx) {
+      if (test_edges && !triangle_touches_tile(tri, int32_t(tx) * s, int32_t(ty) * s, s)) continue;
+      f(ty * grid.tiles_x + tx);
+    }
+  }
+}
+
+}  // namespace
+
+void bin_triangles(BinBatch& batch, const TileGrid& grid) {
+  const uint32_t tiles = grid.count();
+  batch.tile_start.assign(tiles + 1, 0);
+  for (uint32_t i = 0; i < batch.triangle_count; ++i)
+    for_each_tile(batch.triangle(i), grid, [&](uint32_t t) { ++batch.tile_start[t + 1]; });
+  for (uint32_t t = 0; t < tiles; ++t) batch.tile_start[t + 1] += batch.tile_start[t];
+  batch.entries.resize(batch.tile_start[tiles]);
+  // Fill with a running cursor per tile, reusing tile_start shifted by one.
+  std::vector<uint32_t>& start = batch.tile_start;
+  for (uint32_t i = 0; i < batch.triangle_count; ++i)
+    for_each_tile(batch.triangle(i), grid, [&](uint32_t t) { batch.entries[start[t]++] = i; });
+  // start[t] now holds the end of tile t, i.e. the start of t + 1.
+  for (uint32_t t = tiles; t > 0; --t) start[t] = start[t - 1];
+  start[0] = 0;
+}
+
+}  // namespace tessera::detail

@@ -1,0 +1,48 @@
+// Stage 7, bin: sorts the set-up triangles of one front-end batch into the
+// screen tiles they touch, keeping submission order within each tile. Each
+// batch bins on its own (no locks); the back end walks a tile's lists batch
+// by batch, in batch order, which is submission order.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "tessera/detail/contract.hpp"
+
+namespace tessera::detail {
+
+struct TileGrid {
+  uint32_t tile_size = 64;
+  uint32_t tiles_x = 0, tiles_y = 0;
+  uint32_t count() const { return tiles_x * tiles_y; }
+};
+
+// The front end's output for one batch: set-up triangles of one draw, and
+// per tile the numbers of those that touch it.
+struct BinBatch {
+  uint32_t draw = 0;
+  size_t setup_stride = 0;           // bytes per TriangleSetup with its planes
+  uint32_t triangle_count = 0;
+  std::vector<std::byte> setups;     // triangle_count * setup_stride, grows, never shrinks
+  std::vector<uint32_t> tile_start;  // tiles + 1 offsets into entries
+  std::vector<uint32_t> entries;
+
+  void reset(uint32_t draw_index, size_t stride);
+  // Room for one more triangle; commit_triangle() keeps it.
+  TriangleSetup* next_triangle();
+  void commit_triangle() { ++triangle_count; }
+  const TriangleSetup& triangle(uint32_t i) const {
+    return *reinterpret_cast<const TriangleSetup*>(setups.data() + size_t(i) * setup_stride);
+  }
+  size_t bytes() const { return setups.capacity() + entries.capacity() * sizeof(uint32_t); }
+};
+
+// Fills batch.tile_start and batch.entries from its triangles.
+void bin_triangles(BinBatch& batch, const TileGrid& grid);
+
+// Whether a triangle can touch the tile (conservative edge test at the
+// tile's most inside corner sample).
+bool triangle_touches_tile(const TriangleSetup& tri, int32_t x0, int32_t y0, int32_t size);
+
+}  // namespace tessera::detail

@@ -1,0 +1,54 @@
+// Names of error codes, formats and SIMD targets, for messages and --help.
+#include "tessera/result.hpp"
+#include "tessera/types.hpp"
+
+namespace tessera {
+
+const char* to_string(ErrorCode code) {
+  switch (code) {
+    case ErrorCode::kInvalidArgument: return "invalid argument";
+    case ErrorCode::kInvalidSize: return "invalid size";
+    case ErrorCode::kInvalidHandle: return "invalid handle";
+    case ErrorCode::kInvalidState: return "invalid state";
+    case ErrorCode::kUnsupported: return "unsupported";
+    case ErrorCode::kIo: return "I/O error";
+    case ErrorCode::kMalformed: return "malformed input";
+    case ErrorCode::kOutOfMemory: return "out of memory";
+  }
+  return "unknown error";
+}
+
+const char* to_string(Format f) {
+  switch (f) {
+    case Format::kUndefined: return "UNDEFINED";
+    case Format::kR8_UNORM: return "R8_UNORM";
+    case Format::kRGBA8_UNORM: return "RGBA8_UNORM";
+    case Format::kD32_FLOAT: return "D32_FLOAT";
+    case Format::kD24_UNORM_S8_UINT: return "D24_UNORM_S8_UINT";
+  }
+  return "?";
+}
+
+uint32_t bytes_per_pixel(Format f) {
+  switch (f) {
+    case Format::kUndefined: return 0;
+    case Format::kR8_UNORM: return 1;
+    case Format::kRGBA8_UNORM: return 4;
+    case Format::kD32_FLOAT: return 4;
+    case Format::kD24_UNORM_S8_UINT: return 4;
+  }
+  return 0;
+}
+
+const char* to_string(SimdTarget t) {
+  switch (t) {
+    case SimdTarget::kBest: return "best";
+    case SimdTarget::kAVX512: return "avx512";
+    case SimdTarget::kAVX2: return "avx2";
+    case SimdTarget::kSSE4: return "sse4";
+    case SimdTarget::kNEON: return "neon";
+  }
+  return "?";
+}
+
+}  // namespace tessera

@@ -1,0 +1,90 @@
+// The back end of a pass: one job per screen tile. The worker that takes a
+// tile clears or loads its buffers, replays the tile's bins batch by batch
+// in submission order (rasterize, then the draw's fragment kernel on the
+// covered blocks), and stores the tile back. No locks: a tile has one owner.
+#include <algorithm>
+
+#include "device/device_impl.hpp"
+
+namespace tessera::detail {
+
+void DeviceImpl::run_back_end(PassState& p, const TileGrid& grid, size_t batch_count, bool first_chunk) {
+  pool.run(grid.count(), [&](uint32_t tile, uint32_t worker) {
+    process_tile(p, grid, tile, batch_count, first_chunk, worker);
+  });
+}
+
+void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile, size_t batch_count,
+                              bool first_chunk, uint32_t worker) {
+  bool has_work = false;
+  for (size_t b = 0; b < batch_count && !has_work; ++b)
+    has_work = bins_[b].tile_start[tile + 1] > bins_[b].tile_start[tile];
+  bool clears = false;
+  if (first_chunk) {
+    for (uint32_t i = 0; i < p.desc.color_count; ++i) clears = clears || p.desc.color[i].clear;
+    clears = clears || (p.depth != nullptr && p.desc.depth.clear);
+  }
+  if (!has_work && !clears) return;
+
+  TileStore& ts = tile_stores_[worker];
+  const int32_t x0 = int32_t((tile % grid.tiles_x) * grid.tile_size);
+  const int32_t y0 = int32_t((tile / grid.tiles_x) * grid.tile_size);
+  ts.begin_tile(x0, y0);
+  for (uint32_t i = 0; i < p.desc.color_count; ++i) {
+    if (first_chunk && p.desc.color[i].clear) {
+      ts.clear_color(i, pack_rgba8(p.desc.color[i].clear_color.data()));
+    } else {
+      ts.load_color(i, p.color[i]->target_plane());
+    }
+  }
+  if (p.depth != nullptr) {
+    TargetPlane stencil = p.depth->stencil_plane();
+    const TargetPlane* sp = p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr;
+    if (first_chunk && p.desc.depth.clear) {
+      ts.clear_depth(p.desc.depth.clear_depth, p.desc.depth.clear_stencil);
+    } else {
+      ts.load_depth(p.depth->target_plane(), sp);
+    }
+  }
+
+  TileRect rect{x0, y0, grid.tile_size / kBlockSize, grid.tile_size / kBlockSize};
+  Block* blocks = block_scratch_[worker].data();
+  WorkerStats& stats = worker_stats_[worker];
+  TileBuffers& tile_buffers = ts.buffers();
+  RasterCounters counters;
+  for (size_t b = 0; b < batch_count; ++b) {
+    const BinBatch& batch = bins_[b];
+    const uint32_t begin = batch.tile_start[tile], end = batch.tile_start[tile + 1];
+    if (begin == end) continue;
+    const DrawRecord& rec = p.draws[batch.draw];
+    HizView hiz;
+    if (p.depth != nullptr) {
+      hiz.test = rec.hiz_test;
+      hiz.max = tile_buffers.hiz_max;
+      hiz.min = tile_buffers.hiz_min;
+    }
+    FragmentJob job;
+    job.tile = &tile_buffers;
+    job.uniforms = p.uniforms.data() + rec.uniform_offset;
+    job.state = &rec.fragment_state;
+    job.stats = &stats;
+    for (uint32_t e = begin; e < end; ++e) {
+      const TriangleSetup& tri = batch.triangle(batch.entries[e]);
+      const uint32_t n = rasterize_tile(tri, rect, hiz, blocks, &counters);
+      if (n == 0) continue;
+      job.tri = &tri;
+      job.blocks = blocks;
+      job.block_count = n;
+      rec.fragment(job);
+    }
+  }
+  stats.fragments_depth_rejected += counters.hiz_rejected_samples;
+
+  for (uint32_t i = 0; i < p.desc.color_count; ++i) ts.store_color(i, p.color[i]->target_plane());
+  if (p.depth != nullptr) {
+    TargetPlane stencil = p.depth->stencil_plane();
+    ts.store_depth(p.depth->target_plane(), p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr);
+  }
+}
+
+}  // namespace tessera::detail

@@ -1,0 +1,378 @@
+// Device API: creation, resources, pass and draw recording with the
+// validation that turns bad input into clear errors (device_impl.hpp).
+#include <algorithm>
+#include <cstring>
+#include <string>
+#include <thread>
+
+#include "core/simd_targets.hpp"
+#include "device/device_impl.hpp"
+
+namespace tessera {
+
+using detail::DeviceImpl;
+
+namespace {
+
+Error invalid(ErrorCode code, std::string message) { return Error{code, std::move(message)}; }
+
+std::string size_text(uint32_t w, uint32_t h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+}  // namespace
+
+detail::DeviceImpl::DeviceImpl(const DeviceDesc& d, uint32_t threads, int64_t t)
+    : desc(d), target(t), pool(threads) {
+  tile_stores_.resize(threads);
+  block_scratch_.resize(threads);
+  worker_stats_.resize(threads);
+}
+
+Result<Device> Device::create(const DeviceDesc& desc) {
+  uint32_t threads = desc.threads;
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  if (threads > 256) return invalid(ErrorCode::kInvalidArgument, "threads must be at most 256");
+  if (desc.tile_size != 0 &&
+      (desc.tile_size < 16 || desc.tile_size > 128 || desc.tile_size % 16 != 0))
+    return invalid(ErrorCode::kInvalidArgument,
+                   "tile size must be 0 (automatic) or a multiple of 16 from 16 to 128, not " +
+                       std::to_string(desc.tile_size));
+  if (desc.bin_memory < (64u << 10))
+    return invalid(ErrorCode::kInvalidArgument, "bin memory must be at least 64 KiB");
+  const auto runnable = detail::runnable_targets();
+  int64_t target = 0;
+  if (desc.simd == SimdTarget::kBest) {
+    if (!runnable.empty()) target = runnable.front();
+  } else {
+    const int64_t want = detail::hwy_target_of(desc.simd);
+    if (std::find(runnable.begin(), runnable.end(), want) != runnable.end()) target = want;
+    if (target == 0)
+      return invalid(ErrorCode::kUnsupported, std::string("SIMD target ") + to_string(desc.simd) +
+                                                  " is not available on this CPU or in this build");
+  }
+  if (target == 0) return invalid(ErrorCode::kUnsupported, "no SIMD target of this build runs on this CPU");
+  return Device(std::make_unique<DeviceImpl>(desc, threads, target));
+}
+
+Device::Device(std::unique_ptr<detail::DeviceImpl> impl) : impl_(std::move(impl)) {}
+Device::Device(Device&&) noexcept = default;
+Device& Device::operator=(Device&&) noexcept = default;
+Device::~Device() = default;
+
+uint32_t Device::thread_count() const { return impl_->pool.size(); }
+SimdTarget Device::simd_target() const { return detail::simd_target_of(impl_->target); }
+uint32_t Device::last_tile_size() const { return impl_->last_tile_size; }
+FrameStats Device::stats() const { return impl_->totals; }
+void Device::reset_stats() { impl_->totals = FrameStats{}; }
+
+Result<Buffer> Device::create_buffer(const BufferDesc& desc) {
+  if (desc.data.empty()) return invalid(ErrorCode::kInvalidSize, "a buffer needs at least one byte");
+  detail::BufferResource b;
+  b.data.assign(desc.data.begin(), desc.data.end());
+  return impl_->buffers.add(std::move(b));
+}
+
+Status Device::update_buffer(Buffer buffer, size_t offset, std::span<const std::byte> data) {
+  auto* b = impl_->buffers.get(buffer);
+  if (b == nullptr) return invalid(ErrorCode::kInvalidHandle, "update_buffer: stale or unknown buffer");
+  if (impl_->pass) return invalid(ErrorCode::kInvalidState, "update_buffer: not allowed inside a pass");
+  if (offset > b->data.size() || b->data.size() - offset < data.size())
+    return invalid(ErrorCode::kInvalidSize, "update_buffer: " + std::to_string(data.size()) +
+                                                " bytes at offset " + std::to_string(offset) +
+                                                " do not fit a buffer of " + std::to_string(b->data.size()));
+  if (!data.empty()) std::memcpy(b->data.data() + offset, data.data(), data.size());
+  return {};
+}
+
+Result<Texture> Device::create_texture(const TextureDesc& desc) {
+  if (desc.width == 0 || desc.height == 0 || desc.width > kMaxRenderTargetSize ||
+      desc.height > kMaxRenderTargetSize)
+    return invalid(ErrorCode::kInvalidSize, "texture size " + size_text(desc.width, desc.height) +
+                                                " is outside 1x1 .. 16384x16384");
+  if (desc.format == Format::kUndefined)
+    return invalid(ErrorCode::kInvalidArgument, "texture format is undefined");
+  detail::TextureResource t;
+  t.desc = desc;
+  const size_t pixels = size_t(desc.width) * desc.height;
+  try {
+    t.plane.assign(pixels * (desc.format == Format::kR8_UNORM ? 1 : 4), 0);
+    if (desc.format == Format::kD24_UNORM_S8_UINT) t.stencil.assign(pixels, 0);
+  } catch (const std::bad_alloc&) {
+    return invalid(ErrorCode::kOutOfMemory, "not enough memory for a " + size_text(desc.width, desc.height) +
+                                                " " + to_string(desc.format) + " texture");
+  }
+  return impl_->textures.add(std::move(t));
+}
+
+Result<Pipeline> Device::create_pipeline(const Program& program, const PipelineDesc& desc) {
+  if (!program.valid()) return invalid(ErrorCode::kInvalidArgument, "create_pipeline: empty program");
+  const auto& info = program.info();
+  const auto* kernels = program.kernels_for(impl_->target);
+  if (kernels == nullptr)
+    return invalid(ErrorCode::kUnsupported, std::string("shader ") + info.name +
+                                                " was not compiled for SIMD target " +
+                                                to_string(simd_target()));
+  PipelineDesc d = desc;
+  if (d.attribute_count == 0) {
+    // One attribute per shader field, packed in binding 0 as float vectors.
+    uint32_t offset = 0;
+    for (uint32_t i = 0; i < info.attribute_count; ++i) {
+      const auto fmt = VertexFormat(uint8_t(VertexFormat::kFloat32x1) + info.attribute_components[i] - 1);
+      d.attributes[i] = VertexAttribute{.binding = 0, .format = fmt, .offset = offset};
+      offset += 4 * info.attribute_components[i];
+    }
+    d.attribute_count = info.attribute_count;
+    if (d.bindings[0].stride == 0) d.bindings[0].stride = offset;
+  }
+  if (d.attribute_count != info.attribute_count)
+    return invalid(ErrorCode::kInvalidArgument,
+                   std::string("shader ") + info.name + " has " + std::to_string(info.attribute_count) +
+                       " attributes but the pipeline describes " + std::to_string(d.attribute_count));
+  for (uint32_t i = 0; i < d.attribute_count; ++i) {
+    if (d.attributes[i].binding >= kMaxVertexBindings)
+      return invalid(ErrorCode::kInvalidArgument, "attribute " + std::to_string(i) + " names binding " +
+                                                      std::to_string(d.attributes[i].binding) +
+                                                      " (at most 7)");
+    if (uint8_t(d.attributes[i].format) > uint8_t(VertexFormat::kUnorm8x4))
+      return invalid(ErrorCode::kInvalidArgument, "attribute " + std::to_string(i) + " has an unknown format");
+  }
+  if (4 + info.varying_count > detail::kMaxClipStride)
+    return invalid(ErrorCode::kInvalidArgument, std::string("shader ") + info.name + " has " +
+                                                    std::to_string(info.varying_count) +
+                                                    " varying components; at most 32");
+  if (d.clip_plane_count > kMaxUserClipPlanes)
+    return invalid(ErrorCode::kInvalidArgument, "at most 8 user clip planes");
+  if (!(d.point_size > 0.0f && d.point_size <= 1024.0f))
+    return invalid(ErrorCode::kInvalidArgument, "point size must be in (0, 1024]");
+  if (uint8_t(d.topology) > uint8_t(Topology::kTriangleFan) ||
+      uint8_t(d.polygon_mode) > uint8_t(PolygonMode::kPoint) || uint8_t(d.cull) > uint8_t(Cull::kBack) ||
+      uint8_t(d.depth.compare) > uint8_t(Compare::kAlways))
+    return invalid(ErrorCode::kInvalidArgument, "pipeline state holds an unknown enum value");
+  detail::PipelineResource p;
+  p.program = program;
+  p.kernels = kernels;
+  p.desc = d;
+  return impl_->pipelines.add(std::move(p));
+}
+
+Status Device::destroy(Buffer buffer) {
+  if (impl_->pass) return invalid(ErrorCode::kInvalidState, "destroy: not allowed inside a pass");
+  if (!impl_->buffers.remove(buffer)) return invalid(ErrorCode::kInvalidHandle, "destroy: stale or unknown buffer");
+  return {};
+}
+Status Device::destroy(Texture texture) {
+  if (impl_->pass) return invalid(ErrorCode::kInvalidState, "destroy: not allowed inside a pass");
+  if (!impl_->textures.remove(texture)) return invalid(ErrorCode::kInvalidHandle, "destroy: stale or unknown texture");
+  return {};
+}
+Status Device::destroy(Pipeline pipeline) {
+  if (impl_->pass) return invalid(ErrorCode::kInvalidState, "destroy: not allowed inside a pass");
+  if (!impl_->pipelines.remove(pipeline)) return invalid(ErrorCode::kInvalidHandle, "destroy: stale or unknown pipeline");
+  return {};
+}
+
+Status Device::begin_pass(const PassDesc& desc) {
+  if (impl_->pass) return invalid(ErrorCode::kInvalidState, "begin_pass: a pass is already open");
+  if (desc.color_count > kMaxColorTargets)
+    return invalid(ErrorCode::kInvalidArgument, "at most 8 colour attachments");
+  detail::PassState pass;
+  pass.desc = desc;
+  uint32_t w = 0, h = 0;
+  auto check_size = [&](const detail::TextureResource& t) {
+    if (w == 0) {
+      w = t.desc.width, h = t.desc.height;
+      return true;
+    }
+    return t.desc.width == w && t.desc.height == h;
+  };
+  for (uint32_t i = 0; i < desc.color_count; ++i) {
+    auto* t = impl_->textures.get(desc.color[i].texture);
+    if (t == nullptr)
+      return invalid(ErrorCode::kInvalidHandle, "colour attachment " + std::to_string(i) + " is not a live texture");
+    if (!is_color_format(t->desc.format))
+      return invalid(ErrorCode::kInvalidArgument, "colour attachment " + std::to_string(i) + " has format " +
+                                                      to_string(t->desc.format));
+    const auto layout = t->desc.format == Format::kR8_UNORM ? detail::ColorLayout::kR8 : detail::ColorLayout::kRGBA8;
+    if (i > 0 && layout != pass.color_layout)
+      return invalid(ErrorCode::kUnsupported, "all colour attachments of a pass must share a format");
+    pass.color_layout = layout;
+    if (!check_size(*t)) return invalid(ErrorCode::kInvalidSize, "attachments differ in size");
+    pass.color[i] = t;
+  }
+  if (desc.depth.texture.valid()) {
+    auto* t = impl_->textures.get(desc.depth.texture);
+    if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "depth attachment is not a live texture");
+    if (!is_depth_format(t->desc.format))
+      return invalid(ErrorCode::kInvalidArgument, std::string("depth attachment has format ") +
+                                                      to_string(t->desc.format));
+    if (!check_size(*t)) return invalid(ErrorCode::kInvalidSize, "attachments differ in size");
+    pass.depth = t;
+    pass.depth_layout = t->desc.format == Format::kD32_FLOAT ? detail::DepthLayout::kD32F
+                                                             : detail::DepthLayout::kD24S8;
+    if (!(desc.depth.clear_depth >= 0.0f && desc.depth.clear_depth <= 1.0f))
+      return invalid(ErrorCode::kInvalidArgument, "clear depth must be in [0, 1]");
+  }
+  if (w == 0) return invalid(ErrorCode::kInvalidArgument, "a pass needs at least one attachment");
+  pass.width = w, pass.height = h;
+
+  Viewport vp = desc.viewport;
+  if (vp.width == 0 && vp.height == 0) vp.width = float(w), vp.height = float(h);
+  auto finite = [](float f) { return f == f && f - f == 0.0f; };
+  if (!(vp.width > 0 && vp.height > 0 && finite(vp.x) && finite(vp.y) && finite(vp.width) &&
+        finite(vp.height) && vp.width <= 32768 && vp.height <= 32768 && std::abs(vp.x) <= 32768 &&
+        std::abs(vp.y) <= 32768))
+    return invalid(ErrorCode::kInvalidArgument, "viewport must be finite, positive and within +-32768");
+  if (!(vp.min_depth >= 0 && vp.min_depth <= 1 && vp.max_depth >= 0 && vp.max_depth <= 1))
+    return invalid(ErrorCode::kInvalidArgument, "viewport depth range must be within [0, 1]");
+  pass.viewport = detail::ViewportTransform{
+      .scale_x = vp.width * 0.5f, .offset_x = vp.x + vp.width * 0.5f,
+      .scale_y = -vp.height * 0.5f, .offset_y = vp.y + vp.height * 0.5f,
+      .scale_z = (vp.max_depth - vp.min_depth) * 0.5f, .offset_z = (vp.max_depth + vp.min_depth) * 0.5f};
+  pass.clip_base = detail::make_clip_planes(vp.x, vp.y, vp.width, vp.height, nullptr, 0);
+  detail::PixelRect sc{0, 0, int32_t(w), int32_t(h)};
+  if (desc.scissor.width != 0 && desc.scissor.height != 0) {
+    const int64_t x0 = desc.scissor.x, y0 = desc.scissor.y;
+    sc.x0 = int32_t(std::clamp<int64_t>(x0, 0, w));
+    sc.y0 = int32_t(std::clamp<int64_t>(y0, 0, h));
+    sc.x1 = int32_t(std::clamp<int64_t>(x0 + desc.scissor.width, 0, w));
+    sc.y1 = int32_t(std::clamp<int64_t>(y0 + desc.scissor.height, 0, h));
+  }
+  pass.scissor = sc;
+  impl_->pass = std::move(pass);
+  return {};
+}
+
+Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
+  if (!impl_->pass) return invalid(ErrorCode::kInvalidState, "draw: no pass is open");
+  detail::PassState& pass = *impl_->pass;
+  const auto* pipe = impl_->pipelines.get(pipeline);
+  if (pipe == nullptr) return invalid(ErrorCode::kInvalidHandle, "draw: stale or unknown pipeline");
+  const auto& info = pipe->program.info();
+  if (desc.uniforms.size() != info.uniform_size)
+    return invalid(ErrorCode::kInvalidArgument, std::string("draw: shader ") + info.name + " takes " +
+                                                    std::to_string(info.uniform_size) +
+                                                    " bytes of uniforms, got " +
+                                                    std::to_string(desc.uniforms.size()));
+  if (desc.count == 0 || desc.instance_count == 0) return {};
+
+  detail::DrawRecord rec;
+  rec.pipe = pipe;
+  detail::BoundBuffer bound[kMaxVertexBindings];
+  size_t offsets[kMaxVertexBindings] = {};
+  for (uint32_t b = 0; b < kMaxVertexBindings; ++b) {
+    if (!desc.vertex_buffers[b].buffer.valid()) continue;
+    const auto* buf = impl_->buffers.get(desc.vertex_buffers[b].buffer);
+    if (buf == nullptr)
+      return invalid(ErrorCode::kInvalidHandle, "draw: vertex buffer " + std::to_string(b) + " is stale or unknown");
+    bound[b] = detail::BoundBuffer{buf->data.data(), buf->data.size()};
+    offsets[b] = desc.vertex_buffers[b].offset;
+  }
+  std::string err = detail::resolve_attributes(pipe->desc, info.attribute_count, bound, offsets, &rec.fetch);
+  if (!err.empty()) return invalid(ErrorCode::kInvalidSize, "draw: " + err);
+  if (uint64_t(desc.first_instance) + desc.instance_count > rec.fetch.instance_limit)
+    return invalid(ErrorCode::kInvalidSize, "draw: instance attributes hold " +
+                                                std::to_string(rec.fetch.instance_limit) +
+                                                " instances, the draw needs " +
+                                                std::to_string(uint64_t(desc.first_instance) + desc.instance_count));
+
+  detail::IndexSource idx;
+  idx.count = desc.count;
+  idx.base_vertex = desc.base_vertex;
+  if (desc.index_type != IndexType::kNone) {
+    const auto* ib = impl_->buffers.get(desc.index_buffer);
+    if (ib == nullptr) return invalid(ErrorCode::kInvalidHandle, "draw: index buffer is stale or unknown");
+    const size_t isize = desc.index_type == IndexType::kUint16 ? 2 : 4;
+    const uint64_t end = uint64_t(desc.index_offset) + (uint64_t(desc.first) + desc.count) * isize;
+    if (end > ib->data.size())
+      return invalid(ErrorCode::kInvalidSize, "draw: indices " + std::to_string(desc.first) + ".." +
+                                                  std::to_string(uint64_t(desc.first) + desc.count) +
+                                                  " reach past the end of the index buffer");
+    idx.data = reinterpret_cast<const uint8_t*>(ib->data.data()) + desc.index_offset + size_t(desc.first) * isize;
+    idx.type = desc.index_type;
+  } else {
+    idx.first_vertex = desc.first;
+    if (uint64_t(desc.first) + desc.count > 0xFFFFFFFFull)
+      return invalid(ErrorCode::kInvalidSize, "draw: vertex range past 2^32");
+  }
+  rec.indices = idx;
+  rec.assembly = std::make_unique<detail::Assembly>(pipe->desc.topology, idx, pipe->desc.primitive_restart);
+  rec.instance_count = desc.instance_count;
+  rec.first_instance = desc.first_instance;
+
+  // Uniforms are copied, 16-byte aligned, into the pass's arena.
+  rec.uniform_offset = (pass.uniforms.size() + 15) & ~size_t(15);
+  pass.uniforms.resize(rec.uniform_offset + std::max<size_t>(desc.uniforms.size(), 16));
+  if (!desc.uniforms.empty())
+    std::memcpy(pass.uniforms.data() + rec.uniform_offset, desc.uniforms.data(), desc.uniforms.size());
+
+  // Kernel and fragment state for this pass's formats.
+  rec.fragment = pipe->kernels->fragment[size_t(pass.color_layout)][size_t(pass.depth_layout)];
+  const DepthState& ds = pipe->desc.depth;
+  auto& fs = rec.fragment_state;
+  fs.color_count = std::min(pass.desc.color_count, info.color_outputs);
+  fs.depth_test = pass.depth != nullptr && ds.test;
+  fs.depth_write = fs.depth_test && ds.write;
+  const uint8_t c = uint8_t(ds.compare);  // Vulkan's order: the bits are less, equal, greater
+  fs.depth_less = c & 1;
+  fs.depth_equal = c & 2;
+  fs.depth_greater = c & 4;
+  if (fs.depth_test) {
+    if (ds.compare == Compare::kLess || ds.compare == Compare::kLessEqual) rec.hiz_test = detail::HizView::Test::kLess;
+    if (ds.compare == Compare::kGreater || ds.compare == Compare::kGreaterEqual)
+      rec.hiz_test = detail::HizView::Test::kGreater;
+    // A shader that writes depth decides after shading: no early rejection.
+    if (info.writes_depth) rec.hiz_test = detail::HizView::Test::kNone;
+  }
+  rec.setup.viewport = pass.viewport;
+  rec.setup.scissor = pass.scissor;
+  rec.setup.cull = pipe->desc.cull;
+  rec.setup.front_face = pipe->desc.front_face;
+  rec.setup.varying_count = info.varying_count;
+  rec.setup.interp = info.interp;
+  pass.draws.push_back(std::move(rec));
+  return {};
+}
+
+Status Device::end_pass() {
+  if (!impl_->pass) return invalid(ErrorCode::kInvalidState, "end_pass: no pass is open");
+  Status s = impl_->execute_pass();
+  impl_->pass.reset();
+  return s;
+}
+
+Status Device::read_texture(Texture texture, std::span<std::byte> out) const {
+  const auto* t = impl_->textures.get(texture);
+  if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_texture: stale or unknown texture");
+  const size_t pixels = size_t(t->desc.width) * t->desc.height;
+  const size_t need = pixels * bytes_per_pixel(t->desc.format);
+  if (out.size() != need)
+    return invalid(ErrorCode::kInvalidSize, "read_texture: needs " + std::to_string(need) + " bytes, got " +
+                                                std::to_string(out.size()));
+  if (t->desc.format == Format::kD24_UNORM_S8_UINT) {
+    // Depth and stencil live in separate planes; interleave them here.
+    for (size_t i = 0; i < pixels; ++i) {
+      uint32_t d;
+      std::memcpy(&d, t->plane.data() + 4 * i, 4);
+      uint32_t v = (d << 8) | t->stencil[i];
+      std::memcpy(out.data() + 4 * i, &v, 4);
+    }
+  } else {
+    std::memcpy(out.data(), t->plane.data(), need);
+  }
+  return {};
+}
+
+Result<Image> Device::read_image(Texture texture) const {
+  const auto* t = impl_->textures.get(texture);
+  if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_image: stale or unknown texture");
+  if (!is_color_format(t->desc.format))
+    return invalid(ErrorCode::kInvalidArgument, std::string("read_image: texture has format ") +
+                                                    to_string(t->desc.format) + ", not a colour format");
+  Image img;
+  img.width = t->desc.width;
+  img.height = t->desc.height;
+  img.channels = t->desc.format == Format::kR8_UNORM ? 1 : 4;
+  img.pixels = t->plane;
+  return img;
+}
+
+}  // namespace tessera

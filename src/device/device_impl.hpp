@@ -1,0 +1,158 @@
+// The device layer: the only code that sees every stage. Holds resources,
+// records a pass's draws, and runs them: vertex shading, then front-end
+// batches (assemble, clip, setup, bin) and back-end tiles (raster, shade,
+// output), alternating whenever the bins fill (front_end.cpp, back_end.cpp).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "assemble/assembler.hpp"
+#include "bin/binner.hpp"
+#include "clip/clipper.hpp"
+#include "core/thread_pool.hpp"
+#include "output/tile_buffer.hpp"
+#include "raster/rasterizer.hpp"
+#include "setup/triangle_setup.hpp"
+#include "tessera/device.hpp"
+#include "vertex/vertex_fetch.hpp"
+
+namespace tessera::detail {
+
+// A table of resources addressed by typed handles with generations.
+template <class T, class Tag>
+class ResourceTable {
+ public:
+  Handle<Tag> add(T value) {
+    uint32_t index;
+    if (!free_.empty()) {
+      index = free_.back();
+      free_.pop_back();
+      items_[index] = std::move(value);
+    } else {
+      index = uint32_t(items_.size());
+      items_.push_back(std::move(value));
+      generations_.push_back(0);
+    }
+    generations_[index] = generations_[index] + 1 == 0 ? 1 : generations_[index] + 1;
+    return Handle<Tag>{index, generations_[index]};
+  }
+  T* get(Handle<Tag> h) {
+    if (!h.valid() || h.index >= items_.size() || generations_[h.index] != h.generation ||
+        !items_[h.index])
+      return nullptr;
+    return &*items_[h.index];
+  }
+  const T* get(Handle<Tag> h) const { return const_cast<ResourceTable*>(this)->get(h); }
+  bool remove(Handle<Tag> h) {
+    if (get(h) == nullptr) return false;
+    items_[h.index].reset();
+    free_.push_back(h.index);
+    return true;
+  }
+
+ private:
+  std::vector<std::optional<T>> items_;
+  std::vector<uint32_t> generations_;
+  std::vector<uint32_t> free_;
+};
+
+struct BufferResource {
+  std::vector<std::byte> data;
+};
+
+struct TextureResource {
+  TextureDesc desc;
+  std::vector<uint8_t> plane;    // colour, or depth (float or 24-bit in uint32)
+  std::vector<uint8_t> stencil;  // D24S8 only
+  TargetPlane target_plane() {
+    return TargetPlane{plane.data(), desc.width, desc.height,
+                       desc.format == Format::kR8_UNORM ? 1u : 4u};
+  }
+  TargetPlane stencil_plane() { return TargetPlane{stencil.data(), desc.width, desc.height, 1}; }
+};
+
+struct PipelineResource {
+  Program program;
+  const TargetKernels* kernels = nullptr;
+  PipelineDesc desc;
+};
+
+// A recorded draw, resolved at draw() time.
+struct DrawRecord {
+  const PipelineResource* pipe = nullptr;
+  size_t uniform_offset = 0;        // into the pass's uniform arena
+  FetchLayout fetch;
+  IndexSource indices;
+  std::unique_ptr<Assembly> assembly;
+  uint32_t instance_count = 1, first_instance = 0;
+  // Filled when the pass runs:
+  uint32_t vertex_lo = 0, vertex_span = 0;  // shaded ids [lo, lo + span) per instance
+  uint64_t primitive_count = 0;             // all instances
+  uint32_t primitives_per_instance = 0;
+  size_t vertex_out = 0;                    // float offset of its outputs in the arena
+  size_t vertex_stride = 0;                 // floats between output components
+  FragmentKernel fragment = nullptr;
+  FragmentState fragment_state;
+  SetupParams setup;
+  HizView::Test hiz_test = HizView::Test::kNone;
+};
+
+struct PassState {
+  PassDesc desc;
+  uint32_t width = 0, height = 0;
+  ColorLayout color_layout = ColorLayout::kRGBA8;
+  DepthLayout depth_layout = DepthLayout::kNone;
+  TextureResource* color[kMaxColorTargets] = {};
+  TextureResource* depth = nullptr;
+  ViewportTransform viewport;
+  ClipPlanes clip_base;  // without user planes
+  PixelRect scissor;
+  std::vector<DrawRecord> draws;
+  std::vector<std::byte> uniforms;
+};
+
+// A range of primitives of one draw processed as one front-end job.
+struct BatchRange {
+  uint32_t draw = 0;
+  uint64_t first = 0, count = 0;
+};
+
+class DeviceImpl {
+ public:
+  explicit DeviceImpl(const DeviceDesc& desc, uint32_t threads, int64_t target);
+
+  DeviceDesc desc;
+  int64_t target = 0;
+  ThreadPool pool;
+  ResourceTable<BufferResource, BufferTag> buffers;
+  ResourceTable<TextureResource, TextureTag> textures;
+  ResourceTable<PipelineResource, PipelineTag> pipelines;
+  std::optional<PassState> pass;
+  uint32_t last_tile_size = 0;
+  FrameStats totals;
+
+  // Runs the recorded pass (front_end.cpp and back_end.cpp).
+  Status execute_pass();
+
+ private:
+  void shade_vertices(PassState& pass);
+  void run_front_end(PassState& pass, const TileGrid& grid, const std::vector<BatchRange>& batches,
+                     size_t first, size_t count);
+  void process_batch(PassState& pass, const TileGrid& grid, const BatchRange& range, BinBatch& out,
+                     WorkerStats& stats);
+  void run_back_end(PassState& pass, const TileGrid& grid, size_t batch_count, bool first_chunk);
+  void process_tile(PassState& pass, const TileGrid& grid, uint32_t tile, size_t batch_count,
+                    bool first_chunk, uint32_t worker);
+
+  std::vector<float> vertex_outputs_;
+  std::vector<BinBatch> bins_;
+  std::vector<TileStore> tile_stores_;
+  std::vector<std::vector<Block>> block_scratch_;
+  std::vector<WorkerStats> worker_stats_;
+};
+
+}  // namespace tessera::detail

@@ -1,0 +1,291 @@
+// The front end of a pass: vertex shading over fixed-size vertex batches,
+// then primitive batches (assemble, clip, divide, setup, bin), each on any
+// worker, each writing only its own output; and the pass loop that runs the
+// back end whenever the bins reach their memory budget. Batch boundaries
+// depend only on the draws, never on threads, so the image does not either.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "device/device_impl.hpp"
+
+namespace tessera::detail {
+
+namespace {
+
+constexpr uint32_t kVertexBatch = 1024;
+constexpr uint32_t kPrimitiveBatch = 1024;
+constexpr uint32_t kTileCacheBudget = 64u << 10;
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+uint32_t choose_tile_size(const PassState& pass, uint32_t requested) {
+  if (requested != 0) return requested;
+  uint32_t bytes = 0;
+  for (uint32_t i = 0; i < pass.desc.color_count; ++i)
+    bytes += pass.color_layout == ColorLayout::kR8 ? 1 : 4;
+  if (pass.depth_layout == DepthLayout::kD32F) bytes += 4;
+  if (pass.depth_layout == DepthLayout::kD24S8) bytes += 5;
+  uint32_t size = 128;
+  while (size > 16 && size * size * bytes > kTileCacheBudget) size /= 2;
+  return size;
+}
+
+}  // namespace
+
+Status DeviceImpl::execute_pass() {
+  PassState& p = *pass;
+  const auto t_start = std::chrono::steady_clock::now();
+  for (auto& s : worker_stats_) s = WorkerStats{};
+
+  const uint32_t tile_size = choose_tile_size(p, desc.tile_size);
+  last_tile_size = tile_size;
+  TileGrid grid;
+  grid.tile_size = tile_size;
+  grid.tiles_x = (p.width + tile_size - 1) / tile_size;
+  grid.tiles_y = (p.height + tile_size - 1) / tile_size;
+  TileLayout layout;
+  layout.color_count = p.desc.color_count;
+  layout.color_bytes = p.color_layout == ColorLayout::kR8 ? 1 : 4;
+  layout.depth = p.depth_layout;
+  layout.tile_size = tile_size;
+  for (auto& ts : tile_stores_) ts.prepare(layout);
+  for (auto& b : block_scratch_) b.resize(size_t(tile_size / kBlockSize) * (tile_size / kBlockSize));
+
+  shade_vertices(p);
+
+  // Primitive batches, and the chunks of them whose bins fit the budget.
+  std::vector<BatchRange> batches;
+  for (uint32_t d = 0; d < p.draws.size(); ++d) {
+    const DrawRecord& rec = p.draws[d];
+    for (uint64_t first = 0; first < rec.primitive_count; first += kPrimitiveBatch)
+      batches.push_back({d, first, std::min<uint64_t>(kPrimitiveBatch, rec.primitive_count - first)});
+  }
+  double front_ms = ms_since(t_start), back_ms = 0;
+  uint32_t flushes = 0;
+  size_t next = 0;
+  bool first_chunk = true;
+  do {
+    // A chunk takes batches until their estimated bin memory reaches the
+    // budget (always at least one), so its size follows from the draws alone.
+    size_t count = 0, estimate = 0;
+    while (next + count < batches.size()) {
+      const BatchRange& b = batches[next + count];
+      const size_t bytes = b.count * (setup_bytes(p.draws[b.draw].setup.varying_count) + 16);
+      if (count > 0 && estimate + bytes > desc.bin_memory) break;
+      estimate += bytes;
+      ++count;
+    }
+    auto t0 = std::chrono::steady_clock::now();
+    run_front_end(p, grid, batches, next, count);
+    front_ms += ms_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    run_back_end(p, grid, count, first_chunk);
+    back_ms += ms_since(t0);
+    ++flushes;
+    first_chunk = false;
+    next += count;
+  } while (next < batches.size());
+
+  for (const auto& s : worker_stats_) {
+    totals.primitives_in += s.primitives_in;
+    totals.primitives_culled += s.primitives_culled;
+    totals.primitives_clipped += s.primitives_clipped;
+    totals.vertices_shaded += s.vertices_shaded;
+    totals.fragments_shaded += s.fragments_shaded;
+    totals.fragments_depth_rejected += s.fragments_depth_rejected;
+    totals.pixels_written += s.pixels_written;
+    totals.texels_fetched += s.texels_fetched;
+  }
+  totals.front_end_ms += front_ms;
+  totals.back_end_ms += back_ms;
+  totals.flushes += flushes;
+  return {};
+}
+
+void DeviceImpl::shade_vertices(PassState& p) {
+  struct VertexBatch {
+    uint32_t draw, instance, first, count;
+  };
+  std::vector<VertexBatch> jobs;
+  size_t total = 0;
+  for (uint32_t d = 0; d < p.draws.size(); ++d) {
+    DrawRecord& rec = p.draws[d];
+    const ShaderInfo& info = rec.pipe->program.info();
+    uint32_t lo = 0, hi = 0;
+    rec.primitives_per_instance = rec.assembly->primitive_count();
+    bool any = rec.primitives_per_instance > 0 && rec.assembly->vertex_range(&lo, &hi);
+    // Ids past what every per-vertex attribute can read belong to dropped
+    // primitives; they are not shaded.
+    if (any && rec.fetch.vertex_limit != 0xFFFFFFFFu) {
+      if (lo >= rec.fetch.vertex_limit) any = false;
+      hi = std::min(hi, rec.fetch.vertex_limit - 1);
+    }
+    if (!any) {
+      rec.primitive_count = 0;
+      continue;
+    }
+    rec.vertex_lo = lo;
+    rec.vertex_span = hi - lo + 1;
+    rec.primitive_count = uint64_t(rec.primitives_per_instance) * rec.instance_count;
+    const size_t per_component = size_t(rec.vertex_span) * rec.instance_count;
+    rec.vertex_stride = (per_component + 16 + 15) & ~size_t(15);
+    rec.vertex_out = total;
+    total += rec.vertex_stride * (4 + info.varying_count);
+    for (uint32_t i = 0; i < rec.instance_count; ++i)
+      for (uint32_t v = 0; v < rec.vertex_span; v += kVertexBatch)
+        jobs.push_back({d, i, v, std::min(kVertexBatch, rec.vertex_span - v)});
+  }
+  if (vertex_outputs_.size() < total) vertex_outputs_.resize(total);
+  pool.run(uint32_t(jobs.size()), [&](uint32_t j, uint32_t worker) {
+    const VertexBatch& b = jobs[j];
+    const DrawRecord& rec = p.draws[b.draw];
+    VertexJob job;
+    job.attributes = rec.fetch.sources;
+    job.uniforms = p.uniforms.data() + rec.uniform_offset;
+    job.first = rec.vertex_lo + b.first;
+    job.count = b.count;
+    job.instance = rec.first_instance + b.instance;
+    job.out = vertex_outputs_.data() + rec.vertex_out;
+    job.out_stride = rec.vertex_stride;
+    job.out_first = size_t(b.instance) * rec.vertex_span + b.first;
+    rec.pipe->kernels->vertex(job);
+    worker_stats_[worker].vertices_shaded += b.count;
+  });
+}
+
+void DeviceImpl::run_front_end(PassState& p, const TileGrid& grid, const std::vector<BatchRange>& batches,
+                               size_t first, size_t count) {
+  if (bins_.size() < count) bins_.resize(count);
+  pool.run(uint32_t(count), [&](uint32_t j, uint32_t worker) {
+    process_batch(p, grid, batches[first + j], bins_[j], worker_stats_[worker]);
+  });
+}
+
+void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRange& range, BinBatch& out,
+                               WorkerStats& stats) {
+  const DrawRecord& rec = p.draws[range.draw];
+  const PipelineDesc& pd = rec.pipe->desc;
+  const uint32_t nvary = rec.setup.varying_count;
+  const int stride = int(4 + nvary);
+  out.reset(range.draw, setup_bytes(nvary));
+
+  ClipPlanes planes = p.clip_base;
+  for (uint32_t i = 0; i < pd.clip_plane_count; ++i) {
+    const auto& u = pd.clip_planes[i];
+    planes.planes[kClipFirstUser + i] = ClipPlane{u[0], u[1], u[2], u[3]};
+  }
+  planes.count = kClipFirstUser + int(pd.clip_plane_count);
+
+  const uint32_t per = vertices_per_primitive(pd.topology);
+  const float* vout = vertex_outputs_.data() + rec.vertex_out;
+  const bool triangles = per == 3;
+  const bool fill = pd.polygon_mode == PolygonMode::kFill;
+
+  // Vertices of the current primitive in AoS (posClip then varyings).
+  float verts[3][kMaxClipStride];
+  float poly[kMaxClipVertices * kMaxClipStride];
+  WinVertex win[kMaxClipVertices];
+  bool emitted = false;
+
+  auto emit = [&](const WinVertex v[3], bool cull, const float* provoking) {
+    TriangleSetup* tri = out.next_triangle();
+    if (setup_triangle(v, rec.setup, cull, provoking, tri) == SetupResult::kEmitted) {
+      out.commit_triangle();
+      emitted = true;
+    }
+  };
+  auto emit_line = [&](const WinVertex& a, const WinVertex& b, const float* provoking) {
+    WinVertex q[6];
+    line_quad(a, b, q);
+    emit(q, false, provoking);
+    emit(q + 3, false, provoking);
+  };
+  auto emit_point = [&](const WinVertex& v, const float* provoking) {
+    WinVertex q[6];
+    point_quad(v, pd.point_size, q);
+    emit(q, false, provoking);
+    emit(q + 3, false, provoking);
+  };
+  // A polygon of n window vertices (a fan) as the polygon mode draws it;
+  // culling uses its first triangle, which has the polygon's orientation.
+  auto emit_polygon = [&](const WinVertex* w, int n, const float* provoking) {
+    if (fill) {
+      for (int k = 1; k + 1 < n; ++k) {
+        const WinVertex t[3] = {w[0], w[k], w[k + 1]};
+        emit(t, true, provoking);
+      }
+      return;
+    }
+    if (cull_triangle(w, rec.setup) != SetupResult::kEmitted) return;
+    for (int k = 0; k < n; ++k) {
+      if (pd.polygon_mode == PolygonMode::kLine) {
+        emit_line(w[k], w[(k + 1) % n], provoking);
+      } else {
+        emit_point(w[k], provoking);
+      }
+    }
+  };
+
+  for (uint64_t prim = range.first; prim < range.first + range.count; ++prim) {
+    ++stats.primitives_in;
+    emitted = false;
+    const uint32_t instance = uint32_t(prim / rec.primitives_per_instance);
+    const uint32_t local = uint32_t(prim % rec.primitives_per_instance);
+    uint32_t ids[3];
+    rec.assembly->vertices(local, ids);
+    bool valid = true;
+    uint32_t oc_and = 0xFFFFFFFFu, oc_or = 0;
+    for (uint32_t k = 0; k < per && valid; ++k) {
+      // Ids outside the shaded range read past a vertex buffer: drop.
+      if (ids[k] == kInvalidVertex || ids[k] < rec.vertex_lo || ids[k] - rec.vertex_lo >= rec.vertex_span) {
+        valid = false;
+        break;
+      }
+      const size_t slot = size_t(instance) * rec.vertex_span + (ids[k] - rec.vertex_lo);
+      for (int c = 0; c < stride; ++c) verts[k][c] = vout[size_t(c) * rec.vertex_stride + slot];
+      for (int c = 0; c < 4; ++c) valid = valid && std::isfinite(verts[k][c]);
+      const uint32_t oc = clip_outcode(verts[k], planes);
+      oc_and &= oc;
+      oc_or |= oc;
+    }
+    if (!valid || oc_and != 0) {
+      ++stats.primitives_culled;
+      continue;
+    }
+    const float* provoking = verts[0] + 4;
+    if (oc_or != 0) ++stats.primitives_clipped;
+    if (triangles) {
+      if (oc_or == 0) {
+        for (int k = 0; k < 3; ++k) win[k] = to_window(verts[k], rec.setup.viewport, verts[k] + 4);
+        emit_polygon(win, 3, provoking);
+      } else {
+        const int n = clip_triangle(verts[0], verts[1], verts[2], stride, planes, oc_or, poly);
+        for (int k = 0; k < n; ++k)
+          win[k] = to_window(poly + k * stride, rec.setup.viewport, poly + k * stride + 4);
+        if (n >= 3) emit_polygon(win, n, provoking);
+      }
+    } else if (per == 2) {
+      float a[kMaxClipStride], b[kMaxClipStride];
+      const float* pa = verts[0];
+      const float* pb = verts[1];
+      if (oc_or != 0) {
+        if (!clip_line(verts[0], verts[1], stride, planes, oc_or, a, b)) {
+          ++stats.primitives_culled;
+          continue;
+        }
+        pa = a, pb = b;
+      }
+      emit_line(to_window(pa, rec.setup.viewport, pa + 4), to_window(pb, rec.setup.viewport, pb + 4), provoking);
+    } else {
+      // A point outside any plane is dropped whole, as OpenGL clips points.
+      if (oc_or == 0) emit_point(to_window(verts[0], rec.setup.viewport, verts[0] + 4), provoking);
+    }
+    if (!emitted) ++stats.primitives_culled;
+  }
+  bin_triangles(out, grid);
+}
+
+}  // namespace tessera::detail

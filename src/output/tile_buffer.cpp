@@ -1,0 +1,174 @@
+// Tile buffers and their copies to and from render targets (tile_buffer.hpp).
+#include "output/tile_buffer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace tessera::detail {
+
+namespace {
+
+// Pixel (x, y) of a tile is element block(x, y) * 16 + lane(x, y).
+inline size_t tile_index(uint32_t x, uint32_t y, uint32_t blocks_x) {
+  static constexpr uint8_t kLane[4][4] = {{0, 1, 4, 5}, {2, 3, 6, 7}, {8, 9, 12, 13}, {10, 11, 14, 15}};
+  size_t block = size_t(y / kBlockSize) * blocks_x + x / kBlockSize;
+  return block * kBlockPixels + kLane[y % kBlockSize][x % kBlockSize];
+}
+
+// Copies a tile of T elements to (Store) or from (!Store) linear rows,
+// clipped to the plane. Whole 4 x 4 blocks move as pairs of adjacent lanes
+// (a quad row is two adjacent pixels).
+template <class T, bool Store>
+void copy_tile(T* tile, const TargetPlane& plane, int32_t x0, int32_t y0, uint32_t size) {
+  const uint32_t w = std::min<uint32_t>(size, plane.width - uint32_t(x0));
+  const uint32_t h = std::min<uint32_t>(size, plane.height - uint32_t(y0));
+  const uint32_t blocks_x = size / kBlockSize;
+  T* rows = reinterpret_cast<T*>(plane.data);
+  for (uint32_t y = 0; y < h; ++y) {
+    T* row = rows + (size_t(y0) + y) * plane.width + x0;
+    uint32_t x = 0;
+    for (; x + 2 <= w; x += 2) {
+      T* t = tile + tile_index(x, y, blocks_x);  // lanes of x and x + 1 are adjacent
+      if constexpr (Store) {
+        std::memcpy(row + x, t, 2 * sizeof(T));
+      } else {
+        std::memcpy(t, row + x, 2 * sizeof(T));
+      }
+    }
+    for (; x < w; ++x) {
+      T* t = tile + tile_index(x, y, blocks_x);
+      if constexpr (Store) {
+        row[x] = *t;
+      } else {
+        *t = row[x];
+      }
+    }
+  }
+}
+
+}  // namespace
+
+uint32_t pack_rgba8(const float rgba[4]) {
+  uint32_t v = 0;
+  for (int c = 0; c < 4; ++c) {
+    float f = std::isnan(rgba[c]) ? 0.0f : std::clamp(rgba[c], 0.0f, 1.0f);
+    v |= uint32_t(f * 255.0f + 0.5f) << (8 * c);
+  }
+  return v;
+}
+
+void TileStore::prepare(const TileLayout& layout) {
+  layout_ = layout;
+  const size_t pixels = size_t(layout.tile_size) * layout.tile_size;
+  const size_t blocks = pixels / kBlockPixels;
+  for (uint32_t t = 0; t < layout.color_count; ++t) {
+    size_t words = (pixels * layout.color_bytes + 3) / 4;
+    if (color_[t].size() < words) color_[t].resize(words);
+  }
+  if (layout.depth != DepthLayout::kNone) {
+    if (depth_.size() < pixels) depth_.resize(pixels);
+    if (hiz_max_.size() < blocks) {
+      hiz_max_.resize(blocks);
+      hiz_min_.resize(blocks);
+    }
+    if (layout.depth == DepthLayout::kD24S8 && stencil_.size() < pixels) stencil_.resize(pixels);
+  }
+  buffers_ = TileBuffers{};
+  buffers_.blocks_x = buffers_.blocks_y = layout.tile_size / kBlockSize;
+  for (uint32_t t = 0; t < layout.color_count; ++t) buffers_.color[t] = color_[t].data();
+  if (layout.depth == DepthLayout::kD32F) buffers_.depth32 = reinterpret_cast<float*>(depth_.data());
+  if (layout.depth == DepthLayout::kD24S8) {
+    buffers_.depth24 = depth_.data();
+    buffers_.stencil = stencil_.data();
+  }
+  if (layout.depth != DepthLayout::kNone) {
+    buffers_.hiz_max = hiz_max_.data();
+    buffers_.hiz_min = hiz_min_.data();
+  }
+}
+
+void TileStore::begin_tile(int32_t x0, int32_t y0) {
+  buffers_.x0 = x0;
+  buffers_.y0 = y0;
+}
+
+void TileStore::clear_color(uint32_t target, uint32_t value) {
+  const size_t pixels = size_t(layout_.tile_size) * layout_.tile_size;
+  if (layout_.color_bytes == 4) {
+    std::fill_n(color_[target].data(), pixels, value);
+  } else {
+    std::memset(color_[target].data(), int(value & 0xFF), pixels);
+  }
+}
+
+void TileStore::clear_depth(float depth, uint8_t stencil) {
+  const size_t pixels = size_t(layout_.tile_size) * layout_.tile_size;
+  const size_t blocks = pixels / kBlockPixels;
+  float d = std::clamp(depth, 0.0f, 1.0f);
+  if (layout_.depth == DepthLayout::kD32F) {
+    std::fill_n(buffers_.depth32, pixels, d);
+  } else if (layout_.depth == DepthLayout::kD24S8) {
+    std::fill_n(buffers_.depth24, pixels, uint32_t(d * 16777215.0f + 0.5f));
+    std::memset(buffers_.stencil, stencil, pixels);
+    d = float(uint32_t(d * 16777215.0f + 0.5f)) / 16777215.0f;
+  }
+  std::fill_n(hiz_max_.data(), blocks, d);
+  std::fill_n(hiz_min_.data(), blocks, d);
+}
+
+void TileStore::load_color(uint32_t target, const TargetPlane& plane) {
+  if (layout_.color_bytes == 4) {
+    copy_tile<uint32_t, false>(color_[target].data(), plane, buffers_.x0, buffers_.y0, layout_.tile_size);
+  } else {
+    copy_tile<uint8_t, false>(reinterpret_cast<uint8_t*>(color_[target].data()), plane, buffers_.x0,
+                              buffers_.y0, layout_.tile_size);
+  }
+}
+
+void TileStore::store_color(uint32_t target, const TargetPlane& plane) const {
+  if (layout_.color_bytes == 4) {
+    copy_tile<uint32_t, true>(const_cast<uint32_t*>(color_[target].data()), plane, buffers_.x0,
+                              buffers_.y0, layout_.tile_size);
+  } else {
+    copy_tile<uint8_t, true>(reinterpret_cast<uint8_t*>(const_cast<uint32_t*>(color_[target].data())),
+                             plane, buffers_.x0, buffers_.y0, layout_.tile_size);
+  }
+}
+
+void TileStore::load_depth(const TargetPlane& depth, const TargetPlane* stencil) {
+  // Pixels of the tile beyond the target keep the far value, so they never
+  // hold the hierarchical bounds back.
+  const size_t pixels = size_t(layout_.tile_size) * layout_.tile_size;
+  std::fill_n(depth_.data(), pixels, layout_.depth == DepthLayout::kD32F ? 0x3F800000u : 0xFFFFFFu);
+  copy_tile<uint32_t, false>(depth_.data(), depth, buffers_.x0, buffers_.y0, layout_.tile_size);
+  if (stencil != nullptr && layout_.depth == DepthLayout::kD24S8)
+    copy_tile<uint8_t, false>(stencil_.data(), *stencil, buffers_.x0, buffers_.y0, layout_.tile_size);
+  refresh_hiz();
+}
+
+void TileStore::store_depth(const TargetPlane& depth, const TargetPlane* stencil) const {
+  copy_tile<uint32_t, true>(const_cast<uint32_t*>(depth_.data()), depth, buffers_.x0, buffers_.y0,
+                            layout_.tile_size);
+  if (stencil != nullptr && layout_.depth == DepthLayout::kD24S8)
+    copy_tile<uint8_t, true>(const_cast<uint8_t*>(stencil_.data()), *stencil, buffers_.x0,
+                             buffers_.y0, layout_.tile_size);
+}
+
+void TileStore::refresh_hiz() {
+  const size_t blocks = size_t(layout_.tile_size) * layout_.tile_size / kBlockPixels;
+  for (size_t b = 0; b < blocks; ++b) {
+    float lo = 0, hi = 0;
+    for (int l = 0; l < kBlockPixels; ++l) {
+      float v = layout_.depth == DepthLayout::kD32F
+                    ? buffers_.depth32[b * kBlockPixels + l]
+                    : float(buffers_.depth24[b * kBlockPixels + l]) / 16777215.0f;
+      if (l == 0 || v < lo) lo = v;
+      if (l == 0 || v > hi) hi = v;
+    }
+    hiz_min_[b] = lo;
+    hiz_max_[b] = hi;
+  }
+}
+
+}  // namespace tessera::detail

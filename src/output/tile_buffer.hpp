@@ -1,0 +1,59 @@
+// Stage 12's storage, output: the worker-owned tile buffers in the block
+// layout (contract.hpp), and the moves between them and the render targets'
+// linear rows: clear, load, store, and the hierarchical depth bounds that
+// go with them. The back end (src/device/back_end.cpp) owns one TileStore
+// per worker; only that worker touches it while it works on a tile.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "tessera/detail/contract.hpp"
+
+namespace tessera::detail {
+
+// A render target plane as the back end sees it: linear rows.
+struct TargetPlane {
+  uint8_t* data = nullptr;
+  uint32_t width = 0, height = 0;
+  uint32_t bytes_per_pixel = 0;  // 1 or 4
+};
+
+struct TileLayout {
+  uint32_t color_count = 0;
+  uint32_t color_bytes = 4;  // per pixel, shared by all colour targets of a pass
+  DepthLayout depth = DepthLayout::kNone;
+  uint32_t tile_size = 64;
+};
+
+class TileStore {
+ public:
+  // Sizes the buffers for `layout`; allocates only when they grow.
+  void prepare(const TileLayout& layout);
+  TileBuffers& buffers() { return buffers_; }
+
+  // Points the buffers at the tile with origin (x0, y0).
+  void begin_tile(int32_t x0, int32_t y0);
+  void clear_color(uint32_t target, uint32_t value);
+  void clear_depth(float depth, uint8_t stencil);
+  // Copy between the tile and the targets' rows, clipped to the target.
+  void load_color(uint32_t target, const TargetPlane& plane);
+  void store_color(uint32_t target, const TargetPlane& plane) const;
+  void load_depth(const TargetPlane& depth, const TargetPlane* stencil);
+  void store_depth(const TargetPlane& depth, const TargetPlane* stencil) const;
+
+ private:
+  void refresh_hiz();
+
+  TileLayout layout_;
+  std::vector<uint32_t> color_[kMaxColorTargets];  // sized in bytes / 4, rounded up
+  std::vector<uint32_t> depth_;
+  std::vector<uint8_t> stencil_;
+  std::vector<float> hiz_max_, hiz_min_;
+  TileBuffers buffers_;
+};
+
+// Colour targets store RGBA8 as little-endian bytes R, G, B, A in one uint32.
+uint32_t pack_rgba8(const float rgba[4]);
+
+}  // namespace tessera::detail

@@ -1,0 +1,186 @@
+// Triangle setup: snapping, edge functions with the top-left rule, bounds,
+// and interpolation planes (see triangle_setup.hpp).
+#include "setup/triangle_setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tessera::detail {
+
+namespace {
+
+int32_t snap(float v) {
+  // Exact in double: v * 256 is exact and the +0.5 cannot round.
+  return int32_t(std::floor(double(v) * kSubpixelScale + 0.5));
+}
+
+// Floor division for a positive divisor.
+int64_t floor_div(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+}  // namespace
+
+WinVertex to_window(const float* pos, const ViewportTransform& vt, const float* varyings) {
+  WinVertex w;
+  w.inv_w = 1.0f / pos[3];
+  w.x = pos[0] * w.inv_w * vt.scale_x + vt.offset_x;
+  w.y = pos[1] * w.inv_w * vt.scale_y + vt.offset_y;
+  w.z = pos[2] * w.inv_w * vt.scale_z + vt.offset_z;
+  w.varyings = varyings;
+  return w;
+}
+
+namespace {
+
+// Twice the signed area in (1/256 px)^2 of snapped positions; positive is
+// clockwise on screen (y points down), so OpenGL's counter-clockwise (in
+// its y-up window space) is negative here.
+int64_t signed_area2(const int32_t xs[3], const int32_t ys[3]) {
+  return int64_t(xs[1] - xs[0]) * (ys[2] - ys[0]) - int64_t(xs[2] - xs[0]) * (ys[1] - ys[0]);
+}
+
+bool is_front(int64_t area2, FrontFace front_face) {
+  bool ccw = area2 < 0;
+  return front_face == FrontFace::kCounterClockwise ? ccw : !ccw;
+}
+
+bool face_culled(bool front, Cull cull) {
+  return (cull == Cull::kBack && !front) || (cull == Cull::kFront && front);
+}
+
+}  // namespace
+
+SetupResult cull_triangle(const WinVertex v[3], const SetupParams& params) {
+  int32_t xs[3], ys[3];
+  for (int i = 0; i < 3; ++i) {
+    xs[i] = snap(v[i].x);
+    ys[i] = snap(v[i].y);
+  }
+  int64_t area2 = signed_area2(xs, ys);
+  if (area2 == 0) return SetupResult::kCulledZeroArea;
+  return face_culled(is_front(area2, params.front_face), params.cull) ? SetupResult::kCulledFace
+                                                                     : SetupResult::kEmitted;
+}
+
+SetupResult setup_triangle(const WinVertex v_in[3], const SetupParams& params, bool cull,
+                           const float* provoking, TriangleSetup* out) {
+  int32_t xs[3], ys[3];
+  for (int i = 0; i < 3; ++i) {
+    xs[i] = snap(v_in[i].x);
+    ys[i] = snap(v_in[i].y);
+  }
+  int64_t area2 = signed_area2(xs, ys);
+  if (area2 == 0) return SetupResult::kCulledZeroArea;
+  const bool front = is_front(area2, params.front_face);
+  if (cull && face_culled(front, params.cull)) return SetupResult::kCulledFace;
+
+  // Order the vertices so that the area is positive; vertex 0 stays the
+  // provoking vertex and the reference point of the planes.
+  int order[3] = {0, 1, 2};
+  if (area2 < 0) {
+    std::swap(order[1], order[2]);
+    area2 = -area2;
+  }
+  int32_t x[3], y[3];
+  for (int i = 0; i < 3; ++i) {
+    x[i] = xs[order[i]];
+    y[i] = ys[order[i]];
+  }
+
+  // Bounds: pixel px is a candidate when its centre px * 256 + 128 lies in
+  // [min x, max x]; then clipped to the scissor.
+  int32_t min_x = std::min({x[0], x[1], x[2]}), max_x = std::max({x[0], x[1], x[2]});
+  int32_t min_y = std::min({y[0], y[1], y[2]}), max_y = std::max({y[0], y[1], y[2]});
+  int64_t px0 = -floor_div(-(int64_t(min_x) - kSubpixelHalf), kSubpixelScale);
+  int64_t px1 = floor_div(int64_t(max_x) - kSubpixelHalf, kSubpixelScale) + 1;
+  int64_t py0 = -floor_div(-(int64_t(min_y) - kSubpixelHalf), kSubpixelScale);
+  int64_t py1 = floor_div(int64_t(max_y) - kSubpixelHalf, kSubpixelScale) + 1;
+  px0 = std::max<int64_t>(px0, params.scissor.x0);
+  py0 = std::max<int64_t>(py0, params.scissor.y0);
+  px1 = std::min<int64_t>(px1, params.scissor.x1);
+  py1 = std::min<int64_t>(py1, params.scissor.y1);
+  if (px0 >= px1 || py0 >= py1) return SetupResult::kCulledScissor;
+
+  // Edge i runs from vertex i to vertex i + 1: E(X, Y) = A X + B Y + C with
+  // A = y_i - y_j, B = x_j - x_i, positive inside. Top-left edges (D3D's rule
+  // in y-down space: dy < 0, or dy == 0 and dx > 0) include E == 0; the others
+  // need E >= 1, folded into C so the test is E >= 0 everywhere.
+  for (int i = 0; i < 3; ++i) {
+    int j = (i + 1) % 3;
+    int32_t a = y[i] - y[j];
+    int32_t b = x[j] - x[i];
+    int32_t dy = -a, dx = b;
+    bool top_left = dy < 0 || (dy == 0 && dx > 0);
+    out->edge_a[i] = a;
+    out->edge_b[i] = b;
+    out->edge_c[i] = -(int64_t(a) * x[i] + int64_t(b) * y[i]) - (top_left ? 0 : 1);
+  }
+  out->min_x = int32_t(px0);
+  out->min_y = int32_t(py0);
+  out->max_x = int32_t(px1);
+  out->max_y = int32_t(py1);
+
+  // Planes through the snapped positions, relative to vertex 0, in double:
+  // value(x, y) = c + a (x - x0) + b (y - y0).
+  const WinVertex* v[3] = {&v_in[order[0]], &v_in[order[1]], &v_in[order[2]]};
+  const double x0 = double(x[0]) / kSubpixelScale, y0 = double(y[0]) / kSubpixelScale;
+  const double dx1 = double(x[1] - x[0]) / kSubpixelScale, dy1 = double(y[1] - y[0]) / kSubpixelScale;
+  const double dx2 = double(x[2] - x[0]) / kSubpixelScale, dy2 = double(y[2] - y[0]) / kSubpixelScale;
+  const double inv_det = 1.0 / (dx1 * dy2 - dx2 * dy1);
+  auto plane = [&](double f0, double f1, double f2) {
+    double d1 = f1 - f0, d2 = f2 - f0;
+    Plane p;
+    p.a = float((d1 * dy2 - d2 * dy1) * inv_det);
+    p.b = float((d2 * dx1 - d1 * dx2) * inv_det);
+    p.c = float(f0);
+    return p;
+  };
+  out->x0 = float(x0);
+  out->y0 = float(y0);
+  out->z = plane(v[0]->z, v[1]->z, v[2]->z);
+  out->inv_w = plane(v[0]->inv_w, v[1]->inv_w, v[2]->inv_w);
+  out->flags = front ? kTriangleFrontFacing : 0;
+  out->varying_count = params.varying_count;
+  Plane* planes = reinterpret_cast<Plane*>(out + 1);
+  if (provoking == nullptr) provoking = v_in[0].varyings;
+  for (uint32_t k = 0; k < params.varying_count; ++k) {
+    switch (params.interp[k]) {
+      case Interp::kFlat:
+        planes[k] = Plane{0, 0, provoking[k]};
+        break;
+      case Interp::kNoPerspective:
+        planes[k] = plane(v[0]->varyings[k], v[1]->varyings[k], v[2]->varyings[k]);
+        break;
+      case Interp::kSmooth:
+        planes[k] = plane(double(v[0]->varyings[k]) * v[0]->inv_w,
+                          double(v[1]->varyings[k]) * v[1]->inv_w,
+                          double(v[2]->varyings[k]) * v[2]->inv_w);
+        break;
+    }
+  }
+  return SetupResult::kEmitted;
+}
+
+void line_quad(const WinVertex& a, const WinVertex& b, WinVertex tris[6]) {
+  float dx = b.x - a.x, dy = b.y - a.y;
+  bool x_major = std::fabs(dx) >= std::fabs(dy);
+  float ox = x_major ? 0.0f : 0.5f, oy = x_major ? 0.5f : 0.0f;
+  WinVertex a0 = a, a1 = a, b0 = b, b1 = b;
+  a0.x -= ox, a0.y -= oy, a1.x += ox, a1.y += oy;
+  b0.x -= ox, b0.y -= oy, b1.x += ox, b1.y += oy;
+  // Both triangles start at an `a` corner so a's flat varyings provoke.
+  tris[0] = a0, tris[1] = b0, tris[2] = b1;
+  tris[3] = a0, tris[4] = b1, tris[5] = a1;
+}
+
+void point_quad(const WinVertex& p, float size, WinVertex tris[6]) {
+  float h = size * 0.5f;
+  WinVertex c[4] = {p, p, p, p};
+  c[0].x -= h, c[0].y -= h;
+  c[1].x += h, c[1].y -= h;
+  c[2].x += h, c[2].y += h;
+  c[3].x -= h, c[3].y += h;
+  tris[0] = c[0], tris[1] = c[1], tris[2] = c[2];
+  tris[3] = c[0], tris[4] = c[2], tris[5] = c[3];
+}
+
+}  // namespace tessera::detail
