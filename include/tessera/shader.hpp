@@ -942,7 +942,14 @@ inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE:
     v = hn::Add(hn::Mul(v, hn::Set(d, 255.0f)), hn::Set(d, 0.5f));
     return hn::ConvertTo(di, v);
   };
-  if constexpr (CL == ColorLayout::kRGBA8) {
+  if constexpr (CL == ColorLayout::kRGBA32F) {
+    // index = block * 16 + step; the block's planes start at block * 64.
+    float* base = static_cast<float*>(plane) + (index & ~size_t(15)) * 4 + (index & 15);
+    for (int ch = 0; ch < 4; ++ch) {
+      float* p = base + ch * 16;
+      hn::StoreU(hn::IfThenElse(live, c[ch].v, hn::LoadU(d, p)), d, p);
+    }
+  } else if constexpr (CL == ColorLayout::kRGBA8) {
     auto packed = hn::Or(hn::Or(to_u8(c.x), hn::ShiftLeft<8>(to_u8(c.y))),
                          hn::Or(hn::ShiftLeft<16>(to_u8(c.z)), hn::ShiftLeft<24>(to_u8(c.w))));
     int32_t* p = static_cast<int32_t*>(plane) + index;
@@ -1140,7 +1147,8 @@ TargetKernels make_kernels(int64_t target) {
   TargetKernels k;
   k.target = target;
   k.vertex = &run_vertex<S>;
-  constexpr auto C0 = size_t(ColorLayout::kRGBA8), C1 = size_t(ColorLayout::kR8);
+  constexpr auto C0 = size_t(ColorLayout::kRGBA8), C1 = size_t(ColorLayout::kR8),
+                 C2 = size_t(ColorLayout::kRGBA32F);
   constexpr auto Z0 = size_t(DepthLayout::kNone), Z1 = size_t(DepthLayout::kD32F),
                  Z2 = size_t(DepthLayout::kD24S8);
   k.fragment[C0][Z0] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kNone>;
@@ -1149,6 +1157,9 @@ TargetKernels make_kernels(int64_t target) {
   k.fragment[C1][Z0] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kNone>;
   k.fragment[C1][Z1] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD32F>;
   k.fragment[C1][Z2] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD24S8>;
+  k.fragment[C2][Z0] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kNone>;
+  k.fragment[C2][Z1] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD32F>;
+  k.fragment[C2][Z2] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD24S8>;
   return k;
 }
 

@@ -23,6 +23,7 @@ enum class Format : uint8_t {
   kUndefined,
   kR8_UNORM,
   kRGBA8_UNORM,
+  kRGBA32_FLOAT,  // for exact read-back and later HDR passes
   kD32_FLOAT,
   kD24_UNORM_S8_UINT,
 };
@@ -32,7 +33,7 @@ inline bool is_depth_format(Format f) {
   return f == Format::kD32_FLOAT || f == Format::kD24_UNORM_S8_UINT;
 }
 inline bool is_color_format(Format f) {
-  return f == Format::kR8_UNORM || f == Format::kRGBA8_UNORM;
+  return f == Format::kR8_UNORM || f == Format::kRGBA8_UNORM || f == Format::kRGBA32_FLOAT;
 }
 
 enum class VertexFormat : uint8_t {

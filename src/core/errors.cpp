@@ -23,6 +23,7 @@ const char* to_string(Format f) {
     case Format::kUndefined: return "UNDEFINED";
     case Format::kR8_UNORM: return "R8_UNORM";
     case Format::kRGBA8_UNORM: return "RGBA8_UNORM";
+    case Format::kRGBA32_FLOAT: return "RGBA32_FLOAT";
     case Format::kD32_FLOAT: return "D32_FLOAT";
     case Format::kD24_UNORM_S8_UINT: return "D24_UNORM_S8_UINT";
   }
@@ -34,6 +35,7 @@ uint32_t bytes_per_pixel(Format f) {
     case Format::kUndefined: return 0;
     case Format::kR8_UNORM: return 1;
     case Format::kRGBA8_UNORM: return 4;
+    case Format::kRGBA32_FLOAT: return 16;
     case Format::kD32_FLOAT: return 4;
     case Format::kD24_UNORM_S8_UINT: return 4;
   }

@@ -32,7 +32,7 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
   ts.begin_tile(x0, y0);
   for (uint32_t i = 0; i < p.desc.color_count; ++i) {
     if (first_chunk && p.desc.color[i].clear) {
-      ts.clear_color(i, pack_rgba8(p.desc.color[i].clear_color.data()));
+      ts.clear_color(i, p.desc.color[i].clear_color.data());
     } else {
       ts.load_color(i, p.color[i]->target_plane());
     }

@@ -94,7 +94,7 @@ Result<Texture> Device::create_texture(const TextureDesc& desc) {
   t.desc = desc;
   const size_t pixels = size_t(desc.width) * desc.height;
   try {
-    t.plane.assign(pixels * (desc.format == Format::kR8_UNORM ? 1 : 4), 0);
+    t.plane.assign(pixels * bytes_per_pixel(desc.format), 0);
     if (desc.format == Format::kD24_UNORM_S8_UINT) t.stencil.assign(pixels, 0);
   } catch (const std::bad_alloc&) {
     return invalid(ErrorCode::kOutOfMemory, "not enough memory for a " + size_text(desc.width, desc.height) +
@@ -191,7 +191,9 @@ Status Device::begin_pass(const PassDesc& desc) {
     if (!is_color_format(t->desc.format))
       return invalid(ErrorCode::kInvalidArgument, "colour attachment " + std::to_string(i) + " has format " +
                                                       to_string(t->desc.format));
-    const auto layout = t->desc.format == Format::kR8_UNORM ? detail::ColorLayout::kR8 : detail::ColorLayout::kRGBA8;
+    const auto layout = t->desc.format == Format::kR8_UNORM        ? detail::ColorLayout::kR8
+                        : t->desc.format == Format::kRGBA32_FLOAT ? detail::ColorLayout::kRGBA32F
+                                                                  : detail::ColorLayout::kRGBA8;
     if (i > 0 && layout != pass.color_layout)
       return invalid(ErrorCode::kUnsupported, "all colour attachments of a pass must share a format");
     pass.color_layout = layout;
@@ -364,9 +366,10 @@ Status Device::read_texture(Texture texture, std::span<std::byte> out) const {
 Result<Image> Device::read_image(Texture texture) const {
   const auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_image: stale or unknown texture");
-  if (!is_color_format(t->desc.format))
+  if (t->desc.format != Format::kRGBA8_UNORM && t->desc.format != Format::kR8_UNORM)
     return invalid(ErrorCode::kInvalidArgument, std::string("read_image: texture has format ") +
-                                                    to_string(t->desc.format) + ", not a colour format");
+                                                    to_string(t->desc.format) +
+                                                    "; images are RGBA8 or R8 (use read_texture)");
   Image img;
   img.width = t->desc.width;
   img.height = t->desc.height;

@@ -70,7 +70,7 @@ struct TextureResource {
   std::vector<uint8_t> stencil;  // D24S8 only
   TargetPlane target_plane() {
     return TargetPlane{plane.data(), desc.width, desc.height,
-                       desc.format == Format::kR8_UNORM ? 1u : 4u};
+                       is_color_format(desc.format) ? bytes_per_pixel(desc.format) : 4u};
   }
   TargetPlane stencil_plane() { return TargetPlane{stencil.data(), desc.width, desc.height, 1}; }
 };

@@ -25,7 +25,7 @@ uint32_t choose_tile_size(const PassState& pass, uint32_t requested) {
   if (requested != 0) return requested;
   uint32_t bytes = 0;
   for (uint32_t i = 0; i < pass.desc.color_count; ++i)
-    bytes += pass.color_layout == ColorLayout::kR8 ? 1 : 4;
+    bytes += pass.color_layout == ColorLayout::kR8 ? 1 : pass.color_layout == ColorLayout::kRGBA32F ? 16 : 4;
   if (pass.depth_layout == DepthLayout::kD32F) bytes += 4;
   if (pass.depth_layout == DepthLayout::kD24S8) bytes += 5;
   uint32_t size = 128;
@@ -48,7 +48,7 @@ Status DeviceImpl::execute_pass() {
   grid.tiles_y = (p.height + tile_size - 1) / tile_size;
   TileLayout layout;
   layout.color_count = p.desc.color_count;
-  layout.color_bytes = p.color_layout == ColorLayout::kR8 ? 1 : 4;
+  layout.color_bytes = p.color_layout == ColorLayout::kR8 ? 1 : p.color_layout == ColorLayout::kRGBA32F ? 16 : 4;
   layout.depth = p.depth_layout;
   layout.tile_size = tile_size;
   for (auto& ts : tile_stores_) ts.prepare(layout);

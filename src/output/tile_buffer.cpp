@@ -47,6 +47,30 @@ void copy_tile(T* tile, const TargetPlane& plane, int32_t x0, int32_t y0, uint32
   }
 }
 
+// RGBA32F: pixel (x, y) of the tile has channel c at
+// block * 64 + c * 16 + lane; the target holds 4 floats per pixel.
+template <bool Store>
+void copy_float_tile(float* tile, const TargetPlane& plane, int32_t x0, int32_t y0, uint32_t size) {
+  const uint32_t w = std::min<uint32_t>(size, plane.width - uint32_t(x0));
+  const uint32_t h = std::min<uint32_t>(size, plane.height - uint32_t(y0));
+  const uint32_t blocks_x = size / kBlockSize;
+  float* rows = reinterpret_cast<float*>(plane.data);
+  for (uint32_t y = 0; y < h; ++y) {
+    float* row = rows + ((size_t(y0) + y) * plane.width + x0) * 4;
+    for (uint32_t x = 0; x < w; ++x) {
+      const size_t i = tile_index(x, y, blocks_x);
+      float* t = tile + (i & ~size_t(15)) * 4 + (i & 15);
+      for (int c = 0; c < 4; ++c) {
+        if constexpr (Store) {
+          row[4 * x + c] = t[16 * c];
+        } else {
+          t[16 * c] = row[4 * x + c];
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 uint32_t pack_rgba8(const float rgba[4]) {
@@ -93,12 +117,16 @@ void TileStore::begin_tile(int32_t x0, int32_t y0) {
   buffers_.y0 = y0;
 }
 
-void TileStore::clear_color(uint32_t target, uint32_t value) {
+void TileStore::clear_color(uint32_t target, const float rgba[4]) {
   const size_t pixels = size_t(layout_.tile_size) * layout_.tile_size;
-  if (layout_.color_bytes == 4) {
-    std::fill_n(color_[target].data(), pixels, value);
+  if (layout_.color_bytes == 16) {
+    float* p = reinterpret_cast<float*>(color_[target].data());
+    for (size_t b = 0; b < pixels / kBlockPixels; ++b)
+      for (int ch = 0; ch < 4; ++ch) std::fill_n(p + b * 64 + ch * 16, 16, rgba[ch]);
+  } else if (layout_.color_bytes == 4) {
+    std::fill_n(color_[target].data(), pixels, pack_rgba8(rgba));
   } else {
-    std::memset(color_[target].data(), int(value & 0xFF), pixels);
+    std::memset(color_[target].data(), int(pack_rgba8(rgba) & 0xFF), pixels);
   }
 }
 
@@ -118,7 +146,10 @@ void TileStore::clear_depth(float depth, uint8_t stencil) {
 }
 
 void TileStore::load_color(uint32_t target, const TargetPlane& plane) {
-  if (layout_.color_bytes == 4) {
+  if (layout_.color_bytes == 16) {
+    copy_float_tile<false>(reinterpret_cast<float*>(color_[target].data()), plane, buffers_.x0,
+                           buffers_.y0, layout_.tile_size);
+  } else if (layout_.color_bytes == 4) {
     copy_tile<uint32_t, false>(color_[target].data(), plane, buffers_.x0, buffers_.y0, layout_.tile_size);
   } else {
     copy_tile<uint8_t, false>(reinterpret_cast<uint8_t*>(color_[target].data()), plane, buffers_.x0,
@@ -127,7 +158,10 @@ void TileStore::load_color(uint32_t target, const TargetPlane& plane) {
 }
 
 void TileStore::store_color(uint32_t target, const TargetPlane& plane) const {
-  if (layout_.color_bytes == 4) {
+  if (layout_.color_bytes == 16) {
+    copy_float_tile<true>(reinterpret_cast<float*>(const_cast<uint32_t*>(color_[target].data())), plane,
+                          buffers_.x0, buffers_.y0, layout_.tile_size);
+  } else if (layout_.color_bytes == 4) {
     copy_tile<uint32_t, true>(const_cast<uint32_t*>(color_[target].data()), plane, buffers_.x0,
                               buffers_.y0, layout_.tile_size);
   } else {

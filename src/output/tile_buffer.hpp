@@ -21,7 +21,7 @@ struct TargetPlane {
 
 struct TileLayout {
   uint32_t color_count = 0;
-  uint32_t color_bytes = 4;  // per pixel, shared by all colour targets of a pass
+  uint32_t color_bytes = 4;  // per pixel (1, 4 or 16), shared by all colour targets of a pass
   DepthLayout depth = DepthLayout::kNone;
   uint32_t tile_size = 64;
 };
@@ -34,7 +34,7 @@ class TileStore {
 
   // Points the buffers at the tile with origin (x0, y0).
   void begin_tile(int32_t x0, int32_t y0);
-  void clear_color(uint32_t target, uint32_t value);
+  void clear_color(uint32_t target, const float rgba[4]);
   void clear_depth(float depth, uint8_t stencil);
   // Copy between the tile and the targets' rows, clipped to the target.
   void load_color(uint32_t target, const TargetPlane& plane);

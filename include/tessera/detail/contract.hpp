@@ -22,7 +22,9 @@ inline constexpr int kBlockPixels = 16;
 inline constexpr uint8_t kBlockLaneX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
 inline constexpr uint8_t kBlockLaneY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
 
-enum class ColorLayout : uint8_t { kRGBA8, kR8, kCount };
+// RGBA32F tiles keep each block's 16 pixels as four planes of 16 floats
+// (r, g, b, a), so a step of N lanes stores one vector per channel.
+enum class ColorLayout : uint8_t { kRGBA8, kR8, kRGBA32F, kCount };
 enum class DepthLayout : uint8_t { kNone, kD32F, kD24S8, kCount };
 
 // What a shader declares, reflected from its types at registration.
@@ -103,7 +105,7 @@ struct Block {
 struct TileBuffers {
   int32_t x0 = 0, y0 = 0;        // tile origin in pixels
   uint32_t blocks_x = 0, blocks_y = 0;
-  void* color[kMaxColorTargets] = {};  // uint32_t RGBA8 or uint8_t R8 per pixel
+  void* color[kMaxColorTargets] = {};  // uint32_t RGBA8, uint8_t R8, or 4 float planes per block
   float* depth32 = nullptr;      // D32F
   uint32_t* depth24 = nullptr;   // D24: 24-bit unsigned in a 32-bit lane
   uint8_t* stencil = nullptr;

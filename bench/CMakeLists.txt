@@ -1,0 +1,2 @@
+# Google Benchmark micro-benchmarks of the hot stages (tessera bench covers
+# whole scenes).

@@ -1,0 +1,519 @@
+// Tests of the PNG files (src/present/png.cpp) and of the image comparison
+// helpers the golden tests rely on (tests/support/image_compare.cpp): exact
+// round trips, every bad input giving its error code and a message rather
+// than a crash, and the diff, PSNR and golden-file logic.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "support/image_compare.hpp"
+#include "tessera/image.hpp"
+
+namespace tessera {
+namespace {
+
+namespace fs = std::filesystem;
+using test::compare_images;
+using test::ImageDiff;
+using test::Tolerance;
+
+// A fresh folder per test, removed afterwards; the update-goldens variable
+// is cleared so that a run with it set cannot change what these tests see.
+class ImageFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string(info->test_suite_name()) + "-" + info->name();
+    for (char& c : name) {
+      if (c == '/') c = '_';
+    }
+    dir_ = fs::temp_directory_path() /
+           ("tessera-image-test-" + std::to_string(long(::getpid())) + "-" + name);
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    if (const char* v = std::getenv("TESSERA_UPDATE_GOLDENS")) saved_update_ = std::string(v);
+    ::unsetenv("TESSERA_UPDATE_GOLDENS");
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+    if (saved_update_) ::setenv("TESSERA_UPDATE_GOLDENS", saved_update_->c_str(), 1);
+  }
+  std::string path(const std::string& file) const { return (dir_ / file).string(); }
+
+  fs::path dir_;
+  std::optional<std::string> saved_update_;
+};
+
+// Deterministic bytes covering the whole 0..255 range.
+Image make_noise_image(uint32_t width, uint32_t height, uint32_t channels, uint32_t seed) {
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.channels = channels;
+  image.pixels.resize(size_t(width) * height * channels);
+  uint32_t state = seed * 2654435761u + 1u;
+  for (uint8_t& b : image.pixels) {
+    state = state * 1664525u + 1013904223u;
+    b = uint8_t(state >> 24);
+  }
+  return image;
+}
+
+Image make_flat_image(uint32_t width, uint32_t height, uint32_t channels, uint8_t value) {
+  Image image;
+  image.width = width;
+  image.height = height;
+  image.channels = channels;
+  image.pixels.assign(size_t(width) * height * channels, value);
+  return image;
+}
+
+std::vector<uint8_t> read_bytes(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const std::string& file, const std::vector<uint8_t>& bytes) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+
+// PNG's CRC-32 (ISO 3309, reflected polynomial 0xEDB88320), bit by bit.
+uint32_t crc32(const uint8_t* data, size_t size) {
+  uint32_t crc = 0xFFFFFFFFu;
+  for (size_t i = 0; i < size; ++i) {
+    crc ^= data[i];
+    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+  }
+  return crc ^ 0xFFFFFFFFu;
+}
+
+void put_be32(std::vector<uint8_t>& out, uint32_t v) {
+  for (int shift = 24; shift >= 0; shift -= 8) out.push_back(uint8_t(v >> shift));
+}
+
+// A PNG signature and a valid IHDR for an 8-bit RGBA image of the given
+// size, with no image data: enough for the header check to decide.
+std::vector<uint8_t> png_header_only(uint32_t width, uint32_t height) {
+  std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  put_be32(png, 13);
+  const size_t type_at = png.size();
+  for (char c : {'I', 'H', 'D', 'R'}) png.push_back(uint8_t(c));
+  put_be32(png, width);
+  put_be32(png, height);
+  for (uint8_t b : {8, 6, 0, 0, 0}) png.push_back(b);  // depth, RGBA, deflate, filter, no interlace
+  put_be32(png, crc32(png.data() + type_at, png.size() - type_at));
+  return png;
+}
+
+void expect_error(const Result<Image>& result, ErrorCode code, const std::string& what) {
+  ASSERT_FALSE(result.ok()) << what << ": loaded instead of failing";
+  EXPECT_EQ(result.error().code, code) << what << ": " << result.error().message;
+  EXPECT_FALSE(result.error().message.empty()) << what;
+}
+
+void expect_error(const Status& status, ErrorCode code, const std::string& what) {
+  ASSERT_FALSE(status.ok()) << what << ": saved instead of failing";
+  EXPECT_EQ(status.error().code, code) << what << ": " << status.error().message;
+  EXPECT_FALSE(status.error().message.empty()) << what;
+}
+
+// ---- PNG round trips ----
+
+struct RoundTripCase {
+  uint32_t channels, width, height;
+};
+
+class PngRoundTrip : public ImageFiles, public ::testing::WithParamInterface<RoundTripCase> {};
+
+TEST_P(PngRoundTrip, LoadsBackTheSavedPixelsAsRgba) {
+  const RoundTripCase c = GetParam();
+  const Image saved = make_noise_image(c.width, c.height, c.channels, c.width * 31 + c.channels);
+  const std::string file = path("round.png");
+  Status status = save_png(saved, file);
+  ASSERT_TRUE(status.ok()) << status.error().message;
+
+  Result<Image> loaded = load_png(file);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  ASSERT_EQ(loaded->width, c.width);
+  ASSERT_EQ(loaded->height, c.height);
+  ASSERT_EQ(loaded->channels, 4u);
+  ASSERT_EQ(loaded->pixels.size(), size_t(c.width) * c.height * 4);
+
+  // Grey expands to equal RGB, and images without alpha load opaque.
+  for (size_t i = 0; i < size_t(c.width) * c.height; ++i) {
+    const uint8_t* src = saved.pixels.data() + i * c.channels;
+    const uint8_t* got = loaded->pixels.data() + i * 4;
+    const uint8_t want[4] = {src[0], c.channels == 1 ? src[0] : src[1],
+                             c.channels == 1 ? src[0] : src[2], c.channels == 4 ? src[3] : uint8_t(255)};
+    for (int ch = 0; ch < 4; ++ch) {
+      ASSERT_EQ(got[ch], want[ch]) << "pixel " << i << " channel " << ch;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    ChannelsAndSizes, PngRoundTrip,
+    ::testing::Values(RoundTripCase{1, 1, 1}, RoundTripCase{3, 1, 1}, RoundTripCase{4, 1, 1},
+                      RoundTripCase{1, 37, 5}, RoundTripCase{3, 37, 5}, RoundTripCase{4, 37, 5},
+                      RoundTripCase{4, 5, 37}, RoundTripCase{3, 256, 3}),
+    [](const ::testing::TestParamInfo<RoundTripCase>& param_info) {
+      const RoundTripCase& c = param_info.param;
+      return std::to_string(c.width) + "x" + std::to_string(c.height) + "x" +
+             std::to_string(c.channels);
+    });
+
+// ---- Saving ----
+
+TEST_F(ImageFiles, SaveReplacesAnExistingFileAndLeavesNoTemporary) {
+  const std::string file = path("out.png");
+  ASSERT_TRUE(save_png(make_flat_image(2, 2, 4, 10), file).ok());
+  const Image second = make_noise_image(3, 7, 4, 5);
+  Status status = save_png(second, file);
+  ASSERT_TRUE(status.ok()) << status.error().message;
+
+  Result<Image> loaded = load_png(file);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_TRUE(test::images_identical(*loaded, second));
+
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir_)) names.push_back(entry.path().filename());
+  EXPECT_EQ(names, std::vector<std::string>{"out.png"});
+}
+
+TEST_F(ImageFiles, FailedSaveKeepsTheExistingFile) {
+  const std::string file = path("keep.png");
+  const Image original = make_noise_image(4, 4, 4, 9);
+  ASSERT_TRUE(save_png(original, file).ok());
+
+  Image bad = make_flat_image(4, 4, 4, 0);
+  bad.pixels.pop_back();
+  expect_error(save_png(bad, file), ErrorCode::kInvalidSize, "short pixel buffer");
+
+  Result<Image> loaded = load_png(file);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_TRUE(test::images_identical(*loaded, original));
+}
+
+TEST_F(ImageFiles, SaveIntoAMissingFolderIsAnIoErrorNamingThePath) {
+  const std::string file = path("no/such/folder/out.png");
+  Status status = save_png(make_flat_image(1, 1, 3, 0), file);
+  expect_error(status, ErrorCode::kIo, "missing folder");
+  if (!status.ok()) {
+    EXPECT_NE(status.error().message.find("no/such/folder"), std::string::npos);
+  }
+}
+
+TEST_F(ImageFiles, SaveRejectsBadImagesWithoutWritingAFile) {
+  struct Case {
+    const char* what;
+    Image image;
+    ErrorCode code;
+  };
+  Image mismatched = make_flat_image(5, 3, 3, 1);
+  mismatched.pixels.resize(5 * 3 * 4);
+  Image no_pixels = make_flat_image(2, 2, 4, 0);
+  no_pixels.pixels.clear();
+  Image too_wide = make_flat_image(1, 1, 1, 0);
+  too_wide.width = 16385;
+  const std::vector<Case> cases = {
+      {"zero width", make_flat_image(0, 4, 4, 0), ErrorCode::kInvalidSize},
+      {"zero height", make_flat_image(4, 0, 4, 0), ErrorCode::kInvalidSize},
+      {"pixels for 4 channels in a 3-channel image", mismatched, ErrorCode::kInvalidSize},
+      {"no pixels", no_pixels, ErrorCode::kInvalidSize},
+      {"2 channels", make_flat_image(2, 2, 2, 0), ErrorCode::kInvalidArgument},
+      {"0 channels", make_flat_image(2, 2, 0, 0), ErrorCode::kInvalidArgument},
+      {"16385 wide", too_wide, ErrorCode::kInvalidSize},
+  };
+  for (const Case& c : cases) {
+    const std::string file = path("bad.png");
+    expect_error(save_png(c.image, file), c.code, c.what);
+    EXPECT_FALSE(fs::exists(file)) << c.what;
+  }
+  EXPECT_TRUE(fs::is_empty(dir_)) << "a temporary file was left behind";
+}
+
+// ---- Loading bad input ----
+
+TEST_F(ImageFiles, LoadOfAMissingFileIsAnIoErrorNamingThePath) {
+  const std::string file = path("absent.png");
+  Result<Image> result = load_png(file);
+  expect_error(result, ErrorCode::kIo, "missing file");
+  if (!result.ok()) {
+    EXPECT_NE(result.error().message.find(file), std::string::npos);
+  }
+}
+
+TEST_F(ImageFiles, LoadOfAFolderIsAnIoError) {
+  expect_error(load_png(dir_.string()), ErrorCode::kIo, "folder");
+}
+
+TEST_F(ImageFiles, LoadOfEmptyOrTextFilesIsMalformed) {
+  write_bytes(path("empty.png"), {});
+  expect_error(load_png(path("empty.png")), ErrorCode::kMalformed, "empty file");
+
+  const std::string text = "This is not a PNG file, just some text.\n";
+  write_bytes(path("text.png"), std::vector<uint8_t>(text.begin(), text.end()));
+  expect_error(load_png(path("text.png")), ErrorCode::kMalformed, "text file");
+}
+
+TEST_F(ImageFiles, LoadOfATruncatedPngIsMalformedAtEveryCut) {
+  ASSERT_TRUE(save_png(make_noise_image(37, 5, 4, 3), path("full.png")).ok());
+  const std::vector<uint8_t> full = read_bytes(path("full.png"));
+  ASSERT_GT(full.size(), 100u);
+
+  // Every length from empty up to the start of IEND's CRC: the last 4 bytes
+  // are the one part libspng never reads (a constant after IEND's empty
+  // data), so a file missing only those still loads, with all its pixels.
+  for (size_t cut = 0; cut + 4 < full.size(); ++cut) {
+    std::vector<uint8_t> part(full.begin(), full.begin() + std::ptrdiff_t(cut));
+    write_bytes(path("cut.png"), part);
+    expect_error(load_png(path("cut.png")), ErrorCode::kMalformed,
+                 "cut at " + std::to_string(cut) + " of " + std::to_string(full.size()));
+  }
+}
+
+TEST_F(ImageFiles, LoadOfACorruptedPngIsMalformed) {
+  ASSERT_TRUE(save_png(make_noise_image(37, 5, 4, 4), path("full.png")).ok());
+  std::vector<uint8_t> bytes = read_bytes(path("full.png"));
+  ASSERT_GT(bytes.size(), 100u);
+  // The middle of the file is IDAT data, so its CRC no longer matches.
+  bytes[bytes.size() / 2] ^= 0x5A;
+  write_bytes(path("corrupt.png"), bytes);
+  expect_error(load_png(path("corrupt.png")), ErrorCode::kMalformed, "flipped IDAT byte");
+
+  std::vector<uint8_t> bad_signature = read_bytes(path("full.png"));
+  bad_signature[1] = 'Q';
+  write_bytes(path("signature.png"), bad_signature);
+  expect_error(load_png(path("signature.png")), ErrorCode::kMalformed, "bad signature");
+}
+
+TEST_F(ImageFiles, LoadOfAPngWithAnyByteFlippedIsMalformed) {
+  ASSERT_TRUE(save_png(make_noise_image(9, 4, 3, 8), path("full.png")).ok());
+  const std::vector<uint8_t> full = read_bytes(path("full.png"));
+
+  // Every chunk carries a CRC and the pixels zlib's Adler-32, so no single
+  // damaged byte goes unnoticed. A damaged width or height in particular is
+  // reported as corruption, not as an oversized image.
+  for (size_t at = 0; at < full.size(); ++at) {
+    std::vector<uint8_t> bytes = full;
+    bytes[at] ^= 0xFF;
+    write_bytes(path("flip.png"), bytes);
+    expect_error(load_png(path("flip.png")), ErrorCode::kMalformed,
+                 "byte " + std::to_string(at) + " of " + std::to_string(full.size()) + " flipped");
+  }
+}
+
+TEST_F(ImageFiles, LoadOfAPngWithGarbageImageDataIsMalformed) {
+  std::vector<uint8_t> png = png_header_only(8, 8);
+  const Image garbage = make_noise_image(100, 1, 1, 11);
+  put_be32(png, uint32_t(garbage.pixels.size()));
+  const size_t type_at = png.size();
+  for (char c : {'I', 'D', 'A', 'T'}) png.push_back(uint8_t(c));
+  png.insert(png.end(), garbage.pixels.begin(), garbage.pixels.end());
+  put_be32(png, crc32(png.data() + type_at, png.size() - type_at));
+  put_be32(png, 0);
+  const uint8_t iend[] = {'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};  // CRC of "IEND"
+  png.insert(png.end(), std::begin(iend), std::end(iend));
+  write_bytes(path("garbage.png"), png);
+  expect_error(load_png(path("garbage.png")), ErrorCode::kMalformed, "random IDAT data");
+}
+
+TEST_F(ImageFiles, LoadRefusesAbsurdDimensionsBeforeDecoding) {
+  write_bytes(path("huge.png"), png_header_only(20000, 20000));
+  expect_error(load_png(path("huge.png")), ErrorCode::kInvalidSize, "20000 x 20000");
+
+  write_bytes(path("wide.png"), png_header_only(16385, 1));
+  expect_error(load_png(path("wide.png")), ErrorCode::kInvalidSize, "16385 x 1");
+
+  write_bytes(path("tall.png"), png_header_only(1, 0x7FFFFFFF));
+  expect_error(load_png(path("tall.png")), ErrorCode::kInvalidSize, "1 x 2^31-1");
+
+  // Within the limits the header passes, and the missing image data is
+  // what fails: the size check did not reject a legitimate size.
+  write_bytes(path("fine.png"), png_header_only(64, 64));
+  expect_error(load_png(path("fine.png")), ErrorCode::kMalformed, "64 x 64 without IDAT");
+}
+
+// ---- compare_images ----
+
+TEST(CompareImages, IdenticalImagesHaveInfinitePsnrAndNoDifference) {
+  const Image a = make_noise_image(16, 8, 4, 1);
+  const ImageDiff diff = compare_images(a, a);
+  ASSERT_TRUE(diff.comparable) << diff.mismatch;
+  EXPECT_TRUE(std::isinf(diff.psnr) && diff.psnr > 0);
+  EXPECT_EQ(diff.max_channel_diff, 0);
+  EXPECT_EQ(diff.share_over(0), 0.0);
+  EXPECT_TRUE(test::within_tolerance(diff, Tolerance{}));
+}
+
+TEST(CompareImages, OnePixelChangedByTen) {
+  const uint32_t w = 16, h = 8;
+  const Image a = make_flat_image(w, h, 4, 100);
+  Image b = a;
+  b.row(2)[3 * 4 + 1] = 110;  // green of pixel (3, 2)
+
+  const ImageDiff diff = compare_images(a, b);
+  ASSERT_TRUE(diff.comparable) << diff.mismatch;
+  const double n = double(w) * h;
+  EXPECT_EQ(diff.max_channel_diff, 10);
+  EXPECT_DOUBLE_EQ(diff.share_over(8), 1.0 / n);
+  EXPECT_EQ(diff.count_over(9), 1u);
+  EXPECT_EQ(diff.share_over(10), 0.0);
+  EXPECT_EQ(diff.pixel_max_diff[2 * w + 3], 10);
+  // MSE over the 3 * n colour samples: one squared error of 100.
+  EXPECT_NEAR(diff.psnr, 10.0 * std::log10(255.0 * 255.0 / (100.0 / (3.0 * n))), 1e-9);
+
+  EXPECT_FALSE(test::within_tolerance(diff, Tolerance{.max_channel_diff = 9}));
+  EXPECT_TRUE(test::within_tolerance(diff, Tolerance{.max_channel_diff = 10}));
+  EXPECT_TRUE(test::within_tolerance(diff, Tolerance{.max_channel_diff = 0, .max_share_over = 1.0 / n}));
+  EXPECT_FALSE(test::within_tolerance(diff, Tolerance{.max_channel_diff = 0, .max_share_over = 0.5 / n}));
+}
+
+TEST(CompareImages, AlphaCountsInMaxDiffButNotPsnr) {
+  const Image a = make_flat_image(4, 4, 4, 200);
+  Image b = a;
+  b.pixels[3] = 0;
+  const ImageDiff diff = compare_images(a, b);
+  ASSERT_TRUE(diff.comparable);
+  EXPECT_EQ(diff.max_channel_diff, 200);
+  EXPECT_TRUE(std::isinf(diff.psnr));
+}
+
+TEST(CompareImages, GreyAndRgbCompareAsRgba) {
+  const Image grey = make_flat_image(3, 2, 1, 77);
+  const Image rgba = make_flat_image(3, 2, 4, 77);
+  Image rgb = make_flat_image(3, 2, 3, 77);
+  EXPECT_EQ(compare_images(grey, rgb).max_channel_diff, 0);
+  // Grey and RGB have an implicit alpha of 255, RGBA here has 77.
+  EXPECT_EQ(compare_images(rgb, rgba).max_channel_diff, 255 - 77);
+  rgb.pixels[0] = 80;
+  EXPECT_EQ(compare_images(grey, rgb).max_channel_diff, 3);
+}
+
+TEST(CompareImages, SizeMismatchIsReportedNotCompared) {
+  const ImageDiff diff = compare_images(make_flat_image(4, 4, 4, 0), make_flat_image(4, 5, 4, 0));
+  EXPECT_FALSE(diff.comparable);
+  EXPECT_NE(diff.mismatch.find("4 x 4"), std::string::npos) << diff.mismatch;
+  EXPECT_NE(diff.mismatch.find("4 x 5"), std::string::npos) << diff.mismatch;
+  EXPECT_EQ(diff.share_over(255), 1.0);
+  EXPECT_FALSE(test::within_tolerance(diff, Tolerance{.max_channel_diff = 255, .max_share_over = 1}));
+
+  Image broken = make_flat_image(4, 4, 4, 0);
+  broken.pixels.resize(10);
+  const ImageDiff bad = compare_images(broken, make_flat_image(4, 4, 4, 0));
+  EXPECT_FALSE(bad.comparable);
+  EXPECT_FALSE(bad.mismatch.empty());
+}
+
+TEST(ImagesIdentical, ReportsTheFirstDifferingPixel) {
+  const Image a = make_noise_image(9, 6, 3, 2);
+  EXPECT_TRUE(test::images_identical(a, a));
+  Image b = a;
+  b.row(4)[5 * 3 + 2] ^= 1;
+  b.row(5)[0] ^= 1;
+  const ::testing::AssertionResult result = test::images_identical(a, b);
+  EXPECT_FALSE(result);
+  const std::string message = result.message();
+  EXPECT_NE(message.find("(5, 4)"), std::string::npos) << message;
+  EXPECT_NE(message.find("2 of 54"), std::string::npos) << message;
+
+  EXPECT_FALSE(test::images_identical(a, make_noise_image(9, 6, 4, 2)));
+}
+
+TEST(DiffImage, AmplifiesDifferencesAndMarksThoseOverToleranceRed) {
+  const Image a = make_flat_image(3, 1, 4, 100);
+  Image b = a;
+  b.pixels[4] = 102;   // pixel 1: difference 2, within tolerance 3
+  b.pixels[8] = 150;   // pixel 2: difference 50, over it
+  const Image d = test::make_diff_image(compare_images(a, b), Tolerance{.max_channel_diff = 3});
+  ASSERT_EQ(d.width, 3u);
+  ASSERT_EQ(d.channels, 3u);
+  const std::vector<uint8_t> want = {0, 0, 0, 16, 16, 16, 255, 0, 0};
+  EXPECT_EQ(d.pixels, want);
+}
+
+// ---- Golden files ----
+
+TEST_F(ImageFiles, GoldenMissingFailsWithInstructionsAndWritesActual) {
+  const Image actual = make_noise_image(8, 8, 4, 6);
+  const auto result = test::matches_golden_file(actual, dir_ / "golden" / "g.png", dir_ / "out",
+                                                "g", Tolerance{});
+  EXPECT_FALSE(result);
+  const std::string message = result.message();
+  EXPECT_NE(message.find("TESSERA_UPDATE_GOLDENS=1"), std::string::npos) << message;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "g.actual.png")) << message;
+  EXPECT_FALSE(fs::exists(dir_ / "golden" / "g.png"));
+}
+
+TEST_F(ImageFiles, GoldenUpdateWritesThenMatchesThenCatchesAChange) {
+  const Image actual = make_noise_image(20, 10, 4, 7);
+  const fs::path golden = dir_ / "golden" / "scene" / "a.png";
+  ::setenv("TESSERA_UPDATE_GOLDENS", "1", 1);
+  const auto written = test::matches_golden_file(actual, golden, dir_ / "out", "scene/a", {});
+  ::unsetenv("TESSERA_UPDATE_GOLDENS");
+  ASSERT_TRUE(written) << written.message();
+  ASSERT_TRUE(fs::exists(golden));
+
+  EXPECT_TRUE(test::matches_golden_file(actual, golden, dir_ / "out", "scene/a", {}));
+  EXPECT_FALSE(fs::exists(dir_ / "out")) << "a passing check wrote output";
+
+  Image changed = actual;
+  changed.row(3)[4 * 4] ^= 0x40;  // one pixel off by 64 in red
+  const Tolerance loose{.max_channel_diff = 64};
+  EXPECT_TRUE(test::matches_golden_file(changed, golden, dir_ / "out", "scene/a", loose));
+  const Tolerance one_pixel{.max_channel_diff = 2, .max_share_over = 1.0 / 200};
+  EXPECT_TRUE(test::matches_golden_file(changed, golden, dir_ / "out", "scene/a", one_pixel));
+
+  const auto failed = test::matches_golden_file(changed, golden, dir_ / "out", "scene/a", {});
+  EXPECT_FALSE(failed);
+  const std::string message = failed.message();
+  EXPECT_NE(message.find("PSNR"), std::string::npos) << message;
+  EXPECT_NE(message.find("max channel diff 64"), std::string::npos) << message;
+  EXPECT_NE(message.find("1 of 200 pixels"), std::string::npos) << message;
+  const fs::path actual_out = dir_ / "out" / "scene" / "a.actual.png";
+  const fs::path diff_out = dir_ / "out" / "scene" / "a.diff.png";
+  EXPECT_NE(message.find(actual_out.string()), std::string::npos) << message;
+  EXPECT_NE(message.find(diff_out.string()), std::string::npos) << message;
+
+  Result<Image> saved_actual = load_png(actual_out.string());
+  ASSERT_TRUE(saved_actual.ok()) << saved_actual.error().message;
+  EXPECT_TRUE(test::images_identical(*saved_actual, changed));
+  Result<Image> diff = load_png(diff_out.string());
+  ASSERT_TRUE(diff.ok()) << diff.error().message;
+  const uint8_t* marked = diff->row(3) + 4 * 4;
+  EXPECT_EQ(marked[0], 255);
+  EXPECT_EQ(marked[1], 0);
+  EXPECT_EQ(diff->row(0)[0], 0);
+}
+
+TEST_F(ImageFiles, GoldenOfTheWrongSizeFails) {
+  const fs::path golden = dir_ / "g.png";
+  ASSERT_TRUE(save_png(make_flat_image(4, 4, 4, 0), golden.string()).ok());
+  const auto result =
+      test::matches_golden_file(make_flat_image(4, 3, 4, 0), golden, dir_ / "out", "g", {});
+  EXPECT_FALSE(result);
+  EXPECT_NE(std::string(result.message()).find("sizes differ"), std::string::npos)
+      << result.message();
+}
+
+TEST_F(ImageFiles, MatchesGoldenLooksInTheGoldenFolder) {
+  const std::string name = "image_test-no-such-golden";
+  const auto result = test::matches_golden(make_flat_image(2, 2, 4, 0), name, {});
+  EXPECT_FALSE(result);
+  const std::string expected_path = std::string(TESSERA_GOLDEN_DIR) + "/" + name + ".png";
+  EXPECT_NE(std::string(result.message()).find(expected_path), std::string::npos)
+      << result.message();
+}
+
+}  // namespace
+}  // namespace tessera

@@ -1,0 +1,124 @@
+// Device-driving helpers for tests (render_helpers.hpp).
+#include "support/render_helpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+namespace tessera::test {
+
+Mat4f window_to_clip(uint32_t width, uint32_t height) {
+  Mat4f m;
+  m.m[0][0] = 2.0f / float(width);
+  m.m[3][0] = -1.0f;
+  m.m[1][1] = -2.0f / float(height);
+  m.m[3][1] = 1.0f;
+  return m;
+}
+
+uint32_t rgba8_at(const std::vector<std::byte>& pixels, uint32_t width, uint32_t x, uint32_t y) {
+  uint32_t v;
+  std::memcpy(&v, pixels.data() + (size_t(y) * width + x) * 4, 4);
+  return v;
+}
+
+float rgba32f_at(const std::vector<std::byte>& pixels, uint32_t width, uint32_t x, uint32_t y, int c) {
+  float v;
+  std::memcpy(&v, pixels.data() + ((size_t(y) * width + x) * 4 + size_t(c)) * 4, 4);
+  return v;
+}
+
+Rendered render(Device& device, const TargetSpec& target, std::span<const DrawSpec> draws) {
+  Rendered out;
+  std::vector<Texture> colors;
+  for (uint32_t i = 0; i < target.color_count; ++i) {
+    auto t = device.create_texture({.width = target.width, .height = target.height, .format = target.color});
+    if (!t) {
+      ADD_FAILURE() << "create_texture: " << t.error().message;
+      return out;
+    }
+    colors.push_back(*t);
+  }
+  Texture depth{};
+  if (target.depth != Format::kUndefined) {
+    auto t = device.create_texture({.width = target.width, .height = target.height, .format = target.depth});
+    if (!t) {
+      ADD_FAILURE() << "create_texture: " << t.error().message;
+      return out;
+    }
+    depth = *t;
+  }
+  PassDesc pass;
+  pass.color_count = target.color_count;
+  for (uint32_t i = 0; i < target.color_count; ++i)
+    pass.color[i] = {.texture = colors[i], .clear = true, .clear_color = target.clear_color};
+  pass.depth = {.texture = depth, .clear = true, .clear_depth = target.clear_depth};
+  pass.viewport = target.viewport;
+  pass.scissor = target.scissor;
+
+  std::vector<Buffer> buffers;
+  std::vector<Pipeline> pipes;
+  auto fail = [&](const char* what, const Error& e) {
+    ADD_FAILURE() << what << ": " << e.message;
+    return out;
+  };
+  if (Status s = device.begin_pass(pass); !s) return fail("begin_pass", s.error());
+  for (const DrawSpec& d : draws) {
+    auto pipe = device.create_pipeline(d.program, d.pipeline);
+    if (!pipe) return fail("create_pipeline", pipe.error());
+    pipes.push_back(*pipe);
+    DrawDesc dd;
+    dd.uniforms = as_bytes(d.uniforms);
+    dd.first = d.first;
+    dd.base_vertex = d.base_vertex;
+    dd.instance_count = d.instance_count;
+    if (!d.vertices.empty()) {
+      auto vb = device.create_buffer({std::as_bytes(std::span(d.vertices))});
+      if (!vb) return fail("create_buffer", vb.error());
+      buffers.push_back(*vb);
+      dd.vertex_buffers[0] = {*vb, 0};
+    }
+    if (!d.instances.empty()) {
+      auto ib = device.create_buffer({std::as_bytes(std::span(d.instances))});
+      if (!ib) return fail("create_buffer", ib.error());
+      buffers.push_back(*ib);
+      dd.vertex_buffers[1] = {*ib, 0};
+    }
+    uint32_t n = 0;
+    if (!d.indices.empty()) {
+      std::vector<uint16_t> i16(d.indices.begin(), d.indices.end());
+      auto ib = d.index_type == IndexType::kUint16 ? device.create_buffer({std::as_bytes(std::span(i16))})
+                                                   : device.create_buffer({std::as_bytes(std::span(d.indices))});
+      if (!ib) return fail("create_buffer", ib.error());
+      buffers.push_back(*ib);
+      dd.index_buffer = *ib;
+      dd.index_type = d.index_type;
+      n = uint32_t(d.indices.size());
+    } else {
+      const uint32_t stride = d.pipeline.bindings[0].stride ? d.pipeline.bindings[0].stride / 4 : kPosColorFloats;
+      n = uint32_t(d.vertices.size() / stride);
+    }
+    dd.count = d.count ? d.count : n - d.first;
+    if (Status s = device.draw(*pipe, dd); !s) return fail("draw", s.error());
+  }
+  device.reset_stats();
+  if (Status s = device.end_pass(); !s) return fail("end_pass", s.error());
+  out.stats = device.stats();
+  const size_t bpp = bytes_per_pixel(target.color);
+  for (Texture t : colors) {
+    std::vector<std::byte> px(size_t(target.width) * target.height * bpp);
+    if (Status s = device.read_texture(t, px); !s) return fail("read_texture", s.error());
+    out.color.push_back(std::move(px));
+    (void)device.destroy(t);
+  }
+  if (depth.valid()) {
+    out.depth.resize(size_t(target.width) * target.height * 4);
+    if (Status s = device.read_texture(depth, out.depth); !s) return fail("read_texture", s.error());
+    (void)device.destroy(depth);
+  }
+  for (Buffer b : buffers) (void)device.destroy(b);
+  for (Pipeline p : pipes) (void)device.destroy(p);
+  return out;
+}
+
+}  // namespace tessera::test

@@ -1,0 +1,62 @@
+// Test helpers that drive a Device end to end: upload vertices and indices,
+// draw with one of the test shaders, and read the targets back, so each
+// test states only its geometry and what it expects.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "support/test_shaders.hpp"
+#include "tessera/device.hpp"
+
+namespace tessera::test {
+
+struct DrawSpec {
+  Program program;
+  PipelineDesc pipeline{};
+  std::vector<float> vertices;      // interleaved floats, binding 0
+  std::vector<float> instances;     // per-instance floats, binding 1 (Instanced shader)
+  std::vector<uint32_t> indices;    // empty: not indexed
+  IndexType index_type = IndexType::kUint32;
+  uint32_t first = 0;
+  uint32_t count = 0;               // 0: all indices or vertices
+  int32_t base_vertex = 0;
+  uint32_t instance_count = 1;
+  TestUniforms uniforms{};
+};
+
+struct TargetSpec {
+  uint32_t width = 64, height = 64;
+  Format color = Format::kRGBA8_UNORM;
+  uint32_t color_count = 1;
+  Format depth = Format::kUndefined;
+  std::array<float, 4> clear_color{0, 0, 0, 0};
+  float clear_depth = 1.0f;
+  Viewport viewport{};
+  Scissor scissor{};
+};
+
+struct Rendered {
+  std::vector<std::vector<std::byte>> color;  // per target, as read_texture gives it
+  std::vector<std::byte> depth;
+  FrameStats stats;
+};
+
+// Floats per vertex of the {Vec4 pos, Vec4 color} shaders.
+inline constexpr uint32_t kPosColorFloats = 8;
+
+// Renders the draws in one pass; fails the calling test (ADD_FAILURE) and
+// returns empty targets when the device reports an error.
+Rendered render(Device& device, const TargetSpec& target, std::span<const DrawSpec> draws);
+
+// An orthographic matrix mapping window pixels (x right, y down, origin at
+// the top left of a width x height target) to clip space, z passed through.
+Mat4f window_to_clip(uint32_t width, uint32_t height);
+
+// RGBA8 pixel (x, y) of a read-back colour target.
+uint32_t rgba8_at(const std::vector<std::byte>& pixels, uint32_t width, uint32_t x, uint32_t y);
+// RGBA32F pixel (x, y) channel c.
+float rgba32f_at(const std::vector<std::byte>& pixels, uint32_t width, uint32_t x, uint32_t y, int c);
+
+}  // namespace tessera::test

@@ -1,0 +1,201 @@
+// The test shaders (test_shaders.hpp), one translation unit for all targets.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "support/test_shaders.cpp"
+#include <hwy/foreach_target.h>
+
+#include "support/test_shaders.hpp"
+#include "tessera/shader.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace tessera::test::HWY_NAMESPACE {
+using namespace tessera::HWY_NAMESPACE;
+
+template <class D>
+struct PosColor {
+  Vec4<D> pos;
+  Vec4<D> color;
+};
+
+template <template <class> class Qualifier>
+struct ColorShader {
+  using Uniforms = TestUniforms;
+  template <class D>
+  using Attributes = PosColor<D>;
+  template <class D>
+  struct Varyings {
+    Qualifier<Vec4<D>> color;
+  };
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
+    out.color = in.color;
+    return u.mvp * in.pos;
+  }
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
+    FragmentOut<D> out;
+    out.color[0] = in.color;
+    return out;
+  }
+};
+
+template <class T>
+using SmoothOf = T;
+using ClipColor = ColorShader<SmoothOf>;
+using FlatColor = ColorShader<Flat>;
+using NoPerspColor = ColorShader<NoPerspective>;
+
+struct Probe {
+  using Uniforms = TestUniforms;
+  static constexpr ShaderFeatures kFeatures{.color_outputs = 3};
+  template <class D>
+  using Attributes = PosColor<D>;
+  template <class D>
+  struct Varyings {
+    Vec4<D> smooth;
+    NoPerspective<Vec4<D>> linear;
+    Flat<Vec4<D>> flat;
+  };
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
+    out.smooth = in.color;
+    out.linear = in.color;
+    out.flat = in.color;
+    return u.mvp * in.pos;
+  }
+  template <class D>
+  static FragmentOut<D, 3> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
+    FragmentOut<D, 3> out;
+    out.color[0] = in.smooth;
+    out.color[1] = in.linear;
+    out.color[2] = in.flat;
+    return out;
+  }
+};
+
+struct Derivs {
+  using Uniforms = TestUniforms;
+  template <class D>
+  using Attributes = PosColor<D>;
+  template <class D>
+  struct Varyings {
+    Vec4<D> v;
+  };
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
+    out.v = in.color;
+    return u.mvp * in.pos;
+  }
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
+    FragmentOut<D> out;
+    out.color[0] = Vec4<D>(dFdx(in.v.x), dFdy(in.v.x), dFdx(in.v.y), dFdy(in.v.y));
+    return out;
+  }
+};
+
+struct Discard {
+  using Uniforms = TestUniforms;
+  static constexpr ShaderFeatures kFeatures{.discards = true};
+  template <class D>
+  using Attributes = PosColor<D>;
+  template <class D>
+  struct Varyings {
+    Vec4<D> color;
+  };
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
+    out.color = in.color;
+    return u.mvp * in.pos;
+  }
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms& u) {
+    FragmentOut<D> out;
+    out.color[0] = in.color;
+    out.discard = in.color.x < Float<D>(u.params.x);
+    return out;
+  }
+};
+
+struct DepthOut {
+  using Uniforms = TestUniforms;
+  static constexpr ShaderFeatures kFeatures{.writes_depth = true};
+  template <class D>
+  using Attributes = PosColor<D>;
+  template <class D>
+  struct Varyings {
+    Vec4<D> color;
+  };
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
+    out.color = in.color;
+    return u.mvp * in.pos;
+  }
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
+    FragmentOut<D> out;
+    out.color[0] = in.color;
+    out.depth = in.color.w;
+    return out;
+  }
+};
+
+struct Instanced {
+  using Uniforms = TestUniforms;
+  template <class D>
+  struct Attributes {
+    Vec4<D> pos;
+    Vec4<D> color;
+    Vec4<D> offset;
+  };
+  template <class D>
+  struct Varyings {
+    Vec4<D> color;
+  };
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
+    out.color = in.color;
+    return u.mvp * Vec4<D>(in.pos.xyz() + in.offset.xyz(), in.pos.w);
+  }
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
+    FragmentOut<D> out;
+    out.color[0] = in.color;
+    return out;
+  }
+};
+
+struct Solid {
+  using Uniforms = TestUniforms;
+  template <class D>
+  struct Attributes {
+    Vec4<D> pos;
+  };
+  template <class D>
+  struct Varyings {};
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>&) {
+    return u.mvp * in.pos;
+  }
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>& frag, const Varyings<D>&, const Uniforms& u) {
+    FragmentOut<D> out;
+    out.color[0] = Vec4<D>(u.color);
+    if (u.params.x != 0.0f) {
+      out.color[0] = select(frag.front_facing, Vec4<D>(Vec4f{1, 0, 0, 1}), Vec4<D>(Vec4f{0, 0, 1, 1}));
+    }
+    return out;
+  }
+};
+
+}  // namespace tessera::test::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+TESSERA_REGISTER_SHADER(tessera::test, ClipColor)
+TESSERA_REGISTER_SHADER(tessera::test, FlatColor)
+TESSERA_REGISTER_SHADER(tessera::test, NoPerspColor)
+TESSERA_REGISTER_SHADER(tessera::test, Probe)
+TESSERA_REGISTER_SHADER(tessera::test, Derivs)
+TESSERA_REGISTER_SHADER(tessera::test, Discard)
+TESSERA_REGISTER_SHADER(tessera::test, DepthOut)
+TESSERA_REGISTER_SHADER(tessera::test, Instanced)
+TESSERA_REGISTER_SHADER(tessera::test, Solid)

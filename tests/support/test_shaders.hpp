@@ -1,0 +1,37 @@
+// Shaders the tests draw with, compiled for every SIMD target
+// (test_shaders.cpp). Positions are multiplied by TestUniforms::mvp; tests
+// that work in clip or window space pass the identity or an ortho matrix.
+#pragma once
+
+#include "tessera/math.hpp"
+#include "tessera/program.hpp"
+
+namespace tessera::test {
+
+struct TestUniforms {
+  Mat4f mvp;
+  Vec4f color{1, 1, 1, 1};
+  Vec4f params{0, 0, 0, 0};
+};
+
+// Attributes {Vec4 pos, Vec4 color}; smooth colour out.
+Program ClipColor_program();
+// The same with the colour Flat (provoking vertex) or NoPerspective.
+Program FlatColor_program();
+Program NoPerspColor_program();
+// Attributes {Vec4 pos, Vec4 value}; three outputs: value smooth,
+// no-perspective and flat (for RGBA32F targets).
+Program Probe_program();
+// Attributes {Vec4 pos, Vec4 value}; out (dFdx v.x, dFdy v.x, dFdx v.y, dFdy v.y).
+Program Derivs_program();
+// Attributes {Vec4 pos, Vec4 color}; discards where color.x < params.x.
+Program Discard_program();
+// Attributes {Vec4 pos, Vec4 color}; writes depth = color.w, colour = color.
+Program DepthOut_program();
+// Attributes {Vec4 pos, Vec4 color, Vec4 offset (per instance)}; pos + offset.
+Program Instanced_program();
+// Attributes {Vec4 pos}; uniform colour; red when front-facing, blue when
+// back-facing if params.x != 0.
+Program Solid_program();
+
+}  // namespace tessera::test
