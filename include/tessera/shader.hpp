@@ -695,7 +695,8 @@ Float<D> reduce(Float<D> x, hn::Vec<hn::RebindToSigned<D>>* quadrant) {
 template <class D>
 Float<D> sin_poly(Float<D> r) {
   Float<D> r2 = r * r;
-  Float<D> p(-1.0f / 5040.0f);
+  Float<D> p(1.0f / 362880.0f);
+  p = p * r2 + Float<D>(-1.0f / 5040.0f);
   p = p * r2 + Float<D>(1.0f / 120.0f);
   p = p * r2 + Float<D>(-1.0f / 6.0f);
   return r + r * r2 * p;
@@ -916,6 +917,12 @@ void run_vertex(const VertexJob& job) {
   }
 }
 
+inline constexpr int32_t kSubpixelStep = 256;  // 8 sub-pixel bits (src/setup)
+
+inline float c0_of(const TriangleSetup& tri, uint32_t k) {
+  return k == 0 ? tri.z.f0 : k == 1 ? tri.inv_w.f0 : tri.varyings()[k - 2].f0;
+}
+
 // Per-lane pixel centres of the block layout (contract.hpp) and the
 // coverage bit of each lane.
 struct BlockLanes {
@@ -923,6 +930,8 @@ struct BlockLanes {
                                               0.5f, 1.5f, 0.5f, 1.5f, 2.5f, 3.5f, 2.5f, 3.5f};
   alignas(64) static constexpr float y[16] = {0.5f, 0.5f, 1.5f, 1.5f, 0.5f, 0.5f, 1.5f, 1.5f,
                                               2.5f, 2.5f, 3.5f, 3.5f, 2.5f, 2.5f, 3.5f, 3.5f};
+  alignas(64) static constexpr int32_t ix[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
+  alignas(64) static constexpr int32_t iy[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
   alignas(64) static constexpr int32_t bit[16] = {1 << 0,  1 << 1,  1 << 2,  1 << 3,
                                                   1 << 4,  1 << 5,  1 << 6,  1 << 7,
                                                   1 << 8,  1 << 9,  1 << 10, 1 << 11,
@@ -969,8 +978,14 @@ inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE:
 
 // Fragment kernel: for each block a triangle covers in a tile, N lanes per
 // step: interpolate depth, test early where the shader allows, interpolate
-// the varyings (v = (v/w plane) / (1/w plane) for smooth ones), shade, test
-// late where it must, write depth and colour under the live mask.
+// the varyings (smooth ones as (v/w) / (1/w)), shade, test late where it
+// must, write depth and colour under the live mask.
+//
+// Every interpolant k is c0 + c1 * P + c2 * Q per lane: with exact
+// barycentrics (contract.hpp) c0 = f0, (c1, c2) = (d1, d2) and (P, Q) the
+// barycentrics of vertices 1 and 2 from the integer edge values; otherwise
+// c0 is the plane's value at the block origin (in double), (c1, c2) its
+// slopes and (P, Q) the lane's pixel-centre offset in the block.
 template <class S, ColorLayout CL, DepthLayout DL>
 void run_fragment(const FragmentJob& job) {
   using T = ShaderTypes<S>;
@@ -989,7 +1004,28 @@ void run_fragment(const FragmentJob& job) {
   const FragmentState& st = *job.state;
   TileBuffers& tile = *job.tile;
   const auto& uniforms = *reinterpret_cast<const typename T::Uniforms*>(job.uniforms);
-  const Plane* vplanes = tri.varyings();
+  const bool bary = (tri.flags & kTriangleExactBarycentrics) != 0;
+  const uint32_t count = 2 + tri.varying_count;  // z, 1/w, then the varyings
+  float c0[2 + kMaxVaryingComponents], c1[2 + kMaxVaryingComponents], c2[2 + kMaxVaryingComponents];
+  double slope_x[2 + kMaxVaryingComponents], slope_y[2 + kMaxVaryingComponents];
+  {
+    const Interpolant* vin = tri.varyings();
+    const double inv_det = 1.0 / (double(tri.dx1) * tri.dy2 - double(tri.dx2) * tri.dy1);
+    for (uint32_t k = 0; k < count; ++k) {
+      const Interpolant& f = k == 0 ? tri.z : k == 1 ? tri.inv_w : vin[k - 2];
+      c0[k] = f.f0;
+      slope_x[k] = (double(f.d1) * tri.dy2 - double(f.d2) * tri.dy1) * inv_det;
+      slope_y[k] = (double(f.d2) * tri.dx1 - double(f.d1) * tri.dx2) * inv_det;
+      c1[k] = bary ? f.d1 : float(slope_x[k]);
+      c2[k] = bary ? f.d2 : float(slope_y[k]);
+    }
+  }
+  // Barycentric steps: edge e's value at a lane is its value at the block's
+  // first sample plus A*256*lx + B*256*ly, all within 32 bits (contract.hpp).
+  const int32_t step_a0 = tri.edge_a[0] * kSubpixelStep, step_b0 = tri.edge_b[0] * kSubpixelStep;
+  const int32_t step_a2 = tri.edge_a[2] * kSubpixelStep, step_b2 = tri.edge_b[2] * kSubpixelStep;
+  const int32_t unbias0 = (tri.flags & (kTriangleTopLeftEdge0 << 0)) ? 0 : 1;
+  const int32_t unbias2 = (tri.flags & (kTriangleTopLeftEdge0 << 2)) ? 0 : 1;
   const bool depth_on = DL != DepthLayout::kNone && st.depth_test;
   const bool depth_write = depth_on && st.depth_write;
   const auto m_less = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, st.depth_less ? -1 : 0)));
@@ -1002,22 +1038,39 @@ void run_fragment(const FragmentJob& job) {
   for (uint32_t bi = 0; bi < job.block_count; ++bi) {
     const Block blk = job.blocks[bi];
     const size_t block_index = size_t(blk.by) * tile.blocks_x + blk.bx;
-    // Pixel-centre offsets from the reference point; the integer part is exact.
-    const float bx = float(tile.x0 + int32_t(blk.bx) * kBlockSize) - tri.x0;
-    const float by = float(tile.y0 + int32_t(blk.by) * kBlockSize) - tri.y0;
+    // The block origin in pixels and relative to vertex 0 (both exact).
+    const int32_t px = tile.x0 + int32_t(blk.bx) * kBlockSize, py = tile.y0 + int32_t(blk.by) * kBlockSize;
+    const float bx = float(px) - tri.x0, by = float(py) - tri.y0;
+    int32_t e0_origin = 0, e2_origin = 0;
+    if (bary) {
+      const int64_t sx = int64_t(px) * kSubpixelStep + kSubpixelStep / 2;
+      const int64_t sy = int64_t(py) * kSubpixelStep + kSubpixelStep / 2;
+      e0_origin = int32_t(int64_t(tri.edge_a[0]) * sx + int64_t(tri.edge_b[0]) * sy + tri.edge_c[0] + unbias0);
+      e2_origin = int32_t(int64_t(tri.edge_a[2]) * sx + int64_t(tri.edge_b[2]) * sy + tri.edge_c[2] + unbias2);
+    } else {
+      for (uint32_t k = 0; k < count; ++k)
+        c0[k] = float(double(c0_of(tri, k)) + slope_x[k] * bx + slope_y[k] * by);
+    }
     bool wrote_depth = false;
     for (size_t step = 0; step < 16; step += N) {
       const size_t index = block_index * kBlockPixels + step;
       auto covered = hn::RebindMask(
           d, hn::TestBit(hn::Set(di, int32_t(blk.mask)), hn::Load(di, lanes::bit + step)));
       if (hn::AllFalse(d, covered)) continue;
-      Float<Lanes> xr = hn::Add(hn::Set(d, bx), hn::Load(d, lanes::x + step));
-      Float<Lanes> yr = hn::Add(hn::Set(d, by), hn::Load(d, lanes::y + step));
-      auto plane = [&](const Plane& p) {
-        return Float<Lanes>(p.c) + Float<Lanes>(p.a) * xr + Float<Lanes>(p.b) * yr;
-      };
+      const Float<Lanes> lx(hn::Load(d, lanes::x + step)), ly(hn::Load(d, lanes::y + step));
+      Float<Lanes> P = lx, Q = ly;
+      if (bary) {
+        const auto ix = hn::Load(di, lanes::ix + step), iy = hn::Load(di, lanes::iy + step);
+        const auto e0 = hn::Add(hn::Set(di, e0_origin),
+                                hn::Add(hn::Mul(hn::Set(di, step_a0), ix), hn::Mul(hn::Set(di, step_b0), iy)));
+        const auto e2 = hn::Add(hn::Set(di, e2_origin),
+                                hn::Add(hn::Mul(hn::Set(di, step_a2), ix), hn::Mul(hn::Set(di, step_b2), iy)));
+        P = Float<Lanes>(hn::ConvertTo(d, e2)) * tri.inv_area2;  // vertex 1
+        Q = Float<Lanes>(hn::ConvertTo(d, e0)) * tri.inv_area2;  // vertex 2
+      }
+      auto value = [&](uint32_t k) { return Float<Lanes>(c0[k]) + Float<Lanes>(c1[k]) * P + Float<Lanes>(c2[k]) * Q; };
       // Window depth, clamped to [0, 1] as the depth range requires.
-      Float<Lanes> z = plane(tri.z);
+      Float<Lanes> z = value(0);
       z = hn::Min(hn::Max(z.v, hn::Zero(d)), hn::Set(d, 1.0f));
 
       auto live = covered;
@@ -1063,25 +1116,25 @@ void run_fragment(const FragmentJob& job) {
 
       // Shade every lane of the quads (helper lanes included) so that
       // derivatives are defined at triangle edges.
-      Float<Lanes> inv_w = plane(tri.inv_w);
+      Float<Lanes> inv_w = value(1);
       Float<Lanes> w = Float<Lanes>(1.0f) / inv_w;
       typename T::Varyings vars;
-      const Plane* vp = vplanes;
+      uint32_t k = 2;
       for_each_field(vars, [&](auto& field) {
         constexpr int n = components_of_field<decltype(field)>();
         constexpr Interp mode = interp_of<std::remove_cvref_t<decltype(field)>>();
-        for (int c = 0; c < n; ++c, ++vp) {
+        for (int c = 0; c < n; ++c, ++k) {
           if constexpr (mode == Interp::kFlat) {
-            field[c] = Float<Lanes>(vp->c);
+            field[c] = Float<Lanes>(tri.varyings()[k - 2].f0);
           } else if constexpr (mode == Interp::kNoPerspective) {
-            field[c] = plane(*vp);
+            field[c] = value(k);
           } else {
-            field[c] = plane(*vp) * w;
+            field[c] = value(k) * w;
           }
         }
       });
       FragmentIn<Lanes> in;
-      in.frag_coord = Vec4<Lanes>(xr + Float<Lanes>(tri.x0), yr + Float<Lanes>(tri.y0), z, inv_w);
+      in.frag_coord = Vec4<Lanes>(lx + Float<Lanes>(bx + tri.x0), ly + Float<Lanes>(by + tri.y0), z, inv_w);
       in.front_facing = front;
       auto out = S::fragment(in, vars, uniforms);
       shaded += hn::CountTrue(d, live);

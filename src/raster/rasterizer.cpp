@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdlib>
 
 #include "setup/triangle_setup.hpp"
@@ -56,21 +57,20 @@ uint16_t edge_mask_64(int64_t e_origin, int32_t a, int32_t b) {
 }
 
 // The triangle's smallest and largest depth over a block's pixel centres,
-// evaluated as the fragment kernel does, then widened by a margin that
-// covers float rounding.
+// in double along its plane, widened by a margin above the float rounding
+// of the fragment kernel's own evaluation (which grows with the slope).
 void block_depth_bounds(const TriangleSetup& tri, int32_t px, int32_t py, float* lo, float* hi) {
-  const float bx = float(px) - tri.x0, by = float(py) - tri.y0;
-  float zmin = 0, zmax = 0;
+  const double bx = double(px) - tri.x0, by = double(py) - tri.y0;
+  double zmin = 0, zmax = 0;
   for (int c = 0; c < 4; ++c) {
-    float xr = bx + ((c & 1) ? 3.5f : 0.5f);
-    float yr = by + ((c & 2) ? 3.5f : 0.5f);
-    float z = tri.z.c + tri.z.a * xr + tri.z.b * yr;
+    const double xr = bx + ((c & 1) ? 3.5 : 0.5), yr = by + ((c & 2) ? 3.5 : 0.5);
+    const double z = tri.z.f0 + double(tri.z_dx) * xr + double(tri.z_dy) * yr;
     if (c == 0 || z < zmin) zmin = z;
     if (c == 0 || z > zmax) zmax = z;
   }
-  constexpr float kMargin = 1.0f / (1 << 20);
-  *lo = std::clamp(zmin, 0.0f, 1.0f) - kMargin;
-  *hi = std::clamp(zmax, 0.0f, 1.0f) + kMargin;
+  const double margin = (1.0 + 4.0 * (std::fabs(tri.z_dx) + std::fabs(tri.z_dy))) / double(1 << 20);
+  *lo = float(std::clamp(zmin, 0.0, 1.0) - margin);
+  *hi = float(std::clamp(zmax, 0.0, 1.0) + margin);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace tessera::detail {
 
@@ -104,6 +105,7 @@ SetupResult setup_triangle(const WinVertex v_in[3], const SetupParams& params, b
   // A = y_i - y_j, B = x_j - x_i, positive inside. Top-left edges (D3D's rule
   // in y-down space: dy < 0, or dy == 0 and dx > 0) include E == 0; the others
   // need E >= 1, folded into C so the test is E >= 0 everywhere.
+  uint32_t flags = front ? kTriangleFrontFacing : 0;
   for (int i = 0; i < 3; ++i) {
     int j = (i + 1) % 3;
     int32_t a = y[i] - y[j];
@@ -113,47 +115,60 @@ SetupResult setup_triangle(const WinVertex v_in[3], const SetupParams& params, b
     out->edge_a[i] = a;
     out->edge_b[i] = b;
     out->edge_c[i] = -(int64_t(a) * x[i] + int64_t(b) * y[i]) - (top_left ? 0 : 1);
+    if (top_left) flags |= kTriangleTopLeftEdge0 << i;
   }
+  // Exact barycentrics when the edge values of every block touching the
+  // triangle fit 32 bits (contract.hpp).
+  constexpr int64_t kSpan = 3 * kSubpixelScale;
+  const int64_t limit = int64_t(1) << 31;
+  auto edge_span = [&](int e) {
+    return kSpan * (std::abs(int64_t(out->edge_a[e])) + std::abs(int64_t(out->edge_b[e])));
+  };
+  if (area2 + edge_span(0) < limit && area2 + edge_span(2) < limit) flags |= kTriangleExactBarycentrics;
   out->min_x = int32_t(px0);
   out->min_y = int32_t(py0);
   out->max_x = int32_t(px1);
   out->max_y = int32_t(py1);
 
-  // Planes through the snapped positions, relative to vertex 0, in double:
-  // value(x, y) = c + a (x - x0) + b (y - y0).
+  // Interpolants at the snapped vertices, differences taken in double.
   const WinVertex* v[3] = {&v_in[order[0]], &v_in[order[1]], &v_in[order[2]]};
-  const double x0 = double(x[0]) / kSubpixelScale, y0 = double(y[0]) / kSubpixelScale;
-  const double dx1 = double(x[1] - x[0]) / kSubpixelScale, dy1 = double(y[1] - y[0]) / kSubpixelScale;
-  const double dx2 = double(x[2] - x[0]) / kSubpixelScale, dy2 = double(y[2] - y[0]) / kSubpixelScale;
-  const double inv_det = 1.0 / (dx1 * dy2 - dx2 * dy1);
-  auto plane = [&](double f0, double f1, double f2) {
-    double d1 = f1 - f0, d2 = f2 - f0;
-    Plane p;
-    p.a = float((d1 * dy2 - d2 * dy1) * inv_det);
-    p.b = float((d2 * dx1 - d1 * dx2) * inv_det);
-    p.c = float(f0);
-    return p;
+  out->x0 = float(x[0]) / kSubpixelScale;
+  out->y0 = float(y[0]) / kSubpixelScale;
+  out->dx1 = float(x[1] - x[0]) / kSubpixelScale;
+  out->dy1 = float(y[1] - y[0]) / kSubpixelScale;
+  out->dx2 = float(x[2] - x[0]) / kSubpixelScale;
+  out->dy2 = float(y[2] - y[0]) / kSubpixelScale;
+  out->inv_area2 = float(1.0 / double(area2));
+  auto interpolant = [](double f0, double f1, double f2) {
+    return Interpolant{float(f0), float(f1 - f0), float(f2 - f0)};
   };
-  out->x0 = float(x0);
-  out->y0 = float(y0);
-  out->z = plane(v[0]->z, v[1]->z, v[2]->z);
-  out->inv_w = plane(v[0]->inv_w, v[1]->inv_w, v[2]->inv_w);
-  out->flags = front ? kTriangleFrontFacing : 0;
+  out->z = interpolant(v[0]->z, v[1]->z, v[2]->z);
+  out->inv_w = interpolant(v[0]->inv_w, v[1]->inv_w, v[2]->inv_w);
+  // Depth slope per pixel: the plane through the three snapped vertices.
+  {
+    const double dx1 = double(x[1] - x[0]) / kSubpixelScale, dy1 = double(y[1] - y[0]) / kSubpixelScale;
+    const double dx2 = double(x[2] - x[0]) / kSubpixelScale, dy2 = double(y[2] - y[0]) / kSubpixelScale;
+    const double inv_det = 1.0 / (dx1 * dy2 - dx2 * dy1);
+    const double d1 = double(v[1]->z) - v[0]->z, d2 = double(v[2]->z) - v[0]->z;
+    out->z_dx = float((d1 * dy2 - d2 * dy1) * inv_det);
+    out->z_dy = float((d2 * dx1 - d1 * dx2) * inv_det);
+  }
+  out->flags = flags;
   out->varying_count = params.varying_count;
-  Plane* planes = reinterpret_cast<Plane*>(out + 1);
+  Interpolant* values = reinterpret_cast<Interpolant*>(out + 1);
   if (provoking == nullptr) provoking = v_in[0].varyings;
   for (uint32_t k = 0; k < params.varying_count; ++k) {
     switch (params.interp[k]) {
       case Interp::kFlat:
-        planes[k] = Plane{0, 0, provoking[k]};
+        values[k] = Interpolant{provoking[k], 0, 0};
         break;
       case Interp::kNoPerspective:
-        planes[k] = plane(v[0]->varyings[k], v[1]->varyings[k], v[2]->varyings[k]);
+        values[k] = interpolant(v[0]->varyings[k], v[1]->varyings[k], v[2]->varyings[k]);
         break;
       case Interp::kSmooth:
-        planes[k] = plane(double(v[0]->varyings[k]) * v[0]->inv_w,
-                          double(v[1]->varyings[k]) * v[1]->inv_w,
-                          double(v[2]->varyings[k]) * v[2]->inv_w);
+        values[k] = interpolant(double(v[0]->varyings[k]) * v[0]->inv_w,
+                                double(v[1]->varyings[k]) * v[1]->inv_w,
+                                double(v[2]->varyings[k]) * v[2]->inv_w);
         break;
     }
   }

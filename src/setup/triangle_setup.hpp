@@ -1,7 +1,7 @@
 // Stage 6, setup: from window-space vertices to what the rasterizer and the
 // fragment kernel need: positions snapped to 1/256 pixel, the three edge
 // functions with the top-left rule folded in, the pixel bounds inside the
-// scissor, and planes for depth, 1/w and every varying. Lines and points
+// scissor, and interpolants for depth, 1/w and every varying. Lines and points
 // become window-space quads first and share the triangle path. Called by the
 // front end (src/device/front_end.cpp) after clipping and the divide by w.
 #pragma once
@@ -57,7 +57,7 @@ WinVertex to_window(const float* pos_clip, const ViewportTransform& vt, const fl
 // Sets up triangle (v0, v1, v2). Flat varyings take their values from
 // `provoking` (the primitive's first vertex before clipping; null: v0's).
 // `cull` says whether face culling applies (not for the quads of lines and
-// points). Writes a TriangleSetup followed by params.varying_count Planes.
+// points). Writes a TriangleSetup followed by params.varying_count Interpolants.
 SetupResult setup_triangle(const WinVertex v[3], const SetupParams& params, bool cull,
                            const float* provoking, TriangleSetup* out);
 
@@ -67,7 +67,7 @@ SetupResult cull_triangle(const WinVertex v[3], const SetupParams& params);
 
 // Bytes of one TriangleSetup with its varying planes.
 inline size_t setup_bytes(uint32_t varying_count) {
-  return sizeof(TriangleSetup) + varying_count * sizeof(Plane);
+  return sizeof(TriangleSetup) + varying_count * sizeof(Interpolant);
 }
 
 // A 1-pixel-wide line as a parallelogram: offset by half a pixel either side

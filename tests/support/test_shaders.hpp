@@ -30,6 +30,10 @@ Program Discard_program();
 Program DepthOut_program();
 // Attributes {Vec4 pos, Vec4 color, Vec4 offset (per instance)}; pos + offset.
 Program Instanced_program();
+// Attributes {Vec4 pos, Vec4 value}; three outputs: value (no-perspective),
+// (exp2 v.x, log2 v.y, sin v.z, cos v.z), (pow(v.y, v.w), sqrt v.y,
+// inversesqrt v.y, fract v.z): the shading language's own maths, read back.
+Program Funcs_program();
 // Attributes {Vec4 pos}; uniform colour; red when front-facing, blue when
 // back-facing if params.x != 0.
 Program Solid_program();

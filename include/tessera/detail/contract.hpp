@@ -65,34 +65,52 @@ struct VertexJob {
   size_t out_first = 0;
 };
 
-// A plane over the window: value(x, y) = c + a * (x - x0) + b * (y - y0),
-// with (x0, y0) the triangle's reference point (its snapped vertex 0) and
-// x, y a sample position in pixels.
-struct Plane {
-  float a = 0, b = 0, c = 0;
+// A quantity interpolated over a triangle, given at its vertices: f0 at
+// vertex 0 and the differences to vertices 1 and 2. With barycentrics
+// (l1, l2) of a sample, its value is f0 + d1 * l1 + d2 * l2.
+struct Interpolant {
+  float f0 = 0, d1 = 0, d2 = 0;
 };
 
 inline constexpr uint32_t kTriangleFrontFacing = 1u << 0;
+// Barycentrics come from exact 32-bit edge values (see TriangleSetup).
+inline constexpr uint32_t kTriangleExactBarycentrics = 1u << 1;
+// Bit kTriangleTopLeftEdge0 << i: edge i is a top or left edge.
+inline constexpr uint32_t kTriangleTopLeftEdge0 = 1u << 2;
 
-// Fixed-point edge functions and interpolation planes of one triangle, as
-// triangle setup (src/setup) leaves them for the rasterizer and the fragment
-// kernel. Edge i is inside where A*x + B*y + C >= 0 at a sample position
-// (x, y) in 1/256 pixel units; the top-left rule is folded into C.
+// Fixed-point edge functions and interpolants of one triangle, as triangle
+// setup (src/setup) leaves them for the rasterizer and the fragment kernel.
+// Edge i runs from vertex i to vertex i + 1 and is inside where
+// A*x + B*y + C >= 0 at a sample position (x, y) in 1/256 pixel units; the
+// top-left rule is folded into C (C is one less on edges that are not top
+// or left). Edge 0 is zero at vertices 0 and 1, so its value over 2 * area
+// is the barycentric of vertex 2; edge 2 gives vertex 1's.
+//
+// Samples interpolate with barycentrics from the exact integer edge values
+// when, for edges 0 and 2, 2 * area + 768 * (|A| + |B|) < 2^31: then every
+// sample of a 4 x 4 block that touches the triangle has its edge value in
+// 32 bits, and the barycentrics of covered samples are accurate to a float
+// rounding however thin the triangle is. Larger triangles interpolate along
+// the plane through the three vertices, from a double-precision value at
+// each block's origin; their slopes are small enough for float steps.
 struct TriangleSetup {
   int64_t edge_c[3];
   int32_t edge_a[3];
   int32_t edge_b[3];
   int32_t min_x, min_y, max_x, max_y;  // pixel bounds, half-open, inside the scissor
-  float x0, y0;
-  Plane z;       // window depth
-  Plane inv_w;   // 1 / w_clip
+  float x0, y0;                        // vertex 0, pixels
+  float dx1, dy1, dx2, dy2;            // vertices 1 and 2 relative to vertex 0 (exact)
+  float inv_area2;                     // 1 / (2 * area in (1/256 px)^2)
+  float z_dx, z_dy;                    // depth slope per pixel
+  Interpolant z;                       // window depth
+  Interpolant inv_w;                   // 1 / w_clip
   uint32_t flags = 0;
   uint32_t varying_count = 0;
-  // Followed in memory by varying_count Planes: for smooth varyings the plane
-  // of value / w, for no-perspective the value, for flat a = b = 0.
-  const Plane* varyings() const { return reinterpret_cast<const Plane*>(this + 1); }
+  // Followed in memory by varying_count Interpolants: value / w for smooth
+  // varyings, the value for no-perspective ones, and d1 = d2 = 0 for flat.
+  const Interpolant* varyings() const { return reinterpret_cast<const Interpolant*>(this + 1); }
 };
-static_assert(sizeof(TriangleSetup) % alignof(Plane) == 0);
+static_assert(sizeof(TriangleSetup) % alignof(Interpolant) == 0);
 
 // A 4 x 4 block of a tile and the samples of it a triangle covers (bit l is
 // lane l of the block layout above).

@@ -1,0 +1,129 @@
+// Byte-identical images for every thread count (1, 2, 3, 8), tile size
+// (16 to 128), SIMD target this CPU runs, bin budget (forcing several
+// back-end flushes per pass) and repeated runs: the default scene and a
+// seeded soup of overlapping, depth-tested, partly clipped triangles.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "default_scene.hpp"
+#include "support/render_helpers.hpp"
+#include "support/test_shaders.hpp"
+
+namespace tessera::test {
+namespace {
+
+std::vector<SimdTarget> runnable_targets() {
+  std::vector<SimdTarget> out;
+  for (SimdTarget t : {SimdTarget::kAVX512, SimdTarget::kAVX2, SimdTarget::kSSE4, SimdTarget::kNEON})
+    if (Device::create({.threads = 1, .simd = t})) out.push_back(t);
+  return out;
+}
+
+struct Config {
+  uint32_t threads;
+  uint32_t tile;
+  SimdTarget simd;
+  size_t bin_memory = 64u << 20;
+  std::string name() const {
+    return std::string(to_string(simd)) + " threads " + std::to_string(threads) + " tile " +
+           std::to_string(tile) + " bins " + std::to_string(bin_memory);
+  }
+};
+
+std::vector<Config> configs() {
+  std::vector<Config> out;
+  for (SimdTarget s : runnable_targets())
+    for (uint32_t threads : {1u, 2u, 3u, 8u})
+      for (uint32_t tile : {16u, 32u, 48u, 64u, 128u}) out.push_back({threads, tile, s});
+  return out;
+}
+
+Image default_scene(const Config& c, uint32_t w, uint32_t h, FrameStats* stats = nullptr) {
+  auto device = Device::create({.threads = c.threads, .tile_size = c.tile, .simd = c.simd, .bin_memory = c.bin_memory});
+  EXPECT_TRUE(device.ok()) << device.error().message;
+  if (!device) return {};
+  auto image = app::render_default_scene(*device, {.width = w, .height = h});
+  EXPECT_TRUE(image.ok()) << image.error().message;
+  if (stats) *stats = device->stats();
+  return image ? *image : Image{};
+}
+
+TEST(Determinism, DefaultSceneSameBytesForEveryConfiguration) {
+  const auto all = configs();
+  ASSERT_FALSE(all.empty());
+  const Image ref = default_scene(all.front(), 480, 270);
+  ASSERT_FALSE(ref.pixels.empty());
+  for (const Config& c : all) {
+    SCOPED_TRACE(c.name());
+    const Image img = default_scene(c, 480, 270);
+    ASSERT_TRUE(img.pixels == ref.pixels) << "image differs from " << all.front().name();
+  }
+}
+
+TEST(Determinism, SmallBinBudgetFlushesAndGivesTheSameBytes) {
+  const Config base{2, 64, SimdTarget::kBest};
+  const Image ref = default_scene(base, 640, 360);
+  for (uint32_t threads : {1u, 3u}) {
+    Config c{threads, 32, SimdTarget::kBest, 64u << 10};
+    SCOPED_TRACE(c.name());
+    FrameStats stats;
+    const Image img = default_scene(c, 640, 360, &stats);
+    EXPECT_GT(stats.flushes, 1u) << "the budget should force several back-end runs";
+    ASSERT_TRUE(img.pixels == ref.pixels);
+  }
+}
+
+TEST(Determinism, FullHdOneAndTwoThreadsAndRepeatedRuns) {
+  const Image one = default_scene({1, 0, SimdTarget::kBest}, 1920, 1080);
+  const Image two = default_scene({2, 0, SimdTarget::kBest}, 1920, 1080);
+  const Image again = default_scene({2, 0, SimdTarget::kBest}, 1920, 1080);
+  ASSERT_FALSE(one.pixels.empty());
+  EXPECT_TRUE(one.pixels == two.pixels);
+  EXPECT_TRUE(two.pixels == again.pixels);
+}
+
+// 3000 random triangles with random depth and colour in a perspective
+// frustum, some crossing the near plane and some far outside the screen.
+DrawSpec triangle_soup(uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> xy(-4.0f, 4.0f), z(-12.0f, 0.5f), size(-0.6f, 0.6f), col(0.0f, 1.0f);
+  DrawSpec d;
+  d.program = ClipColor_program();
+  d.pipeline.depth = {.test = true, .write = true, .compare = Compare::kLessEqual};
+  d.uniforms.mvp = perspective(radians(60), 1.0f, 0.25f, 50.0f);
+  for (int t = 0; t < 3000; ++t) {
+    const float cx = xy(rng), cy = xy(rng), cz = z(rng);
+    for (int k = 0; k < 3; ++k) {
+      d.vertices.insert(d.vertices.end(), {cx + size(rng) * 3, cy + size(rng) * 3, cz + size(rng), 1.0f,
+                                           col(rng), col(rng), col(rng), 1.0f});
+    }
+  }
+  return d;
+}
+
+TEST(Determinism, TriangleSoupSameBytesForEveryConfiguration) {
+  const uint32_t seed = 4242;
+  SCOPED_TRACE("seed " + std::to_string(seed));
+  const DrawSpec soup = triangle_soup(seed);
+  const TargetSpec target{.width = 256, .height = 256, .depth = Format::kD32_FLOAT};
+  std::vector<std::byte> ref_color, ref_depth;
+  for (const Config& c : configs()) {
+    SCOPED_TRACE(c.name());
+    auto device = Device::create({.threads = c.threads, .tile_size = c.tile, .simd = c.simd});
+    ASSERT_TRUE(device.ok());
+    Rendered out = render(*device, target, std::span(&soup, 1));
+    ASSERT_EQ(out.color.size(), 1u);
+    if (ref_color.empty()) {
+      ref_color = out.color[0];
+      ref_depth = out.depth;
+      EXPECT_GT(out.stats.primitives_clipped, 0u) << "the soup should exercise clipping";
+      continue;
+    }
+    ASSERT_TRUE(out.color[0] == ref_color);
+    ASSERT_TRUE(out.depth == ref_depth);
+  }
+}
+
+}  // namespace
+}  // namespace tessera::test
