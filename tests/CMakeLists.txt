@@ -40,3 +40,9 @@ if(TARGET tessera_default_scene)
 else()
   set_tests_properties(determinism_test PROPERTIES DISABLED TRUE)
 endif()
+
+# The installed package used from another project (tests/consumer).
+add_test(NAME consumer_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
+set_tests_properties(consumer_test PROPERTIES LABELS consumer TIMEOUT 900)

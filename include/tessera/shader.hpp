@@ -1010,14 +1010,19 @@ void run_fragment(const FragmentJob& job) {
   double slope_x[2 + kMaxVaryingComponents], slope_y[2 + kMaxVaryingComponents];
   {
     const Interpolant* vin = tri.varyings();
-    const double inv_det = 1.0 / (double(tri.dx1) * tri.dy2 - double(tri.dx2) * tri.dy1);
+    const double inv_det = bary ? 0.0 : 1.0 / (double(tri.dx1) * tri.dy2 - double(tri.dx2) * tri.dy1);
     for (uint32_t k = 0; k < count; ++k) {
       const Interpolant& f = k == 0 ? tri.z : k == 1 ? tri.inv_w : vin[k - 2];
       c0[k] = f.f0;
-      slope_x[k] = (double(f.d1) * tri.dy2 - double(f.d2) * tri.dy1) * inv_det;
-      slope_y[k] = (double(f.d2) * tri.dx1 - double(f.d1) * tri.dx2) * inv_det;
-      c1[k] = bary ? f.d1 : float(slope_x[k]);
-      c2[k] = bary ? f.d2 : float(slope_y[k]);
+      if (bary) {
+        c1[k] = f.d1;
+        c2[k] = f.d2;
+      } else {
+        slope_x[k] = (double(f.d1) * tri.dy2 - double(f.d2) * tri.dy1) * inv_det;
+        slope_y[k] = (double(f.d2) * tri.dx1 - double(f.d1) * tri.dx2) * inv_det;
+        c1[k] = float(slope_x[k]);
+        c2[k] = float(slope_y[k]);
+      }
     }
   }
   // Barycentric steps: edge e's value at a lane is its value at the block's

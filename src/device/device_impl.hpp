@@ -95,6 +95,8 @@ struct DrawRecord {
   uint32_t primitives_per_instance = 0;
   size_t vertex_out = 0;                    // float offset of its outputs in the arena
   size_t vertex_stride = 0;                 // floats between output components
+  size_t outcode_offset = 0;                // of its vertices' clip outcodes
+  ClipPlanes planes;                        // the pass's fixed planes and the pipeline's user planes
   FragmentKernel fragment = nullptr;
   FragmentState fragment_state;
   SetupParams setup;
@@ -116,6 +118,8 @@ struct PassState {
 };
 
 // A range of primitives of one draw processed as one front-end job.
+inline constexpr uint32_t kOutcodeNonFinite = 1u << 31;
+
 struct BatchRange {
   uint32_t draw = 0;
   uint64_t first = 0, count = 0;
@@ -149,6 +153,7 @@ class DeviceImpl {
                     bool first_chunk, uint32_t worker);
 
   std::vector<float> vertex_outputs_;
+  std::vector<uint32_t> vertex_outcodes_;  // per shaded vertex; kOutcodeNonFinite for NaN or inf
   std::vector<BinBatch> bins_;
   std::vector<TileStore> tile_stores_;
   std::vector<std::vector<Block>> block_scratch_;

@@ -110,7 +110,7 @@ void DeviceImpl::shade_vertices(PassState& p) {
     uint32_t draw, instance, first, count;
   };
   std::vector<VertexBatch> jobs;
-  size_t total = 0;
+  size_t total = 0, total_outcodes = 0;
   for (uint32_t d = 0; d < p.draws.size(); ++d) {
     DrawRecord& rec = p.draws[d];
     const ShaderInfo& info = rec.pipe->program.info();
@@ -134,11 +134,21 @@ void DeviceImpl::shade_vertices(PassState& p) {
     rec.vertex_stride = (per_component + 16 + 15) & ~size_t(15);
     rec.vertex_out = total;
     total += rec.vertex_stride * (4 + info.varying_count);
+    rec.outcode_offset = total_outcodes;
+    total_outcodes += per_component;
+    const PipelineDesc& pd = rec.pipe->desc;
+    rec.planes = p.clip_base;
+    for (uint32_t i = 0; i < pd.clip_plane_count; ++i) {
+      const auto& u = pd.clip_planes[i];
+      rec.planes.planes[kClipFirstUser + i] = ClipPlane{u[0], u[1], u[2], u[3]};
+    }
+    rec.planes.count = kClipFirstUser + int(pd.clip_plane_count);
     for (uint32_t i = 0; i < rec.instance_count; ++i)
       for (uint32_t v = 0; v < rec.vertex_span; v += kVertexBatch)
         jobs.push_back({d, i, v, std::min(kVertexBatch, rec.vertex_span - v)});
   }
   if (vertex_outputs_.size() < total) vertex_outputs_.resize(total);
+  if (vertex_outcodes_.size() < total_outcodes) vertex_outcodes_.resize(total_outcodes);
   pool.run(uint32_t(jobs.size()), [&](uint32_t j, uint32_t worker) {
     const VertexBatch& b = jobs[j];
     const DrawRecord& rec = p.draws[b.draw];
@@ -153,6 +163,15 @@ void DeviceImpl::shade_vertices(PassState& p) {
     job.out_first = size_t(b.instance) * rec.vertex_span + b.first;
     rec.pipe->kernels->vertex(job);
     worker_stats_[worker].vertices_shaded += b.count;
+    // Outcodes once per vertex rather than once per primitive using it.
+    uint32_t* codes = vertex_outcodes_.data() + rec.outcode_offset + job.out_first;
+    for (uint32_t i = 0; i < b.count; ++i) {
+      float pos[4];
+      for (int c = 0; c < 4; ++c) pos[c] = job.out[size_t(c) * job.out_stride + job.out_first + i];
+      const bool finite = std::isfinite(pos[0]) && std::isfinite(pos[1]) && std::isfinite(pos[2]) &&
+                          std::isfinite(pos[3]);
+      codes[i] = finite ? clip_outcode(pos, rec.planes) : kOutcodeNonFinite;
+    }
   });
 }
 
@@ -172,12 +191,8 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
   const int stride = int(4 + nvary);
   out.reset(range.draw, setup_bytes(nvary));
 
-  ClipPlanes planes = p.clip_base;
-  for (uint32_t i = 0; i < pd.clip_plane_count; ++i) {
-    const auto& u = pd.clip_planes[i];
-    planes.planes[kClipFirstUser + i] = ClipPlane{u[0], u[1], u[2], u[3]};
-  }
-  planes.count = kClipFirstUser + int(pd.clip_plane_count);
+  const ClipPlanes& planes = rec.planes;
+  const uint32_t* outcodes = vertex_outcodes_.data() + rec.outcode_offset;
 
   const uint32_t per = vertices_per_primitive(pd.topology);
   const float* vout = vertex_outputs_.data() + rec.vertex_out;
@@ -246,8 +261,8 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
       }
       const size_t slot = size_t(instance) * rec.vertex_span + (ids[k] - rec.vertex_lo);
       for (int c = 0; c < stride; ++c) verts[k][c] = vout[size_t(c) * rec.vertex_stride + slot];
-      for (int c = 0; c < 4; ++c) valid = valid && std::isfinite(verts[k][c]);
-      const uint32_t oc = clip_outcode(verts[k], planes);
+      const uint32_t oc = outcodes[slot];
+      valid = valid && !(oc & kOutcodeNonFinite);
       oc_and &= oc;
       oc_or |= oc;
     }
