@@ -13,7 +13,7 @@ tessera_stage(core core/math.cpp core/errors.cpp core/thread_pool.cpp core/simd_
 tessera_stage(vertex vertex/vertex_fetch.cpp)
 tessera_stage(assemble assemble/assembler.cpp)
 tessera_stage(clip clip/clipper.cpp)
-tessera_stage(setup setup/triangle_setup.cpp)
+tessera_stage(setup setup/triangle_setup.cpp setup/setup_simd.cpp)
 tessera_stage(bin bin/binner.cpp)
 tessera_stage(raster raster/rasterizer.cpp)
 tessera_stage(output output/tile_buffer.cpp)

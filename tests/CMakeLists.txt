@@ -46,3 +46,4 @@ add_test(NAME consumer_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
 set_tests_properties(consumer_test PROPERTIES LABELS consumer TIMEOUT 900)
+tessera_test(setup_test unit setup_test.cpp)

@@ -375,16 +375,12 @@ struct Vec4 {
   Vec3<D> rgb() const { return {x, y, z}; }
 };
 
-template <class T>
-inline constexpr bool kIsVec = false;
-template <class D>
-inline constexpr bool kIsVec<Vec2<D>> = true;
-template <class D>
-inline constexpr bool kIsVec<Vec3<D>> = true;
-template <class D>
-inline constexpr bool kIsVec<Vec4<D>> = true;
+// Vec2..Vec4 and types derived from them (Flat<Vec3<D>>, ...).
 template <class V>
-concept VecType = kIsVec<V>;
+concept VecType = requires {
+  typename V::F;
+  V::kComponents;
+} && (V::kComponents >= 2);
 
 // Component-wise arithmetic on vectors, with vectors or a Float broadcast.
 template <VecType V, class F>

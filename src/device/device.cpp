@@ -21,7 +21,7 @@ std::string size_text(uint32_t w, uint32_t h) { return std::to_string(w) + "x" +
 }  // namespace
 
 detail::DeviceImpl::DeviceImpl(const DeviceDesc& d, uint32_t threads, int64_t t)
-    : desc(d), target(t), pool(threads) {
+    : desc(d), target(t), pool(threads), setup_group_(setup_group_for(t)) {
   tile_stores_.resize(threads);
   block_scratch_.resize(threads);
   worker_stats_.resize(threads);

@@ -16,6 +16,7 @@
 #include "core/thread_pool.hpp"
 #include "output/tile_buffer.hpp"
 #include "raster/rasterizer.hpp"
+#include "setup/setup_simd.hpp"
 #include "setup/triangle_setup.hpp"
 #include "tessera/device.hpp"
 #include "vertex/vertex_fetch.hpp"
@@ -152,6 +153,7 @@ class DeviceImpl {
   void process_tile(PassState& pass, const TileGrid& grid, uint32_t tile, size_t batch_count,
                     bool first_chunk, uint32_t worker);
 
+  SetupGroupFn setup_group_ = nullptr;  // SIMD setup for the device's target
   std::vector<float> vertex_outputs_;
   std::vector<uint32_t> vertex_outcodes_;  // per shaded vertex; kOutcodeNonFinite for NaN or inf
   std::vector<BinBatch> bins_;

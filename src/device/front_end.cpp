@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 #include "device/device_impl.hpp"
 
@@ -244,6 +245,29 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
     }
   };
 
+  // Filled triangles that need no clipping are set up SIMD-wide, a group at
+  // a time; a group is flushed before any other primitive so that the
+  // batch's order stays the submission order.
+  SetupGroup group;
+  group.vertices = vout;
+  group.stride = rec.vertex_stride;
+  const size_t record = setup_bytes(nvary);
+  alignas(16) std::byte scratch[kSetupGroup * (sizeof(TriangleSetup) + kMaxVaryingComponents * sizeof(Interpolant))];
+  SetupResult results[kSetupGroup];
+  auto flush_group = [&]() {
+    if (group.count == 0) return;
+    setup_group_(group, rec.setup, scratch, record, results);
+    for (uint32_t i = 0; i < group.count; ++i) {
+      if (results[i] == SetupResult::kEmitted) {
+        std::memcpy(out.next_triangle(), scratch + i * record, record);
+        out.commit_triangle();
+      } else {
+        ++stats.primitives_culled;
+      }
+    }
+    group.count = 0;
+  };
+
   for (uint64_t prim = range.first; prim < range.first + range.count; ++prim) {
     ++stats.primitives_in;
     emitted = false;
@@ -253,15 +277,15 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
     rec.assembly->vertices(local, ids);
     bool valid = true;
     uint32_t oc_and = 0xFFFFFFFFu, oc_or = 0;
+    uint32_t slots[3] = {0, 0, 0};
     for (uint32_t k = 0; k < per && valid; ++k) {
       // Ids outside the shaded range read past a vertex buffer: drop.
       if (ids[k] == kInvalidVertex || ids[k] < rec.vertex_lo || ids[k] - rec.vertex_lo >= rec.vertex_span) {
         valid = false;
         break;
       }
-      const size_t slot = size_t(instance) * rec.vertex_span + (ids[k] - rec.vertex_lo);
-      for (int c = 0; c < stride; ++c) verts[k][c] = vout[size_t(c) * rec.vertex_stride + slot];
-      const uint32_t oc = outcodes[slot];
+      slots[k] = uint32_t(size_t(instance) * rec.vertex_span + (ids[k] - rec.vertex_lo));
+      const uint32_t oc = outcodes[slots[k]];
       valid = valid && !(oc & kOutcodeNonFinite);
       oc_and &= oc;
       oc_or |= oc;
@@ -270,6 +294,14 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
       ++stats.primitives_culled;
       continue;
     }
+    if (triangles && fill && oc_or == 0 && setup_group_ != nullptr) {
+      for (int k = 0; k < 3; ++k) group.slots[group.count][k] = slots[k];
+      if (++group.count == kSetupGroup) flush_group();
+      continue;
+    }
+    flush_group();
+    for (uint32_t k = 0; k < per; ++k)
+      for (int c = 0; c < stride; ++c) verts[k][c] = vout[size_t(c) * rec.vertex_stride + slots[k]];
     const float* provoking = verts[0] + 4;
     if (oc_or != 0) ++stats.primitives_clipped;
     if (triangles) {
@@ -300,6 +332,7 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
     }
     if (!emitted) ++stats.primitives_culled;
   }
+  flush_group();
   bin_triangles(out, grid);
 }
 

@@ -57,20 +57,35 @@ uint16_t edge_mask_64(int64_t e_origin, int32_t a, int32_t b) {
 }
 
 // The triangle's smallest and largest depth over a block's pixel centres,
-// in double along its plane, widened by a margin above the float rounding
-// of the fragment kernel's own evaluation (which grows with the slope).
-void block_depth_bounds(const TriangleSetup& tri, int32_t px, int32_t py, float* lo, float* hi) {
-  const double bx = double(px) - tri.x0, by = double(py) - tri.y0;
+// from barycentrics of the exact edge values at its corner samples, in
+// double, widened by a margin above the float rounding of the fragment
+// kernel's own evaluation (which grows with the slope on large triangles).
+void block_depth_bounds(const TriangleSetup& tri, int32_t px, int32_t py, double margin, float* lo,
+                        float* hi) {
   double zmin = 0, zmax = 0;
   for (int c = 0; c < 4; ++c) {
-    const double xr = bx + ((c & 1) ? 3.5 : 0.5), yr = by + ((c & 2) ? 3.5 : 0.5);
-    const double z = tri.z.f0 + double(tri.z_dx) * xr + double(tri.z_dy) * yr;
+    const int64_t sx = sample_pos(px + ((c & 1) ? 3 : 0)), sy = sample_pos(py + ((c & 2) ? 3 : 0));
+    // Edge values without the top-left bias; edge 2 weighs vertex 1, edge 0 vertex 2.
+    const int64_t e0 = int64_t(tri.edge_a[0]) * sx + int64_t(tri.edge_b[0]) * sy + tri.edge_c[0] +
+                       ((tri.flags & (kTriangleTopLeftEdge0 << 0)) ? 0 : 1);
+    const int64_t e2 = int64_t(tri.edge_a[2]) * sx + int64_t(tri.edge_b[2]) * sy + tri.edge_c[2] +
+                       ((tri.flags & (kTriangleTopLeftEdge0 << 2)) ? 0 : 1);
+    const double z = tri.z.f0 + (double(tri.z.d1) * double(e2) + double(tri.z.d2) * double(e0)) * double(tri.inv_area2);
     if (c == 0 || z < zmin) zmin = z;
     if (c == 0 || z > zmax) zmax = z;
   }
-  const double margin = (1.0 + 4.0 * (std::fabs(tri.z_dx) + std::fabs(tri.z_dy))) / double(1 << 20);
   *lo = float(std::clamp(zmin, 0.0, 1.0) - margin);
   *hi = float(std::clamp(zmax, 0.0, 1.0) + margin);
+}
+
+// How far the fragment kernel's float depth may stray from the exact plane:
+// a few roundings of values up to 1, plus 3.5 pixels of slope on the plane
+// path; 2^-20 per unit is far above both.
+double depth_margin(const TriangleSetup& tri) {
+  const double det = double(tri.dx1) * tri.dy2 - double(tri.dx2) * tri.dy1;
+  const double zx = (double(tri.z.d1) * tri.dy2 - double(tri.z.d2) * tri.dy1) / det;
+  const double zy = (double(tri.z.d2) * tri.dx1 - double(tri.z.d1) * tri.dx2) / det;
+  return (1.0 + 4.0 * (std::fabs(zx) + std::fabs(zy))) / double(1 << 20);
 }
 
 }  // namespace
@@ -110,6 +125,7 @@ uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const Hi
     fits32[e] = hi_off[e] - lo_off[e] < k32BitLimit;
   }
 
+  const double margin = hiz.test != HizView::Test::kNone ? depth_margin(tri) : 0.0;
   uint32_t n = 0;
   for (int32_t by = by0; by < by1; ++by) {
     const int32_t py = tile.y0 + by * kBlockSize;
@@ -133,7 +149,7 @@ uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const Hi
       if (hiz.test != HizView::Test::kNone) {
         const size_t b = size_t(by) * tile.blocks_x + size_t(bx);
         float lo, hi;
-        block_depth_bounds(tri, px, py, &lo, &hi);
+        block_depth_bounds(tri, px, py, margin, &lo, &hi);
         bool reject = hiz.test == HizView::Test::kLess ? lo > hiz.max[b] : hi < hiz.min[b];
         if (reject) {
           counters->hiz_rejected_samples += uint64_t(std::popcount(mask));

@@ -11,8 +11,9 @@ namespace tessera::detail {
 namespace {
 
 int32_t snap(float v) {
-  // Exact in double: v * 256 is exact and the +0.5 cannot round.
-  return int32_t(std::floor(double(v) * kSubpixelScale + 0.5));
+  // Exact in float inside the guard band: v * 256 is exact, and below 2^23
+  // floats are spaced at most 0.5 apart, so the + 0.5 does not round.
+  return int32_t(std::floor(v * float(kSubpixelScale) + 0.5f));
 }
 
 // Floor division for a positive divisor.
@@ -62,21 +63,17 @@ SetupResult cull_triangle(const WinVertex v[3], const SetupParams& params) {
                                                                      : SetupResult::kEmitted;
 }
 
-SetupResult setup_triangle(const WinVertex v_in[3], const SetupParams& params, bool cull,
-                           const float* provoking, TriangleSetup* out) {
-  int32_t xs[3], ys[3];
-  for (int i = 0; i < 3; ++i) {
-    xs[i] = snap(v_in[i].x);
-    ys[i] = snap(v_in[i].y);
-  }
+SetupResult setup_edges(const int32_t xs[3], const int32_t ys[3], const SetupParams& params, bool cull,
+                        TriangleSetup* out, bool* swapped) {
   int64_t area2 = signed_area2(xs, ys);
   if (area2 == 0) return SetupResult::kCulledZeroArea;
   const bool front = is_front(area2, params.front_face);
   if (cull && face_culled(front, params.cull)) return SetupResult::kCulledFace;
 
   // Order the vertices so that the area is positive; vertex 0 stays the
-  // provoking vertex and the reference point of the planes.
+  // provoking vertex and the reference point of the interpolants.
   int order[3] = {0, 1, 2};
+  *swapped = area2 < 0;
   if (area2 < 0) {
     std::swap(order[1], order[2]);
     area2 = -area2;
@@ -130,8 +127,6 @@ SetupResult setup_triangle(const WinVertex v_in[3], const SetupParams& params, b
   out->max_x = int32_t(px1);
   out->max_y = int32_t(py1);
 
-  // Interpolants at the snapped vertices, differences taken in double.
-  const WinVertex* v[3] = {&v_in[order[0]], &v_in[order[1]], &v_in[order[2]]};
   out->x0 = float(x[0]) / kSubpixelScale;
   out->y0 = float(y[0]) / kSubpixelScale;
   out->dx1 = float(x[1] - x[0]) / kSubpixelScale;
@@ -139,22 +134,19 @@ SetupResult setup_triangle(const WinVertex v_in[3], const SetupParams& params, b
   out->dx2 = float(x[2] - x[0]) / kSubpixelScale;
   out->dy2 = float(y[2] - y[0]) / kSubpixelScale;
   out->inv_area2 = float(1.0 / double(area2));
-  auto interpolant = [](double f0, double f1, double f2) {
-    return Interpolant{float(f0), float(f1 - f0), float(f2 - f0)};
-  };
-  out->z = interpolant(v[0]->z, v[1]->z, v[2]->z);
-  out->inv_w = interpolant(v[0]->inv_w, v[1]->inv_w, v[2]->inv_w);
-  // Depth slope per pixel: the plane through the three snapped vertices.
-  {
-    const double dx1 = double(x[1] - x[0]) / kSubpixelScale, dy1 = double(y[1] - y[0]) / kSubpixelScale;
-    const double dx2 = double(x[2] - x[0]) / kSubpixelScale, dy2 = double(y[2] - y[0]) / kSubpixelScale;
-    const double inv_det = 1.0 / (dx1 * dy2 - dx2 * dy1);
-    const double d1 = double(v[1]->z) - v[0]->z, d2 = double(v[2]->z) - v[0]->z;
-    out->z_dx = float((d1 * dy2 - d2 * dy1) * inv_det);
-    out->z_dy = float((d2 * dx1 - d1 * dx2) * inv_det);
-  }
   out->flags = flags;
   out->varying_count = params.varying_count;
+  return SetupResult::kEmitted;
+}
+
+void setup_interpolants(const WinVertex v_in[3], bool swapped, const SetupParams& params,
+                        const float* provoking, TriangleSetup* out) {
+  const WinVertex* v[3] = {&v_in[0], &v_in[swapped ? 2 : 1], &v_in[swapped ? 1 : 2]};
+  // All in float, one rounding per operation, exactly as the SIMD setup
+  // (setup_simd.cpp) computes it.
+  auto interpolant = [](float f0, float f1, float f2) { return Interpolant{f0, f1 - f0, f2 - f0}; };
+  out->z = interpolant(v[0]->z, v[1]->z, v[2]->z);
+  out->inv_w = interpolant(v[0]->inv_w, v[1]->inv_w, v[2]->inv_w);
   Interpolant* values = reinterpret_cast<Interpolant*>(out + 1);
   if (provoking == nullptr) provoking = v_in[0].varyings;
   for (uint32_t k = 0; k < params.varying_count; ++k) {
@@ -166,14 +158,28 @@ SetupResult setup_triangle(const WinVertex v_in[3], const SetupParams& params, b
         values[k] = interpolant(v[0]->varyings[k], v[1]->varyings[k], v[2]->varyings[k]);
         break;
       case Interp::kSmooth:
-        values[k] = interpolant(double(v[0]->varyings[k]) * v[0]->inv_w,
-                                double(v[1]->varyings[k]) * v[1]->inv_w,
-                                double(v[2]->varyings[k]) * v[2]->inv_w);
+        values[k] = interpolant(v[0]->varyings[k] * v[0]->inv_w, v[1]->varyings[k] * v[1]->inv_w,
+                                v[2]->varyings[k] * v[2]->inv_w);
         break;
     }
   }
-  return SetupResult::kEmitted;
 }
+
+int32_t snap_coordinate(float v) { return snap(v); }
+
+SetupResult setup_triangle(const WinVertex v_in[3], const SetupParams& params, bool cull,
+                           const float* provoking, TriangleSetup* out) {
+  int32_t xs[3], ys[3];
+  for (int i = 0; i < 3; ++i) {
+    xs[i] = snap(v_in[i].x);
+    ys[i] = snap(v_in[i].y);
+  }
+  bool swapped = false;
+  const SetupResult r = setup_edges(xs, ys, params, cull, out, &swapped);
+  if (r == SetupResult::kEmitted) setup_interpolants(v_in, swapped, params, provoking, out);
+  return r;
+}
+
 
 void line_quad(const WinVertex& a, const WinVertex& b, WinVertex tris[6]) {
   float dx = b.x - a.x, dy = b.y - a.y;

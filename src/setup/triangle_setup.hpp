@@ -61,6 +61,17 @@ WinVertex to_window(const float* pos_clip, const ViewportTransform& vt, const fl
 SetupResult setup_triangle(const WinVertex v[3], const SetupParams& params, bool cull,
                            const float* provoking, TriangleSetup* out);
 
+// The two halves of setup_triangle, for the SIMD setup to share: the integer
+// part (culling, bounds, edges, flags, vertex deltas) from snapped positions,
+// which reports whether vertices 1 and 2 were swapped to make the area
+// positive; and the interpolants (z, 1/w, varyings) in that order.
+SetupResult setup_edges(const int32_t xs[3], const int32_t ys[3], const SetupParams& params, bool cull,
+                        TriangleSetup* out, bool* swapped);
+void setup_interpolants(const WinVertex v[3], bool swapped, const SetupParams& params,
+                        const float* provoking, TriangleSetup* out);
+// A window coordinate snapped to 1/256 pixel.
+int32_t snap_coordinate(float v);
+
 // Face culling alone, for triangles drawn as lines or points: kEmitted when
 // the triangle is kept.
 SetupResult cull_triangle(const WinVertex v[3], const SetupParams& params);

@@ -101,7 +101,6 @@ struct TriangleSetup {
   float x0, y0;                        // vertex 0, pixels
   float dx1, dy1, dx2, dy2;            // vertices 1 and 2 relative to vertex 0 (exact)
   float inv_area2;                     // 1 / (2 * area in (1/256 px)^2)
-  float z_dx, z_dy;                    // depth slope per pixel
   Interpolant z;                       // window depth
   Interpolant inv_w;                   // 1 / w_clip
   uint32_t flags = 0;
@@ -141,7 +140,8 @@ struct FragmentState {
   bool depth_less = false, depth_equal = false, depth_greater = false;
 };
 
-struct WorkerStats {
+// One per worker, on its own cache line: workers update theirs constantly.
+struct alignas(64) WorkerStats {
   uint64_t primitives_in = 0;
   uint64_t primitives_culled = 0;
   uint64_t primitives_clipped = 0;
