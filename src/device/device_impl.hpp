@@ -118,6 +118,11 @@ struct PassState {
   std::vector<std::byte> uniforms;
 };
 
+// A range of vertices of one instance of a draw, shaded as one job.
+struct VertexBatch {
+  uint32_t draw, instance, first, count;
+};
+
 // A range of primitives of one draw processed as one front-end job.
 inline constexpr uint32_t kOutcodeNonFinite = 1u << 31;
 
@@ -154,6 +159,8 @@ class DeviceImpl {
                     bool first_chunk, uint32_t worker);
 
   SetupGroupFn setup_group_ = nullptr;  // SIMD setup for the device's target
+  std::vector<VertexBatch> vertex_batches_;
+  std::vector<BatchRange> batch_ranges_;
   std::vector<float> vertex_outputs_;
   std::vector<uint32_t> vertex_outcodes_;  // per shaded vertex; kOutcodeNonFinite for NaN or inf
   std::vector<BinBatch> bins_;

@@ -58,7 +58,10 @@ Status DeviceImpl::execute_pass() {
   shade_vertices(p);
 
   // Primitive batches, and the chunks of them whose bins fit the budget.
-  std::vector<BatchRange> batches;
+  // Work lists live in the device and keep their capacity: after the first
+  // frame a pass allocates nothing here.
+  std::vector<BatchRange>& batches = batch_ranges_;
+  batches.clear();
   for (uint32_t d = 0; d < p.draws.size(); ++d) {
     const DrawRecord& rec = p.draws[d];
     for (uint64_t first = 0; first < rec.primitive_count; first += kPrimitiveBatch)
@@ -107,10 +110,8 @@ Status DeviceImpl::execute_pass() {
 }
 
 void DeviceImpl::shade_vertices(PassState& p) {
-  struct VertexBatch {
-    uint32_t draw, instance, first, count;
-  };
-  std::vector<VertexBatch> jobs;
+  std::vector<VertexBatch>& jobs = vertex_batches_;
+  jobs.clear();
   size_t total = 0, total_outcodes = 0;
   for (uint32_t d = 0; d < p.draws.size(); ++d) {
     DrawRecord& rec = p.draws[d];

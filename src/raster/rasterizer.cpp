@@ -20,8 +20,10 @@ constexpr int64_t kPixelStep = kSubpixelScale;             // one pixel in edge 
 constexpr int64_t kBlockSpan = kSubpixelScale * (kBlockSize - 1);  // first to last sample
 constexpr int64_t k32BitLimit = int64_t(1) << 31;
 
-// Sample (pixel centre) position of pixel p in 1/256 pixel units.
-constexpr int64_t sample_pos(int64_t p) { return p * kSubpixelScale + kSubpixelHalf; }
+// Sample position of pixel p in 1/256 pixel units: the pixel's origin plus
+// the sample's offset from the table (contract.hpp; one sample for now).
+constexpr int64_t sample_pos(int64_t p) { return p * kSubpixelScale + kSamplePositions[0].x; }
+constexpr int64_t sample_pos_y(int64_t p) { return p * kSubpixelScale + kSamplePositions[0].y; }
 
 // Bits of the block's lanes that fall inside the rectangle [x0, x1) x [y0, y1)
 // given relative to the block origin (values outside 0..4 clamp).
@@ -64,7 +66,7 @@ void block_depth_bounds(const TriangleSetup& tri, int32_t px, int32_t py, double
                         float* hi) {
   double zmin = 0, zmax = 0;
   for (int c = 0; c < 4; ++c) {
-    const int64_t sx = sample_pos(px + ((c & 1) ? 3 : 0)), sy = sample_pos(py + ((c & 2) ? 3 : 0));
+    const int64_t sx = sample_pos(px + ((c & 1) ? 3 : 0)), sy = sample_pos_y(py + ((c & 2) ? 3 : 0));
     // Edge values without the top-left bias; edge 2 weighs vertex 1, edge 0 vertex 2.
     const int64_t e0 = int64_t(tri.edge_a[0]) * sx + int64_t(tri.edge_b[0]) * sy + tri.edge_c[0] +
                        ((tri.flags & (kTriangleTopLeftEdge0 << 0)) ? 0 : 1);
@@ -93,7 +95,7 @@ double depth_margin(const TriangleSetup& tri) {
 uint16_t block_coverage_reference(const TriangleSetup& tri, int32_t px, int32_t py) {
   uint16_t m = 0;
   for (int l = 0; l < kBlockPixels; ++l) {
-    int64_t sx = sample_pos(px + kBlockLaneX[l]), sy = sample_pos(py + kBlockLaneY[l]);
+    int64_t sx = sample_pos(px + kBlockLaneX[l]), sy = sample_pos_y(py + kBlockLaneY[l]);
     bool in = true;
     for (int e = 0; e < 3; ++e)
       in = in && int64_t(tri.edge_a[e]) * sx + int64_t(tri.edge_b[e]) * sy + tri.edge_c[e] >= 0;
@@ -135,7 +137,7 @@ uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const Hi
       // Pixels of the block outside the clipped bounds (scissor, target edge).
       if (px < x0 || py < y0 || px + kBlockSize > x1 || py + kBlockSize > y1)
         mask = rect_mask(x0 - px, y0 - py, x1 - px, y1 - py);
-      const int64_t sx = sample_pos(px), sy = sample_pos(py);
+      const int64_t sx = sample_pos(px), sy = sample_pos_y(py);
       for (int e = 0; e < 3 && mask; ++e) {
         const int64_t e_origin = int64_t(tri.edge_a[e]) * sx + int64_t(tri.edge_b[e]) * sy + tri.edge_c[e];
         if (e_origin + hi_off[e] < 0) {

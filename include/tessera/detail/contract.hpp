@@ -24,6 +24,14 @@ inline constexpr uint8_t kBlockLaneY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 
 
 // RGBA32F tiles keep each block's 16 pixels as four planes of 16 floats
 // (r, g, b, a), so a step of N lanes stores one vector per channel.
+// Sample positions within a pixel in 1/256 pixel units. Coverage is a mask
+// over this table and depth is stored per sample; with one sample, it sits
+// at the pixel centre. MSAA extends the table, not the rasterizer.
+struct SamplePosition {
+  int32_t x, y;
+};
+inline constexpr SamplePosition kSamplePositions[1] = {{128, 128}};
+
 enum class ColorLayout : uint8_t { kRGBA8, kR8, kRGBA32F, kCount };
 enum class DepthLayout : uint8_t { kNone, kD32F, kD24S8, kCount };
 
