@@ -72,30 +72,9 @@ struct Probe {
   }
 };
 
-struct Derivs {
+// The vertex half the single-output shaders below share: colour through.
+struct PassColor {
   using Uniforms = TestUniforms;
-  template <class D>
-  using Attributes = PosColor<D>;
-  template <class D>
-  struct Varyings {
-    Vec4<D> v;
-  };
-  template <class D>
-  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
-    out.v = in.color;
-    return u.mvp * in.pos;
-  }
-  template <class D>
-  static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
-    FragmentOut<D> out;
-    out.color[0] = Vec4<D>(dFdx(in.v.x), dFdy(in.v.x), dFdx(in.v.y), dFdy(in.v.y));
-    return out;
-  }
-};
-
-struct Discard {
-  using Uniforms = TestUniforms;
-  static constexpr ShaderFeatures kFeatures{.discards = true};
   template <class D>
   using Attributes = PosColor<D>;
   template <class D>
@@ -107,6 +86,20 @@ struct Discard {
     out.color = in.color;
     return u.mvp * in.pos;
   }
+};
+
+struct Derivs : PassColor {
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
+    FragmentOut<D> out;
+    const Vec4<D>& v = in.color;
+    out.color[0] = Vec4<D>(dFdx(v.x), dFdy(v.x), dFdx(v.y), dFdy(v.y));
+    return out;
+  }
+};
+
+struct Discard : PassColor {
+  static constexpr ShaderFeatures kFeatures{.discards = true};
   template <class D>
   static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms& u) {
     FragmentOut<D> out;
@@ -116,20 +109,8 @@ struct Discard {
   }
 };
 
-struct DepthOut {
-  using Uniforms = TestUniforms;
+struct DepthOut : PassColor {
   static constexpr ShaderFeatures kFeatures{.writes_depth = true};
-  template <class D>
-  using Attributes = PosColor<D>;
-  template <class D>
-  struct Varyings {
-    Vec4<D> color;
-  };
-  template <class D>
-  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
-    out.color = in.color;
-    return u.mvp * in.pos;
-  }
   template <class D>
   static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
     FragmentOut<D> out;
