@@ -1,6 +1,7 @@
 // Device API: creation, resources, pass and draw recording with the
 // validation that turns bad input into clear errors (device_impl.hpp).
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <thread>
@@ -238,6 +239,13 @@ Status Device::begin_pass(const PassDesc& desc) {
     sc.x1 = int32_t(std::clamp<int64_t>(x0 + desc.scissor.width, 0, w));
     sc.y1 = int32_t(std::clamp<int64_t>(y0 + desc.scissor.height, 0, h));
   }
+  // Only pixels whose centres lie inside the viewport get fragments, as in
+  // Vulkan and OpenGL: x and y are not clipped to it, only to the guard band.
+  auto centre_bound = [](double edge) { return int64_t(std::ceil(edge - 0.5)); };
+  sc.x0 = int32_t(std::clamp<int64_t>(centre_bound(vp.x), sc.x0, sc.x1));
+  sc.y0 = int32_t(std::clamp<int64_t>(centre_bound(vp.y), sc.y0, sc.y1));
+  sc.x1 = int32_t(std::clamp<int64_t>(centre_bound(double(vp.x) + vp.width), sc.x0, sc.x1));
+  sc.y1 = int32_t(std::clamp<int64_t>(centre_bound(double(vp.y) + vp.height), sc.y0, sc.y1));
   pass.scissor = sc;
   impl_->pass = std::move(pass);
   return {};

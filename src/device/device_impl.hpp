@@ -23,7 +23,9 @@
 
 namespace tessera::detail {
 
-// A table of resources addressed by typed handles with generations.
+// A table of resources addressed by typed handles with generations. Each
+// resource has a stable address, so records of an open pass may point at
+// them while more resources are created.
 template <class T, class Tag>
 class ResourceTable {
  public:
@@ -32,10 +34,10 @@ class ResourceTable {
     if (!free_.empty()) {
       index = free_.back();
       free_.pop_back();
-      items_[index] = std::move(value);
+      items_[index] = std::make_unique<T>(std::move(value));
     } else {
       index = uint32_t(items_.size());
-      items_.push_back(std::move(value));
+      items_.push_back(std::make_unique<T>(std::move(value)));
       generations_.push_back(0);
     }
     generations_[index] = generations_[index] + 1 == 0 ? 1 : generations_[index] + 1;
@@ -45,7 +47,7 @@ class ResourceTable {
     if (!h.valid() || h.index >= items_.size() || generations_[h.index] != h.generation ||
         !items_[h.index])
       return nullptr;
-    return &*items_[h.index];
+    return items_[h.index].get();
   }
   const T* get(Handle<Tag> h) const { return const_cast<ResourceTable*>(this)->get(h); }
   bool remove(Handle<Tag> h) {
@@ -56,7 +58,7 @@ class ResourceTable {
   }
 
  private:
-  std::vector<std::optional<T>> items_;
+  std::vector<std::unique_ptr<T>> items_;
   std::vector<uint32_t> generations_;
   std::vector<uint32_t> free_;
 };
