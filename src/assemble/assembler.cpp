@@ -136,7 +136,32 @@ bool Assembly::vertex_range(uint32_t* lo, uint32_t* hi) const {
     const uint32_t used = topology_ == Topology::kTriangleList ? primitive_count_ * 3
                           : topology_ == Topology::kLineList   ? primitive_count_ * 2
                                                                : (primitive_count_ ? src_.count : 0);
-    for (uint32_t i = 0; i < used; ++i) visit(id_at(i));
+    if (used == 0) return false;
+    // A tight min/max over the raw indices (it vectorises), then the base
+    // vertex; ids it makes negative are invalid and are not shaded.
+    uint32_t raw_lo = 0xFFFFFFFFu, raw_hi = 0;
+    if (src_.type == IndexType::kUint16) {
+      const auto* p = reinterpret_cast<const uint16_t*>(src_.data);
+      for (uint32_t i = 0; i < used; ++i) {
+        uint16_t v;
+        std::memcpy(&v, p + i, 2);
+        raw_lo = std::min<uint32_t>(raw_lo, v);
+        raw_hi = std::max<uint32_t>(raw_hi, v);
+      }
+    } else {
+      const auto* p = reinterpret_cast<const uint32_t*>(src_.data);
+      for (uint32_t i = 0; i < used; ++i) {
+        uint32_t v;
+        std::memcpy(&v, p + i, 4);
+        raw_lo = std::min(raw_lo, v);
+        raw_hi = std::max(raw_hi, v);
+      }
+    }
+    const int64_t id_lo = int64_t(raw_lo) + src_.base_vertex, id_hi = int64_t(raw_hi) + src_.base_vertex;
+    if (id_hi < 0) return false;
+    any = true;
+    mn = uint32_t(std::max<int64_t>(id_lo, 0));
+    mx = uint32_t(std::min<int64_t>(id_hi, int64_t(kInvalidVertex) - 1));
   }
   *lo = mn;
   *hi = mx;

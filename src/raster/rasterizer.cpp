@@ -6,6 +6,7 @@
 #include "raster/rasterizer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdlib>
@@ -25,15 +26,23 @@ constexpr int64_t k32BitLimit = int64_t(1) << 31;
 constexpr int64_t sample_pos(int64_t p) { return p * kSubpixelScale + kSamplePositions[0].x; }
 constexpr int64_t sample_pos_y(int64_t p) { return p * kSubpixelScale + kSamplePositions[0].y; }
 
-// Bits of the block's lanes that fall inside the rectangle [x0, x1) x [y0, y1)
-// given relative to the block origin (values outside 0..4 clamp).
-uint16_t rect_mask(int32_t x0, int32_t y0, int32_t x1, int32_t y1) {
-  uint16_t m = 0;
-  for (int l = 0; l < kBlockPixels; ++l) {
-    int lx = kBlockLaneX[l], ly = kBlockLaneY[l];
-    if (lx >= x0 && lx < x1 && ly >= y0 && ly < y1) m |= uint16_t(1u << l);
-  }
+// Lanes of a block whose column (row) lies in [a, b), for a, b in 0..4.
+constexpr std::array<std::array<uint16_t, 5>, 5> axis_masks(const uint8_t (&coord)[16]) {
+  std::array<std::array<uint16_t, 5>, 5> m{};
+  for (int a = 0; a <= 4; ++a)
+    for (int b = 0; b <= 4; ++b)
+      for (int l = 0; l < kBlockPixels; ++l)
+        if (coord[l] >= a && coord[l] < b) m[a][b] = uint16_t(m[a][b] | (1u << l));
   return m;
+}
+constexpr auto kColumnMask = axis_masks(kBlockLaneX);
+constexpr auto kRowMask = axis_masks(kBlockLaneY);
+
+// Bits of the block's lanes inside the rectangle [x0, x1) x [y0, y1) given
+// relative to the block origin.
+uint16_t rect_mask(int32_t x0, int32_t y0, int32_t x1, int32_t y1) {
+  auto c = [](int32_t v) { return std::clamp(v, 0, 4); };
+  return uint16_t(kColumnMask[c(x0)][c(x1)] & kRowMask[c(y0)][c(y1)]);
 }
 
 uint16_t edge_mask_32(int64_t e_origin, int32_t a, int32_t b) {
