@@ -915,10 +915,6 @@ void run_vertex(const VertexJob& job) {
 
 inline constexpr int32_t kSubpixelStep = 256;  // 8 sub-pixel bits (src/setup)
 
-inline float c0_of(const TriangleSetup& tri, uint32_t k) {
-  return k == 0 ? tri.z.f0 : k == 1 ? tri.inv_w.f0 : tri.varyings()[k - 2].f0;
-}
-
 // Per-lane pixel centres of the block layout (contract.hpp) and the
 // coverage bit of each lane.
 struct BlockLanes {
@@ -980,8 +976,11 @@ inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE:
 // Every interpolant k is c0 + c1 * P + c2 * Q per lane: with exact
 // barycentrics (contract.hpp) c0 = f0, (c1, c2) = (d1, d2) and (P, Q) the
 // barycentrics of vertices 1 and 2 from the integer edge values; otherwise
-// c0 is the plane's value at the block origin (in double), (c1, c2) its
-// slopes and (P, Q) the lane's pixel-centre offset in the block.
+// c0 is the plane's value (in double) at the origin of the 128 x 128 pixel
+// region holding the block, (c1, c2) its slopes and (P, Q) the lane's
+// pixel-centre offset in that region: under 128 pixels, so float steps
+// lose little on triangles large enough to take this path, and the regions
+// do not depend on the tile size, so neither do the bits.
 template <class S, ColorLayout CL, DepthLayout DL>
 void run_fragment(const FragmentJob& job) {
   using T = ShaderTypes<S>;
@@ -1021,6 +1020,9 @@ void run_fragment(const FragmentJob& job) {
       }
     }
   }
+  // 1/w without slope (no perspective across the triangle): w is one value.
+  const bool constant_w = tri.inv_w.d1 == 0.0f && tri.inv_w.d2 == 0.0f;
+  const Float<Lanes> w_constant(1.0f / tri.inv_w.f0);
   // Barycentric steps: edge e's value at a lane is its value at the block's
   // first sample plus A*256*lx + B*256*ly, all within 32 bits (contract.hpp).
   const int32_t step_a0 = tri.edge_a[0] * kSubpixelStep, step_b0 = tri.edge_b[0] * kSubpixelStep;
@@ -1036,21 +1038,30 @@ void run_fragment(const FragmentJob& job) {
       d, hn::MaskFromVec(hn::Set(di, (tri.flags & kTriangleFrontFacing) ? -1 : 0)))};
 
   uint64_t shaded = 0, rejected = 0, written = 0;
+  int32_t region_x = INT32_MIN, region_y = INT32_MIN;  // plane path: region c0 holds
   for (uint32_t bi = 0; bi < job.block_count; ++bi) {
     const Block blk = job.blocks[bi];
     const size_t block_index = size_t(blk.by) * tile.blocks_x + blk.bx;
     // The block origin in pixels and relative to vertex 0 (both exact).
     const int32_t px = tile.x0 + int32_t(blk.bx) * kBlockSize, py = tile.y0 + int32_t(blk.by) * kBlockSize;
     const float bx = float(px) - tri.x0, by = float(py) - tri.y0;
+    constexpr int32_t kRegion = 128;
+    const int32_t rx = px & ~(kRegion - 1), ry = py & ~(kRegion - 1);
+    const float region_bx = float(px - rx), region_by = float(py - ry);
+    if (!bary && (rx != region_x || ry != region_y)) {
+      region_x = rx, region_y = ry;
+      const double ox = double(rx) - tri.x0, oy = double(ry) - tri.y0;
+      for (uint32_t k = 0; k < count; ++k) {
+        const Interpolant& f = k == 0 ? tri.z : k == 1 ? tri.inv_w : tri.varyings()[k - 2];
+        c0[k] = float(double(f.f0) + slope_x[k] * ox + slope_y[k] * oy);
+      }
+    }
     int32_t e0_origin = 0, e2_origin = 0;
     if (bary) {
       const int64_t sx = int64_t(px) * kSubpixelStep + kSubpixelStep / 2;
       const int64_t sy = int64_t(py) * kSubpixelStep + kSubpixelStep / 2;
       e0_origin = int32_t(int64_t(tri.edge_a[0]) * sx + int64_t(tri.edge_b[0]) * sy + tri.edge_c[0] + unbias0);
       e2_origin = int32_t(int64_t(tri.edge_a[2]) * sx + int64_t(tri.edge_b[2]) * sy + tri.edge_c[2] + unbias2);
-    } else {
-      for (uint32_t k = 0; k < count; ++k)
-        c0[k] = float(double(c0_of(tri, k)) + slope_x[k] * bx + slope_y[k] * by);
     }
     bool wrote_depth = false;
     for (size_t step = 0; step < 16; step += N) {
@@ -1059,7 +1070,7 @@ void run_fragment(const FragmentJob& job) {
           d, hn::TestBit(hn::Set(di, int32_t(blk.mask)), hn::Load(di, lanes::bit + step)));
       if (hn::AllFalse(d, covered)) continue;
       const Float<Lanes> lx(hn::Load(d, lanes::x + step)), ly(hn::Load(d, lanes::y + step));
-      Float<Lanes> P = lx, Q = ly;
+      Float<Lanes> P = lx + region_bx, Q = ly + region_by;
       if (bary) {
         const auto ix = hn::Load(di, lanes::ix + step), iy = hn::Load(di, lanes::iy + step);
         const auto e0 = hn::Add(hn::Set(di, e0_origin),
@@ -1118,7 +1129,7 @@ void run_fragment(const FragmentJob& job) {
       // Shade every lane of the quads (helper lanes included) so that
       // derivatives are defined at triangle edges.
       Float<Lanes> inv_w = value(1);
-      Float<Lanes> w = Float<Lanes>(1.0f) / inv_w;
+      Float<Lanes> w = constant_w ? w_constant : Float<Lanes>(1.0f) / inv_w;
       typename T::Varyings vars;
       uint32_t k = 2;
       for_each_field(vars, [&](auto& field) {

@@ -136,26 +136,50 @@ uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const Hi
     fits32[e] = hi_off[e] - lo_off[e] < k32BitLimit;
   }
 
+  // Edges that are non-negative over every sample of the covered blocks need
+  // no per-block test; an edge negative over all of them empties the tile.
+  const int64_t region_sx = sample_pos(tile.x0 + bx0 * kBlockSize);
+  const int64_t region_sy = sample_pos_y(tile.y0 + by0 * kBlockSize);
+  const int64_t span_x = int64_t((bx1 - bx0) * kBlockSize - 1) * kSubpixelScale;
+  const int64_t span_y = int64_t((by1 - by0) * kBlockSize - 1) * kSubpixelScale;
+  int active[3], active_count = 0;
+  int64_t row_origin[3];
+  for (int e = 0; e < 3; ++e) {
+    const int64_t a = tri.edge_a[e], b = tri.edge_b[e];
+    const int64_t origin = a * region_sx + b * region_sy + tri.edge_c[e];
+    const int64_t lo = origin + std::min<int64_t>(a * span_x, 0) + std::min<int64_t>(b * span_y, 0);
+    const int64_t hi = origin + std::max<int64_t>(a * span_x, 0) + std::max<int64_t>(b * span_y, 0);
+    if (hi < 0) return 0;
+    if (lo >= 0) continue;
+    row_origin[active_count] = origin;
+    active[active_count++] = e;
+  }
+
   const double margin = hiz.test != HizView::Test::kNone ? depth_margin(tri) : 0.0;
+  constexpr int64_t kBlockStep = int64_t(kBlockSize) * kSubpixelScale;
   uint32_t n = 0;
-  for (int32_t by = by0; by < by1; ++by) {
+  for (int32_t by = by0; by < by1; ++by, [&] {
+         for (int i = 0; i < active_count; ++i) row_origin[i] += int64_t(tri.edge_b[active[i]]) * kBlockStep;
+       }()) {
     const int32_t py = tile.y0 + by * kBlockSize;
+    int64_t e_origin[3];
+    for (int i = 0; i < active_count; ++i) e_origin[i] = row_origin[i];
     for (int32_t bx = bx0; bx < bx1; ++bx) {
       const int32_t px = tile.x0 + bx * kBlockSize;
       uint16_t mask = 0xFFFF;
       // Pixels of the block outside the clipped bounds (scissor, target edge).
       if (px < x0 || py < y0 || px + kBlockSize > x1 || py + kBlockSize > y1)
         mask = rect_mask(x0 - px, y0 - py, x1 - px, y1 - py);
-      const int64_t sx = sample_pos(px), sy = sample_pos_y(py);
-      for (int e = 0; e < 3 && mask; ++e) {
-        const int64_t e_origin = int64_t(tri.edge_a[e]) * sx + int64_t(tri.edge_b[e]) * sy + tri.edge_c[e];
-        if (e_origin + hi_off[e] < 0) {
+      for (int i = 0; i < active_count && mask; ++i) {
+        const int e = active[i];
+        if (e_origin[i] + hi_off[e] < 0) {
           mask = 0;  // the whole block is outside this edge
-        } else if (e_origin + lo_off[e] < 0) {
-          mask &= fits32[e] ? edge_mask_32(e_origin, tri.edge_a[e], tri.edge_b[e])
-                            : edge_mask_64(e_origin, tri.edge_a[e], tri.edge_b[e]);
+        } else if (e_origin[i] + lo_off[e] < 0) {
+          mask &= fits32[e] ? edge_mask_32(e_origin[i], tri.edge_a[e], tri.edge_b[e])
+                            : edge_mask_64(e_origin[i], tri.edge_a[e], tri.edge_b[e]);
         }
       }
+      for (int i = 0; i < active_count; ++i) e_origin[i] += int64_t(tri.edge_a[active[i]]) * kBlockStep;
       if (!mask) continue;
       if (hiz.test != HizView::Test::kNone) {
         const size_t b = size_t(by) * tile.blocks_x + size_t(bx);
