@@ -1,12 +1,15 @@
 // The tessera command. `tessera render` draws the built-in scene into a PNG;
 // later stages add bench, view and scene files as subcommands here.
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#include "bench_scenes.hpp"
 #include "default_scene.hpp"
 #include "tessera/device.hpp"
 #include "tessera/image.hpp"
@@ -20,9 +23,31 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  render    render the built-in scene to a PNG file\n"
+    "  bench     time the reference benchmark scenes (fill rate, triangle rate)\n"
     "  info      print the SIMD targets this build has and this CPU runs\n"
     "\n"
     "Run 'tessera <command> --help' for the options of a command.\n";
+
+constexpr const char* kBenchUsage =
+    "usage: tessera bench [--scene NAME[,NAME...]] [--threads N] [--frames N]\n"
+    "                     [--min-seconds S] [--png-dir DIR] [--csv] [--list] [--simd TARGET]\n"
+    "\n"
+    "Renders the reference scenes (defined exactly so other renderers can draw the\n"
+    "same frames): 2 warm-up frames, then at least --frames frames (default 10) and\n"
+    "--min-seconds seconds (default 1); prints the median time per frame and the\n"
+    "rate: Mpixels/s for fill scenes, Mtriangles/s for many_tris, frames/s others.\n"
+    "\n"
+    "options:\n"
+    "  --scene LIST     comma-separated scene names (default: every available one)\n"
+    "  --threads N      threads doing rendering work in total, the calling thread\n"
+    "                   included; 0 means one per core (default: 0)\n"
+    "  --frames N       timed frames at least (default: 10)\n"
+    "  --min-seconds S  timed seconds at least (default: 1)\n"
+    "  --png-dir DIR    write each scene's last frame to DIR/<scene>.png\n"
+    "  --csv            print scene,threads,ms_per_frame,rate,unit only\n"
+    "  --list           list the scenes and whether each is available\n"
+    "  --simd TARGET    best, avx512, avx2, sse4 or neon (default: best)\n"
+    "  -h, --help       show this help\n";
 
 constexpr const char* kRenderUsage =
     "usage: tessera render [-o FILE] [--size WxH] [--threads N] [--simd TARGET] [--tile N]\n"
@@ -57,6 +82,160 @@ bool parse_uint(const char* s, uint32_t max, uint32_t* out) {
   }
   *out = uint32_t(v);
   return true;
+}
+
+bool parse_simd(const std::string& v, tessera::SimdTarget* out) {
+  if (v == "best") *out = tessera::SimdTarget::kBest;
+  else if (v == "avx512") *out = tessera::SimdTarget::kAVX512;
+  else if (v == "avx2") *out = tessera::SimdTarget::kAVX2;
+  else if (v == "sse4") *out = tessera::SimdTarget::kSSE4;
+  else if (v == "neon") *out = tessera::SimdTarget::kNEON;
+  else return false;
+  return true;
+}
+
+const char* unit_name(tessera::app::RateUnit u) {
+  switch (u) {
+    case tessera::app::RateUnit::kMpixels: return "Mpixels/s";
+    case tessera::app::RateUnit::kMtriangles: return "Mtriangles/s";
+    case tessera::app::RateUnit::kFrames: return "frames/s";
+  }
+  return "";
+}
+
+int cmd_bench(int argc, char** argv) {
+  using tessera::app::bench_scenes;
+  std::vector<std::string> names;
+  tessera::DeviceDesc dev_desc;
+  uint32_t frames = 10;
+  double min_seconds = 1.0;
+  std::string png_dir;
+  bool csv = false, list = false;
+  for (int i = 0; i < argc; ++i) {
+    std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) fail("option " + a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "-h" || a == "--help") {
+      std::fputs(kBenchUsage, stdout);
+      return 0;
+    } else if (a == "--scene") {
+      std::string v = value();
+      size_t start = 0;
+      while (start <= v.size()) {
+        size_t comma = v.find(',', start);
+        std::string n = v.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        if (!n.empty()) names.push_back(n);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
+    } else if (a == "--threads") {
+      std::string v = value();
+      if (!parse_uint(v.c_str(), 256, &dev_desc.threads))
+        fail("--threads takes a whole number from 0 to 256, not '" + v + "'");
+    } else if (a == "--frames") {
+      std::string v = value();
+      if (!parse_uint(v.c_str(), 1000000, &frames) || frames == 0)
+        fail("--frames takes a whole number from 1 to 1000000, not '" + v + "'");
+    } else if (a == "--min-seconds") {
+      std::string v = value();
+      char* end = nullptr;
+      min_seconds = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(min_seconds >= 0 && min_seconds <= 3600))
+        fail("--min-seconds takes a number of seconds from 0 to 3600, not '" + v + "'");
+    } else if (a == "--png-dir") {
+      png_dir = value();
+    } else if (a == "--csv") {
+      csv = true;
+    } else if (a == "--list") {
+      list = true;
+    } else if (a == "--simd") {
+      std::string v = value();
+      if (!parse_simd(v, &dev_desc.simd)) fail("--simd takes best, avx512, avx2, sse4 or neon, not '" + v + "'");
+    } else {
+      fail("unknown option '" + a + "' for bench (see 'tessera bench --help')");
+    }
+  }
+  if (list) {
+    for (const auto& s : bench_scenes())
+      std::printf("%-20s %s\n", s.name, s.available ? "available" : (std::string("unavailable: needs ") + s.missing).c_str());
+    return 0;
+  }
+  if (names.empty()) {
+    for (const auto& s : bench_scenes())
+      if (s.available) names.push_back(s.name);
+  }
+  for (const auto& n : names) {
+    auto it = std::find_if(bench_scenes().begin(), bench_scenes().end(), [&](const auto& s) { return n == s.name; });
+    if (it == bench_scenes().end()) {
+      std::string known;
+      for (const auto& s : bench_scenes()) known += std::string(known.empty() ? "" : ", ") + s.name;
+      fail("unknown scene '" + n + "'; the scenes are: " + known);
+    }
+  }
+  if (!png_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(png_dir, ec);
+    if (ec) fail("cannot create --png-dir " + png_dir + ": " + ec.message());
+  }
+  auto device = tessera::Device::create(dev_desc);
+  if (!device) fail(device.error().message);
+  if (csv) std::printf("scene,threads,ms_per_frame,rate,unit\n");
+  for (const auto& n : names) {
+    const auto& info = *std::find_if(bench_scenes().begin(), bench_scenes().end(),
+                                     [&](const auto& s) { return n == s.name; });
+    if (!info.available) {
+      if (csv) {
+        std::printf("%s,%u,unavailable,,\n", info.name, device->thread_count());
+      } else {
+        std::printf("%-20s unavailable: needs %s\n", info.name, info.missing);
+      }
+      continue;
+    }
+    auto scene = tessera::app::make_bench_scene(n);
+    if (tessera::Status s = scene->prepare(*device); !s) fail(n + ": " + s.error().message);
+    for (int w = 0; w < 2; ++w)
+      if (tessera::Status s = scene->frame(*device); !s) fail(n + ": " + s.error().message);
+    std::vector<double> times;
+    tessera::FrameStats stats;
+    const auto start = std::chrono::steady_clock::now();
+    for (;;) {
+      device->reset_stats();
+      const auto t0 = std::chrono::steady_clock::now();
+      if (tessera::Status s = scene->frame(*device); !s) fail(n + ": " + s.error().message);
+      const auto t1 = std::chrono::steady_clock::now();
+      times.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      stats = device->stats();
+      if (times.size() >= frames && std::chrono::duration<double>(t1 - start).count() >= min_seconds) break;
+    }
+    std::sort(times.begin(), times.end());
+    const double ms = times.size() % 2 ? times[times.size() / 2]
+                                       : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
+    double rate = 1000.0 / ms;  // frames/s
+    if (info.unit == tessera::app::RateUnit::kMpixels) rate = double(stats.pixels_written) / (ms * 1000.0);
+    if (info.unit == tessera::app::RateUnit::kMtriangles) rate = info.work_per_frame / (ms * 1000.0);
+    if (csv) {
+      std::printf("%s,%u,%.3f,%.2f,%s\n", info.name, device->thread_count(), ms, rate, unit_name(info.unit));
+    } else {
+      std::printf("%-18s %u thr  %9.3f ms/frame  %10.2f %-12s (%zu frames)\n", info.name,
+                  device->thread_count(), ms, rate, unit_name(info.unit), times.size());
+      std::printf("  primitives in %llu, culled %llu, clipped %llu; fragments shaded %llu, depth-rejected early %llu;\n"
+                  "  texels fetched %llu; pixels written %llu; front end %.2f ms, back end %.2f ms\n",
+                  (unsigned long long)stats.primitives_in, (unsigned long long)stats.primitives_culled,
+                  (unsigned long long)stats.primitives_clipped, (unsigned long long)stats.fragments_shaded,
+                  (unsigned long long)stats.fragments_depth_rejected, (unsigned long long)stats.texels_fetched,
+                  (unsigned long long)stats.pixels_written, stats.front_end_ms, stats.back_end_ms);
+    }
+    std::fflush(stdout);
+    if (!png_dir.empty()) {
+      auto image = device->read_image(scene->color());
+      if (!image) fail(n + ": " + image.error().message);
+      const std::string path = png_dir + "/" + n + ".png";
+      if (tessera::Status s = tessera::save_png(*image, path); !s) fail(s.error().message);
+    }
+  }
+  return 0;
 }
 
 int cmd_info() {
@@ -104,12 +283,7 @@ int cmd_render(int argc, char** argv) {
         fail(std::string("--tile takes 0 or a multiple of 16 from 16 to 128, not '") + v + "'");
     } else if (a == "--simd") {
       std::string v = value();
-      if (v == "best") dev_desc.simd = tessera::SimdTarget::kBest;
-      else if (v == "avx512") dev_desc.simd = tessera::SimdTarget::kAVX512;
-      else if (v == "avx2") dev_desc.simd = tessera::SimdTarget::kAVX2;
-      else if (v == "sse4") dev_desc.simd = tessera::SimdTarget::kSSE4;
-      else if (v == "neon") dev_desc.simd = tessera::SimdTarget::kNEON;
-      else fail("--simd takes best, avx512, avx2, sse4 or neon, not '" + v + "'");
+      if (!parse_simd(v, &dev_desc.simd)) fail("--simd takes best, avx512, avx2, sse4 or neon, not '" + v + "'");
     } else if (a == "--stats") {
       stats = true;
     } else {
@@ -153,5 +327,6 @@ int main(int argc, char** argv) {
   }
   if (cmd == "render") return cmd_render(argc - 2, argv + 2);
   if (cmd == "info") return cmd_info();
+  if (cmd == "bench") return cmd_bench(argc - 2, argv + 2);
   fail("unknown command '" + cmd + "' (see 'tessera --help')");
 }

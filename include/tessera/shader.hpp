@@ -1025,8 +1025,11 @@ void run_fragment(const FragmentJob& job) {
   const Float<Lanes> w_constant(1.0f / tri.inv_w.f0);
   // Barycentric steps: edge e's value at a lane is its value at the block's
   // first sample plus A*256*lx + B*256*ly, all within 32 bits (contract.hpp).
-  const int32_t step_a0 = tri.edge_a[0] * kSubpixelStep, step_b0 = tri.edge_b[0] * kSubpixelStep;
-  const int32_t step_a2 = tri.edge_a[2] * kSubpixelStep, step_b2 = tri.edge_b[2] * kSubpixelStep;
+  // Only triangles on that path are small enough for the products to fit.
+  const int32_t step_a0 = bary ? tri.edge_a[0] * kSubpixelStep : 0;
+  const int32_t step_b0 = bary ? tri.edge_b[0] * kSubpixelStep : 0;
+  const int32_t step_a2 = bary ? tri.edge_a[2] * kSubpixelStep : 0;
+  const int32_t step_b2 = bary ? tri.edge_b[2] * kSubpixelStep : 0;
   const int32_t unbias0 = (tri.flags & (kTriangleTopLeftEdge0 << 0)) ? 0 : 1;
   const int32_t unbias2 = (tri.flags & (kTriangleTopLeftEdge0 << 2)) ? 0 : 1;
   const bool depth_on = DL != DepthLayout::kNone && st.depth_test;
@@ -1095,7 +1098,9 @@ void run_fragment(const FragmentJob& job) {
                         hn::And(hn::Gt(zf.v, stored), m_greater));
         } else {
           // 24-bit unsigned values compare correctly as signed 32-bit.
-          zq = hn::ConvertTo(di, hn::Add(hn::Mul(zf.v, hn::Set(d, 16777215.0f)), hn::Set(d, 0.5f)));
+          // d * (2^24 - 1) rounded; the float sum can reach 2^24 at d = 1, so clamp.
+          zq = hn::Min(hn::ConvertTo(di, hn::Add(hn::Mul(zf.v, hn::Set(d, 16777215.0f)), hn::Set(d, 0.5f))),
+                       hn::Set(di, 16777215));
           auto stored = hn::LoadU(di, reinterpret_cast<const int32_t*>(tile.depth24) + index);
           auto lt = hn::RebindMask(d, hn::Lt(zq, stored));
           auto eq = hn::RebindMask(d, hn::Eq(zq, stored));

@@ -71,6 +71,9 @@ void copy_float_tile(float* tile, const TargetPlane& plane, int32_t x0, int32_t 
   }
 }
 
+// Depth in [0, 1] to 24-bit unsigned as the fragment kernel does it.
+uint32_t quantize_d24(float d) { return std::min<uint32_t>(uint32_t(d * 16777215.0f + 0.5f), 16777215u); }
+
 }  // namespace
 
 uint32_t pack_rgba8(const float rgba[4]) {
@@ -137,9 +140,10 @@ void TileStore::clear_depth(float depth, uint8_t stencil) {
   if (layout_.depth == DepthLayout::kD32F) {
     std::fill_n(buffers_.depth32, pixels, d);
   } else if (layout_.depth == DepthLayout::kD24S8) {
-    std::fill_n(buffers_.depth24, pixels, uint32_t(d * 16777215.0f + 0.5f));
+    const uint32_t q = quantize_d24(d);
+    std::fill_n(buffers_.depth24, pixels, q);
     std::memset(buffers_.stencil, stencil, pixels);
-    d = float(uint32_t(d * 16777215.0f + 0.5f)) / 16777215.0f;
+    d = float(q) / 16777215.0f;
   }
   std::fill_n(hiz_max_.data(), blocks, d);
   std::fill_n(hiz_min_.data(), blocks, d);

@@ -67,36 +67,21 @@ uint16_t edge_mask_64(int64_t e_origin, int32_t a, int32_t b) {
   return m;
 }
 
-// The triangle's smallest and largest depth over a block's pixel centres,
-// from barycentrics of the exact edge values at its corner samples, in
-// double, widened by a margin above the float rounding of the fragment
-// kernel's own evaluation (which grows with the slope on large triangles).
-void block_depth_bounds(const TriangleSetup& tri, int32_t px, int32_t py, double margin, float* lo,
-                        float* hi) {
-  double zmin = 0, zmax = 0;
-  for (int c = 0; c < 4; ++c) {
-    const int64_t sx = sample_pos(px + ((c & 1) ? 3 : 0)), sy = sample_pos_y(py + ((c & 2) ? 3 : 0));
-    // Edge values without the top-left bias; edge 2 weighs vertex 1, edge 0 vertex 2.
-    const int64_t e0 = int64_t(tri.edge_a[0]) * sx + int64_t(tri.edge_b[0]) * sy + tri.edge_c[0] +
-                       ((tri.flags & (kTriangleTopLeftEdge0 << 0)) ? 0 : 1);
-    const int64_t e2 = int64_t(tri.edge_a[2]) * sx + int64_t(tri.edge_b[2]) * sy + tri.edge_c[2] +
-                       ((tri.flags & (kTriangleTopLeftEdge0 << 2)) ? 0 : 1);
-    const double z = tri.z.f0 + (double(tri.z.d1) * double(e2) + double(tri.z.d2) * double(e0)) * double(tri.inv_area2);
-    if (c == 0 || z < zmin) zmin = z;
-    if (c == 0 || z > zmax) zmax = z;
-  }
-  *lo = float(std::clamp(zmin, 0.0, 1.0) - margin);
-  *hi = float(std::clamp(zmax, 0.0, 1.0) + margin);
-}
+// The depth plane of a triangle in double, for hierarchical depth: slopes
+// per pixel, and a margin above how far the fragment kernel's float depth
+// may stray from it (a few roundings of values up to 1, plus up to 128
+// pixels of slope on the plane path; 2^-20 per unit is far above both).
+struct DepthPlane {
+  double dx = 0, dy = 0, margin = 0;
+};
 
-// How far the fragment kernel's float depth may stray from the exact plane:
-// a few roundings of values up to 1, plus 3.5 pixels of slope on the plane
-// path; 2^-20 per unit is far above both.
-double depth_margin(const TriangleSetup& tri) {
+DepthPlane depth_plane(const TriangleSetup& tri) {
   const double det = double(tri.dx1) * tri.dy2 - double(tri.dx2) * tri.dy1;
-  const double zx = (double(tri.z.d1) * tri.dy2 - double(tri.z.d2) * tri.dy1) / det;
-  const double zy = (double(tri.z.d2) * tri.dx1 - double(tri.z.d1) * tri.dx2) / det;
-  return (1.0 + 4.0 * (std::fabs(zx) + std::fabs(zy))) / double(1 << 20);
+  DepthPlane p;
+  p.dx = (double(tri.z.d1) * tri.dy2 - double(tri.z.d2) * tri.dy1) / det;
+  p.dy = (double(tri.z.d2) * tri.dx1 - double(tri.z.d1) * tri.dx2) / det;
+  p.margin = (1.0 + 256.0 * (std::fabs(p.dx) + std::fabs(p.dy))) / double(1 << 20);
+  return p;
 }
 
 }  // namespace
@@ -155,7 +140,19 @@ uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const Hi
     active[active_count++] = e;
   }
 
-  const double margin = hiz.test != HizView::Test::kNone ? depth_margin(tri) : 0.0;
+  // Depth at the first pixel centre of the first covered block, then by the
+  // plane's slopes: a block's bounds are its first centre's depth plus the
+  // slopes over the 3 pixels to its far corners, widened by the margin.
+  DepthPlane zp;
+  double z_first = 0, z_lo_off = 0, z_hi_off = 0;
+  if (hiz.test != HizView::Test::kNone) {
+    zp = depth_plane(tri);
+    const double cx = double(tile.x0 + bx0 * kBlockSize) + 0.5 - tri.x0;
+    const double cy = double(tile.y0 + by0 * kBlockSize) + 0.5 - tri.y0;
+    z_first = tri.z.f0 + zp.dx * cx + zp.dy * cy;
+    z_lo_off = 3.0 * (std::min(zp.dx, 0.0) + std::min(zp.dy, 0.0)) - zp.margin;
+    z_hi_off = 3.0 * (std::max(zp.dx, 0.0) + std::max(zp.dy, 0.0)) + zp.margin;
+  }
   constexpr int64_t kBlockStep = int64_t(kBlockSize) * kSubpixelScale;
   uint32_t n = 0;
   for (int32_t by = by0; by < by1; ++by, [&] {
@@ -183,9 +180,10 @@ uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const Hi
       if (!mask) continue;
       if (hiz.test != HizView::Test::kNone) {
         const size_t b = size_t(by) * tile.blocks_x + size_t(bx);
-        float lo, hi;
-        block_depth_bounds(tri, px, py, margin, &lo, &hi);
-        bool reject = hiz.test == HizView::Test::kLess ? lo > hiz.max[b] : hi < hiz.min[b];
+        const double zc = z_first + zp.dx * double((bx - bx0) * kBlockSize) + zp.dy * double((by - by0) * kBlockSize);
+        const bool reject = hiz.test == HizView::Test::kLess
+                                ? std::min(zc + z_lo_off, 1.0) > double(hiz.max[b])
+                                : std::max(zc + z_hi_off, 0.0) < double(hiz.min[b]);
         if (reject) {
           counters->hiz_rejected_samples += uint64_t(std::popcount(mask));
           continue;

@@ -1,0 +1,39 @@
+// The reference benchmark scenes of SCENES.md (in the steering repository's
+// bench/), built from their formulas, so the same frames can be rendered by
+// Tessera and by any other renderer and compared. A scene whose stage does
+// not exist yet is listed as unavailable, never approximated.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tessera/device.hpp"
+
+namespace tessera::app {
+
+enum class RateUnit { kMpixels, kMtriangles, kFrames };
+
+class BenchScene {
+ public:
+  virtual ~BenchScene() = default;
+  // Creates geometry and targets; called once before timing.
+  virtual Status prepare(Device& device) = 0;
+  // One frame: clear, every draw, and the pass run to completion.
+  virtual Status frame(Device& device) = 0;
+  virtual Texture color() const = 0;
+};
+
+struct BenchSceneInfo {
+  const char* name;
+  RateUnit unit;
+  bool available;
+  const char* missing;  // what it waits for, when not available
+  double work_per_frame;  // fragments written (fill scenes) or triangles; 0 otherwise
+};
+
+const std::vector<BenchSceneInfo>& bench_scenes();
+// The scene named, or nullptr for an unknown or unavailable one.
+std::unique_ptr<BenchScene> make_bench_scene(const std::string& name);
+
+}  // namespace tessera::app

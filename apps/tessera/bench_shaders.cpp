@@ -1,0 +1,40 @@
+// The benchmark scenes' shader, compiled for every SIMD target.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "bench_shaders.cpp"
+#include <hwy/foreach_target.h>
+
+#include "bench_shaders.hpp"
+#include "tessera/shader.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace tessera::app::HWY_NAMESPACE {
+using namespace tessera::HWY_NAMESPACE;
+
+struct VertexColor {
+  using Uniforms = BenchUniforms;
+  template <class D>
+  struct Attributes {
+    Vec3<D> pos;
+    Vec4<D> color;
+  };
+  template <class D>
+  struct Varyings {
+    Vec4<D> color;
+  };
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
+    out.color = in.color;
+    return u.mvp * Vec4<D>(in.pos, 1.0f);
+  }
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
+    FragmentOut<D> out;
+    out.color[0] = in.color;
+    return out;
+  }
+};
+
+}  // namespace tessera::app::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+TESSERA_REGISTER_SHADER(tessera::app, VertexColor)
