@@ -143,9 +143,15 @@ uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const Hi
   // Depth at the first pixel centre of the first covered block, then by the
   // plane's slopes: a block's bounds are its first centre's depth plus the
   // slopes over the 3 pixels to its far corners, widened by the margin.
+  // Small triangles use the range of their vertices' depths instead: as
+  // tight over a block or two, and free of the plane's division.
   DepthPlane zp;
   double z_first = 0, z_lo_off = 0, z_hi_off = 0;
-  if (hiz.test != HizView::Test::kNone) {
+  const bool small = (bx1 - bx0) * (by1 - by0) <= 4;
+  constexpr double kVertexMargin = 1.0 / (1 << 20);
+  const double z_vertex_lo = double(tri.z.f0) + std::min({0.0f, tri.z.d1, tri.z.d2}) - kVertexMargin;
+  const double z_vertex_hi = double(tri.z.f0) + std::max({0.0f, tri.z.d1, tri.z.d2}) + kVertexMargin;
+  if (hiz.test != HizView::Test::kNone && !small) {
     zp = depth_plane(tri);
     const double cx = double(tile.x0 + bx0 * kBlockSize) + 0.5 - tri.x0;
     const double cy = double(tile.y0 + by0 * kBlockSize) + 0.5 - tri.y0;
@@ -180,10 +186,14 @@ uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const Hi
       if (!mask) continue;
       if (hiz.test != HizView::Test::kNone) {
         const size_t b = size_t(by) * tile.blocks_x + size_t(bx);
-        const double zc = z_first + zp.dx * double((bx - bx0) * kBlockSize) + zp.dy * double((by - by0) * kBlockSize);
-        const bool reject = hiz.test == HizView::Test::kLess
-                                ? std::min(zc + z_lo_off, 1.0) > double(hiz.max[b])
-                                : std::max(zc + z_hi_off, 0.0) < double(hiz.min[b]);
+        double lo = z_vertex_lo, hi = z_vertex_hi;
+        if (!small) {
+          const double zc = z_first + zp.dx * double((bx - bx0) * kBlockSize) + zp.dy * double((by - by0) * kBlockSize);
+          lo = std::max(lo, zc + z_lo_off);
+          hi = std::min(hi, zc + z_hi_off);
+        }
+        const bool reject = hiz.test == HizView::Test::kLess ? std::min(lo, 1.0) > double(hiz.max[b])
+                                                              : std::max(hi, 0.0) < double(hiz.min[b]);
         if (reject) {
           counters->hiz_rejected_samples += uint64_t(std::popcount(mask));
           continue;
