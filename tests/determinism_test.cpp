@@ -125,5 +125,43 @@ TEST(Determinism, TriangleSoupSameBytesForEveryConfiguration) {
   }
 }
 
+// Many instances of a mesh whose vertex count is not a multiple of the
+// vector width: each instance's vertices are shaded by their own jobs, in
+// parallel, and must not spill into the next instance's.
+TEST(Determinism, InstancedDrawsSameBytesForEveryThreadCount) {
+  DrawSpec d;
+  d.program = Instanced_program();
+  d.pipeline.bindings[0] = {.stride = 32};
+  d.pipeline.bindings[1] = {.stride = 16, .per_instance = true};
+  d.pipeline.attributes[0] = {.binding = 0, .format = VertexFormat::kFloat32x4, .offset = 0};
+  d.pipeline.attributes[1] = {.binding = 0, .format = VertexFormat::kFloat32x4, .offset = 16};
+  d.pipeline.attributes[2] = {.binding = 1, .format = VertexFormat::kFloat32x4, .offset = 0};
+  d.pipeline.attribute_count = 3;
+  d.uniforms.mvp = window_to_clip(128, 128);
+  // A 37-vertex strip-like list: 12 triangles plus one spare vertex.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> pos(0.0f, 24.0f), col(0.0f, 1.0f);
+  for (int v = 0; v < 37; ++v) d.vertices.insert(d.vertices.end(), {pos(rng), pos(rng), 0, 1, col(rng), col(rng), col(rng), 1});
+  d.count = 36;
+  d.instance_count = 25;
+  for (int i = 0; i < 25; ++i) d.instances.insert(d.instances.end(), {float(i % 5) * 24.0f, float(i / 5) * 24.0f, 0, 0});
+  const TargetSpec target{.width = 128, .height = 128};
+  std::vector<std::byte> ref;
+  for (uint32_t threads : {1u, 2u, 3u, 8u}) {
+    for (int repeat = 0; repeat < 3; ++repeat) {
+      SCOPED_TRACE("threads " + std::to_string(threads));
+      auto device = Device::create({.threads = threads});
+      ASSERT_TRUE(device.ok());
+      Rendered out = render(*device, target, std::span(&d, 1));
+      ASSERT_EQ(out.color.size(), 1u);
+      if (ref.empty()) {
+        ref = out.color[0];
+        EXPECT_EQ(out.stats.primitives_in, 12u * 25u);
+      }
+      ASSERT_TRUE(out.color[0] == ref);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tessera::test

@@ -88,12 +88,14 @@ enum class Compare : uint8_t {
 enum class SimdTarget : uint8_t { kBest, kAVX512, kAVX2, kSSE4, kNEON };
 const char* to_string(SimdTarget t);
 
-// Typed handles: an index into the device's table and a generation that
-// catches use after destruction.
+// Typed handles: an index into the device's table, a generation that
+// catches use after destruction, and the creating device's tag, which
+// catches a handle passed to another device.
 template <class Tag>
 struct Handle {
   uint32_t index = 0;
   uint32_t generation = 0;  // 0 is never valid
+  uint32_t device = 0;
   bool valid() const { return generation != 0; }
   friend bool operator==(Handle, Handle) = default;
 };

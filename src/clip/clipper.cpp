@@ -114,6 +114,26 @@ void settle(float* pos, const ClipPlanes& planes, uint32_t bits) {
   }
 }
 
+// Puts a vertex just cut by fixed plane i exactly on it. Next to huge
+// coordinates t rounds coarsely (1e30 against a bound of 1e3), and the
+// interpolated coordinate can land anywhere on the segment's side of the
+// plane; the cut coordinate is known exactly: the plane's bound. It depends
+// on the new vertex alone, so shared edges stay identical.
+void place_on_plane(float* pos, const ClipPlanes& planes, int i) {
+  if (i >= int(kClipFirstUser)) return;
+  if (i == kClipW) {
+    const ClipPlane& pw = planes.planes[kClipW];
+    if (pw.a == 0 && pw.b == 0 && pw.c == 0 && pw.d == 1) pos[3] = kWEpsilon;
+    return;
+  }
+  const ClipPlane& p = planes.planes[i];
+  const int axis = axis_of(p);
+  if (axis < 0) return;
+  const float sign = axis == 0 ? p.a : axis == 1 ? p.b : p.c;
+  const float bound = p.d * pos[3];
+  pos[axis] = sign > 0 ? -bound : bound;
+}
+
 }  // namespace
 
 ClipPlanes make_clip_planes(float vp_x, float vp_y, float vp_width, float vp_height,
@@ -195,10 +215,12 @@ int clip_triangle(const float* v0, const float* v1, const float* v2, int stride,
       }
       if (m == kMaxClipVertices) continue;
       if (dist[j] > 0 && !inside(dist[k])) {
-        intersect(cur, dist[j], next, dist[k], stride, dst + m++ * stride);
+        intersect(cur, dist[j], next, dist[k], stride, dst + m * stride);
+        place_on_plane(dst + m++ * stride, planes, i);
         created = true;
       } else if (!inside(dist[j]) && dist[k] > 0) {
-        intersect(next, dist[k], cur, dist[j], stride, dst + m++ * stride);
+        intersect(next, dist[k], cur, dist[j], stride, dst + m * stride);
+        place_on_plane(dst + m++ * stride, planes, i);
         created = true;
       }
     }
@@ -245,6 +267,7 @@ bool clip_line(const float* a, const float* b, int stride, const ClipPlanes& pla
       // vertex on the plane counts as inside.
       if (d[keep] > 0) {
         intersect(ends[keep], d[keep], ends[e], d[e], stride, scratch);
+        place_on_plane(scratch, planes, i);
         std::memcpy(ends[e], scratch, sizeof(float) * stride);
       } else {
         std::memcpy(ends[e], ends[keep], sizeof(float) * stride);

@@ -1,6 +1,7 @@
 // Device API: creation, resources, pass and draw recording with the
 // validation that turns bad input into clear errors (device_impl.hpp).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -21,8 +22,23 @@ std::string size_text(uint32_t w, uint32_t h) { return std::to_string(w) + "x" +
 
 }  // namespace
 
+namespace {
+// Tags handles with the device that made them; only identity, never state
+// that changes what a device computes.
+uint32_t next_device_tag() {
+  static std::atomic<uint32_t> counter{0};
+  return counter.fetch_add(1, std::memory_order_relaxed) + 1;
+}
+}  // namespace
+
 detail::DeviceImpl::DeviceImpl(const DeviceDesc& d, uint32_t threads, int64_t t)
-    : desc(d), target(t), pool(threads), setup_group_(setup_group_for(t)) {
+    : desc(d),
+      target(t),
+      pool(threads),
+      buffers(next_device_tag()),
+      textures(buffers.tag()),
+      pipelines(buffers.tag()),
+      setup_group_(setup_group_for(t)) {
   tile_stores_.resize(threads);
   block_scratch_.resize(threads);
   worker_stats_.resize(threads);
@@ -291,8 +307,9 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
     const auto* ib = impl_->buffers.get(desc.index_buffer);
     if (ib == nullptr) return invalid(ErrorCode::kInvalidHandle, "draw: index buffer is stale or unknown");
     const size_t isize = desc.index_type == IndexType::kUint16 ? 2 : 4;
-    const uint64_t end = uint64_t(desc.index_offset) + (uint64_t(desc.first) + desc.count) * isize;
-    if (end > ib->data.size())
+    // Compared as room after the offset, so no sum can wrap.
+    const uint64_t need = (uint64_t(desc.first) + desc.count) * isize;
+    if (desc.index_offset > ib->data.size() || need > ib->data.size() - desc.index_offset)
       return invalid(ErrorCode::kInvalidSize, "draw: indices " + std::to_string(desc.first) + ".." +
                                                   std::to_string(uint64_t(desc.first) + desc.count) +
                                                   " reach past the end of the index buffer");

@@ -29,6 +29,9 @@ namespace tessera::detail {
 template <class T, class Tag>
 class ResourceTable {
  public:
+  explicit ResourceTable(uint32_t device_tag) : device_(device_tag) {}
+  uint32_t tag() const { return device_; }
+
   Handle<Tag> add(T value) {
     uint32_t index;
     if (!free_.empty()) {
@@ -41,10 +44,10 @@ class ResourceTable {
       generations_.push_back(0);
     }
     generations_[index] = generations_[index] + 1 == 0 ? 1 : generations_[index] + 1;
-    return Handle<Tag>{index, generations_[index]};
+    return Handle<Tag>{index, generations_[index], device_};
   }
   T* get(Handle<Tag> h) {
-    if (!h.valid() || h.index >= items_.size() || generations_[h.index] != h.generation ||
+    if (!h.valid() || h.device != device_ || h.index >= items_.size() || generations_[h.index] != h.generation ||
         !items_[h.index])
       return nullptr;
     return items_[h.index].get();
@@ -58,6 +61,7 @@ class ResourceTable {
   }
 
  private:
+  uint32_t device_;
   std::vector<std::unique_ptr<T>> items_;
   std::vector<uint32_t> generations_;
   std::vector<uint32_t> free_;
@@ -94,6 +98,10 @@ struct DrawRecord {
   uint32_t instance_count = 1, first_instance = 0;
   // Filled when the pass runs:
   uint32_t vertex_lo = 0, vertex_span = 0;  // shaded ids [lo, lo + span) per instance
+  // Output slots per instance: span rounded up to whole vectors, so a
+  // kernel's full-vector stores past an instance's last vertex land in its
+  // own padding, never in the next instance's (shaded concurrently).
+  size_t instance_stride = 0;
   uint64_t primitive_count = 0;             // all instances
   uint32_t primitives_per_instance = 0;
   size_t vertex_out = 0;                    // float offset of its outputs in the arena
@@ -151,7 +159,7 @@ class DeviceImpl {
   Status execute_pass();
 
  private:
-  void shade_vertices(PassState& pass);
+  Status shade_vertices(PassState& pass);
   void run_front_end(PassState& pass, const TileGrid& grid, const std::vector<BatchRange>& batches,
                      size_t first, size_t count);
   void process_batch(PassState& pass, const TileGrid& grid, const BatchRange& range, BinBatch& out,

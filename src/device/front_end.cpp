@@ -55,7 +55,7 @@ Status DeviceImpl::execute_pass() {
   for (auto& ts : tile_stores_) ts.prepare(layout);
   for (auto& b : block_scratch_) b.resize(size_t(tile_size / kBlockSize) * (tile_size / kBlockSize));
 
-  shade_vertices(p);
+  if (Status s = shade_vertices(p); !s) return s;
 
   // Primitive batches, and the chunks of them whose bins fit the budget.
   // Work lists live in the device and keep their capacity: after the first
@@ -109,7 +109,7 @@ Status DeviceImpl::execute_pass() {
   return {};
 }
 
-void DeviceImpl::shade_vertices(PassState& p) {
+Status DeviceImpl::shade_vertices(PassState& p) {
   std::vector<VertexBatch>& jobs = vertex_batches_;
   jobs.clear();
   size_t total = 0, total_outcodes = 0;
@@ -132,7 +132,13 @@ void DeviceImpl::shade_vertices(PassState& p) {
     rec.vertex_lo = lo;
     rec.vertex_span = hi - lo + 1;
     rec.primitive_count = uint64_t(rec.primitives_per_instance) * rec.instance_count;
-    const size_t per_component = size_t(rec.vertex_span) * rec.instance_count;
+    rec.instance_stride = (size_t(rec.vertex_span) + 15) & ~size_t(15);
+    // Vertex slots are 32-bit (gathers index them): a pass holds under 2^31.
+    if (double(rec.instance_stride) * rec.instance_count > double(1u << 31) - 64)
+      return Error{ErrorCode::kInvalidSize, "draw " + std::to_string(d) + ": " + std::to_string(rec.vertex_span) +
+                                                " vertices x " + std::to_string(rec.instance_count) +
+                                                " instances exceed the 2^31 vertex outputs a pass holds"};
+    const size_t per_component = rec.instance_stride * rec.instance_count;
     rec.vertex_stride = (per_component + 16 + 15) & ~size_t(15);
     rec.vertex_out = total;
     total += rec.vertex_stride * (4 + info.varying_count);
@@ -149,8 +155,13 @@ void DeviceImpl::shade_vertices(PassState& p) {
       for (uint32_t v = 0; v < rec.vertex_span; v += kVertexBatch)
         jobs.push_back({d, i, v, std::min(kVertexBatch, rec.vertex_span - v)});
   }
-  if (vertex_outputs_.size() < total) vertex_outputs_.resize(total);
-  if (vertex_outcodes_.size() < total_outcodes) vertex_outcodes_.resize(total_outcodes);
+  try {
+    if (vertex_outputs_.size() < total) vertex_outputs_.resize(total);
+    if (vertex_outcodes_.size() < total_outcodes) vertex_outcodes_.resize(total_outcodes);
+  } catch (const std::bad_alloc&) {
+    return Error{ErrorCode::kOutOfMemory, "not enough memory for the pass's " + std::to_string(total) +
+                                              " shaded vertex components"};
+  }
   pool.run(uint32_t(jobs.size()), [&](uint32_t j, uint32_t worker) {
     const VertexBatch& b = jobs[j];
     const DrawRecord& rec = p.draws[b.draw];
@@ -162,7 +173,7 @@ void DeviceImpl::shade_vertices(PassState& p) {
     job.instance = rec.first_instance + b.instance;
     job.out = vertex_outputs_.data() + rec.vertex_out;
     job.out_stride = rec.vertex_stride;
-    job.out_first = size_t(b.instance) * rec.vertex_span + b.first;
+    job.out_first = size_t(b.instance) * rec.instance_stride + b.first;
     rec.pipe->kernels->vertex(job);
     worker_stats_[worker].vertices_shaded += b.count;
     // Outcodes once per vertex rather than once per primitive using it.
@@ -175,6 +186,7 @@ void DeviceImpl::shade_vertices(PassState& p) {
       codes[i] = finite ? clip_outcode(pos, rec.planes) : kOutcodeNonFinite;
     }
   });
+  return {};
 }
 
 void DeviceImpl::run_front_end(PassState& p, const TileGrid& grid, const std::vector<BatchRange>& batches,
@@ -285,7 +297,7 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
         valid = false;
         break;
       }
-      slots[k] = uint32_t(size_t(instance) * rec.vertex_span + (ids[k] - rec.vertex_lo));
+      slots[k] = uint32_t(size_t(instance) * rec.instance_stride + (ids[k] - rec.vertex_lo));
       const uint32_t oc = outcodes[slots[k]];
       valid = valid && !(oc & kOutcodeNonFinite);
       oc_and &= oc;
