@@ -70,7 +70,7 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
     job.stats = &stats;
     for (uint32_t e = begin; e < end; ++e) {
       const TriangleSetup& tri = batch.triangle(batch.entries[e]);
-      const uint32_t n = rasterize_tile(tri, rect, hiz, blocks, &counters);
+      const uint32_t n = rasterize_tile_(tri, rect, hiz, blocks, &counters);
       if (n == 0) continue;
       job.tri = &tri;
       job.blocks = blocks;

@@ -168,7 +168,8 @@ class DeviceImpl {
   void process_tile(PassState& pass, const TileGrid& grid, uint32_t tile, size_t batch_count,
                     bool first_chunk, uint32_t worker);
 
-  SetupGroupFn setup_group_ = nullptr;  // SIMD setup for the device's target
+  SetupGroupFn setup_group_ = nullptr;        // SIMD setup for the device's target
+  RasterizeTileFn rasterize_tile_ = nullptr;  // and its rasterizer
   std::vector<VertexBatch> vertex_batches_;
   std::vector<BatchRange> batch_ranges_;
   std::vector<float> vertex_outputs_;

@@ -2,7 +2,16 @@
 // corners; inside a block that an edge crosses they fit 32 bits whenever
 // 3 * 256 * (|A| + |B|) < 2^31, because a crossing edge's values in the
 // block lie within that span of zero. Larger edges (triangles over ~10900
-// pixels across) take the 64-bit path per sample.
+// pixels across) take the 64-bit path per sample. Compiled for every SIMD
+// target (foreach_target); the per-sample masks of a block are one vector
+// compare on AVX-512. Integer results are the same on every target.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "raster/rasterizer.cpp"
+#include <hwy/foreach_target.h>
+
+#include <hwy/highway.h>
+
+#include "core/simd_targets.hpp"
 #include "raster/rasterizer.hpp"
 
 #include <algorithm>
@@ -13,6 +22,8 @@
 
 #include "setup/triangle_setup.hpp"
 
+#ifndef TESSERA_RASTER_RASTERIZER_SHARED_
+#define TESSERA_RASTER_RASTERIZER_SHARED_
 namespace tessera::detail {
 
 namespace {
@@ -45,18 +56,6 @@ uint16_t rect_mask(int32_t x0, int32_t y0, int32_t x1, int32_t y1) {
   return uint16_t(kColumnMask[c(x0)][c(x1)] & kRowMask[c(y0)][c(y1)]);
 }
 
-uint16_t edge_mask_32(int64_t e_origin, int32_t a, int32_t b) {
-  // All partial sums stay within +-3 * 256 * (|A| + |B|) < 2^31 of zero.
-  const int32_t e0 = int32_t(e_origin);
-  const int32_t sa = a * int32_t(kPixelStep), sb = b * int32_t(kPixelStep);
-  uint16_t m = 0;
-  for (int l = 0; l < kBlockPixels; ++l) {
-    int32_t e = e0 + sa * kBlockLaneX[l] + sb * kBlockLaneY[l];
-    m |= uint16_t(uint32_t(e >= 0) << l);
-  }
-  return m;
-}
-
 uint16_t edge_mask_64(int64_t e_origin, int32_t a, int32_t b) {
   uint16_t m = 0;
   for (int l = 0; l < kBlockPixels; ++l) {
@@ -86,22 +85,34 @@ DepthPlane depth_plane(const TriangleSetup& tri) {
 
 }  // namespace
 
-uint16_t block_coverage_reference(const TriangleSetup& tri, int32_t px, int32_t py) {
-  uint16_t m = 0;
-  for (int l = 0; l < kBlockPixels; ++l) {
-    int64_t sx = sample_pos(px + kBlockLaneX[l]), sy = sample_pos_y(py + kBlockLaneY[l]);
-    bool in = true;
-    for (int e = 0; e < 3; ++e)
-      in = in && int64_t(tri.edge_a[e]) * sx + int64_t(tri.edge_b[e]) * sy + tri.edge_c[e] >= 0;
-    bool inside_rect = px + kBlockLaneX[l] >= tri.min_x && px + kBlockLaneX[l] < tri.max_x &&
-                       py + kBlockLaneY[l] >= tri.min_y && py + kBlockLaneY[l] < tri.max_y;
-    if (in && inside_rect) m |= uint16_t(1u << l);
+}  // namespace tessera::detail
+#endif  // TESSERA_RASTER_RASTERIZER_SHARED_
+
+HWY_BEFORE_NAMESPACE();
+namespace tessera::detail::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Coverage bits of one edge over a block's 16 samples. All partial sums
+// stay within +-3 * 256 * (|A| + |B|) < 2^31 of zero (the caller checks).
+uint16_t EdgeMask32(int64_t e_origin, int32_t a, int32_t b) {
+  const hn::CappedTag<int32_t, 16> d;
+  constexpr size_t N = hn::MaxLanes(d);
+  alignas(64) static constexpr int32_t kX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
+  alignas(64) static constexpr int32_t kY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
+  const auto e0 = hn::Set(d, int32_t(e_origin));
+  const auto sa = hn::Set(d, a * int32_t(kPixelStep)), sb = hn::Set(d, b * int32_t(kPixelStep));
+  uint32_t m = 0;
+  for (size_t i = 0; i < 16; i += N) {
+    const auto e = hn::Add(e0, hn::Add(hn::Mul(sa, hn::Load(d, kX + i)), hn::Mul(sb, hn::Load(d, kY + i))));
+    uint8_t bits[8] = {};
+    hn::StoreMaskBits(d, hn::Gt(e, hn::Set(d, -1)), bits);  // e >= 0
+    m |= (uint32_t(bits[0]) | (uint32_t(bits[1]) << 8)) << i;
   }
-  return m;
+  return uint16_t(m);
 }
 
-uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const HizView& hiz,
-                        Block* out, RasterCounters* counters) {
+uint32_t RasterizeTile(const TriangleSetup& tri, const TileRect& tile, const HizView& hiz, Block* out,
+                       RasterCounters* counters) {
   const int32_t tile_x1 = tile.x0 + int32_t(tile.blocks_x) * kBlockSize;
   const int32_t tile_y1 = tile.y0 + int32_t(tile.blocks_y) * kBlockSize;
   const int32_t x0 = std::max(tri.min_x, tile.x0), x1 = std::min(tri.max_x, tile_x1);
@@ -178,7 +189,7 @@ uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const Hi
         if (e_origin[i] + hi_off[e] < 0) {
           mask = 0;  // the whole block is outside this edge
         } else if (e_origin[i] + lo_off[e] < 0) {
-          mask &= fits32[e] ? edge_mask_32(e_origin[i], tri.edge_a[e], tri.edge_b[e])
+          mask &= fits32[e] ? EdgeMask32(e_origin[i], tri.edge_a[e], tri.edge_b[e])
                             : edge_mask_64(e_origin[i], tri.edge_a[e], tri.edge_b[e]);
         }
       }
@@ -205,4 +216,55 @@ uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const Hi
   return n;
 }
 
+}  // namespace tessera::detail::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace tessera::detail {
+
+RasterizeTileFn rasterize_tile_for(int64_t target) {
+  switch (target) {
+#if HWY_TARGETS & HWY_AVX3
+    case HWY_AVX3: return &N_AVX3::RasterizeTile;
+#endif
+#if HWY_TARGETS & HWY_AVX2
+    case HWY_AVX2: return &N_AVX2::RasterizeTile;
+#endif
+#if HWY_TARGETS & HWY_SSE4
+    case HWY_SSE4: return &N_SSE4::RasterizeTile;
+#endif
+#if HWY_TARGETS & HWY_SSSE3
+    case HWY_SSSE3: return &N_SSSE3::RasterizeTile;
+#endif
+#if HWY_TARGETS & HWY_NEON
+    case HWY_NEON: return &N_NEON::RasterizeTile;
+#endif
+#if HWY_TARGETS & HWY_EMU128
+    case HWY_EMU128: return &N_EMU128::RasterizeTile;
+#endif
+    default: return nullptr;
+  }
+}
+
+uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const HizView& hiz, Block* out,
+                        RasterCounters* counters) {
+  static const RasterizeTileFn best = rasterize_tile_for(runnable_targets().front());
+  return best(tri, tile, hiz, out, counters);
+}
+
+uint16_t block_coverage_reference(const TriangleSetup& tri, int32_t px, int32_t py) {
+  uint16_t m = 0;
+  for (int l = 0; l < kBlockPixels; ++l) {
+    int64_t sx = sample_pos(px + kBlockLaneX[l]), sy = sample_pos_y(py + kBlockLaneY[l]);
+    bool in = true;
+    for (int e = 0; e < 3; ++e)
+      in = in && int64_t(tri.edge_a[e]) * sx + int64_t(tri.edge_b[e]) * sy + tri.edge_c[e] >= 0;
+    bool inside_rect = px + kBlockLaneX[l] >= tri.min_x && px + kBlockLaneX[l] < tri.max_x &&
+                       py + kBlockLaneY[l] >= tri.min_y && py + kBlockLaneY[l] < tri.max_y;
+    if (in && inside_rect) m |= uint16_t(1u << l);
+  }
+  return m;
+}
+
 }  // namespace tessera::detail
+#endif  // HWY_ONCE

@@ -32,7 +32,12 @@ struct RasterCounters {
 };
 
 // Writes the covered blocks, in row-major block order, to `out` (room for
-// blocks_x * blocks_y) and returns how many.
+// blocks_x * blocks_y) and returns how many. The same on every SIMD target.
+using RasterizeTileFn = uint32_t (*)(const TriangleSetup& tri, const TileRect& tile, const HizView& hiz,
+                                     Block* out, RasterCounters* counters);
+// The implementation compiled for a Highway target bit (nullptr if none).
+RasterizeTileFn rasterize_tile_for(int64_t target);
+// The widest target this CPU runs (for tests and tools).
 uint32_t rasterize_tile(const TriangleSetup& tri, const TileRect& tile, const HizView& hiz,
                         Block* out, RasterCounters* counters);
 
