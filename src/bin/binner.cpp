@@ -11,11 +11,11 @@ void BinBatch::reset(uint32_t draw_index, size_t stride) {
   draw = draw_index;
   setup_stride = stride;
   triangle_count = 0;
-  entries.clear();
+  entry_count = 0;
 }
 
-TriangleSetup* BinBatch::next_triangle() {
-  const size_t need = size_t(triangle_count + 1) * setup_stride;
+TriangleSetup* BinBatch::reserve(uint32_t n) {
+  const size_t need = size_t(triangle_count + n) * setup_stride;
   if (setups.size() < need) setups.resize(std::max(need, setups.size() * 2));
   return reinterpret_cast<TriangleSetup*>(setups.data() + size_t(triangle_count) * setup_stride);
 }
@@ -55,15 +55,37 @@ void for_each_tile(const TriangleSetup& tri, const TileGrid& grid, F&& f) {
 
 void bin_triangles(BinBatch& batch, const TileGrid& grid) {
   const uint32_t tiles = grid.count();
+  const uint32_t n = batch.triangle_count;
   batch.tile_start.assign(tiles + 1, 0);
-  for (uint32_t i = 0; i < batch.triangle_count; ++i)
-    for_each_tile(batch.triangle(i), grid, [&](uint32_t t) { ++batch.tile_start[t + 1]; });
+  if (batch.single_tile.size() < n) batch.single_tile.resize(n);
+  // Most triangles are small and touch one tile: find it once, count it,
+  // and remember it for the fill pass.
+  const uint32_t ts = grid.tile_size;
+  for (uint32_t i = 0; i < n; ++i) {
+    const TriangleSetup& tri = batch.triangle(i);
+    const uint32_t tx0 = uint32_t(tri.min_x) / ts, tx1 = uint32_t(tri.max_x - 1) / ts;
+    const uint32_t ty0 = uint32_t(tri.min_y) / ts, ty1 = uint32_t(tri.max_y - 1) / ts;
+    if (tx0 == tx1 && ty0 == ty1) {
+      const uint32_t t = ty0 * grid.tiles_x + tx0;
+      batch.single_tile[i] = t;
+      ++batch.tile_start[t + 1];
+    } else {
+      batch.single_tile[i] = ~0u;
+      for_each_tile(tri, grid, [&](uint32_t t) { ++batch.tile_start[t + 1]; });
+    }
+  }
   for (uint32_t t = 0; t < tiles; ++t) batch.tile_start[t + 1] += batch.tile_start[t];
-  batch.entries.resize(batch.tile_start[tiles]);
+  batch.entry_count = batch.tile_start[tiles];
+  if (batch.entries.size() < batch.entry_count) batch.entries.resize(batch.entry_count);
   // Fill with a running cursor per tile, reusing tile_start shifted by one.
   std::vector<uint32_t>& start = batch.tile_start;
-  for (uint32_t i = 0; i < batch.triangle_count; ++i)
-    for_each_tile(batch.triangle(i), grid, [&](uint32_t t) { batch.entries[start[t]++] = i; });
+  for (uint32_t i = 0; i < n; ++i) {
+    if (batch.single_tile[i] != ~0u) {
+      batch.entries[start[batch.single_tile[i]]++] = i;
+    } else {
+      for_each_tile(batch.triangle(i), grid, [&](uint32_t t) { batch.entries[start[t]++] = i; });
+    }
+  }
   // start[t] now holds the end of tile t, i.e. the start of t + 1.
   for (uint32_t t = tiles; t > 0; --t) start[t] = start[t - 1];
   start[0] = 0;

@@ -26,16 +26,22 @@ struct BinBatch {
   uint32_t triangle_count = 0;
   std::vector<std::byte> setups;     // triangle_count * setup_stride, grows, never shrinks
   std::vector<uint32_t> tile_start;  // tiles + 1 offsets into entries
-  std::vector<uint32_t> entries;
+  std::vector<uint32_t> entries;     // first entry_count used; grows, never shrinks
+  uint32_t entry_count = 0;
+  std::vector<uint32_t> single_tile; // scratch: a triangle's only tile, or ~0u
 
   void reset(uint32_t draw_index, size_t stride);
   // Room for one more triangle; commit_triangle() keeps it.
-  TriangleSetup* next_triangle();
+  TriangleSetup* next_triangle() { return reserve(1); }
+  // Room for n more triangles, contiguous; returns the first.
+  TriangleSetup* reserve(uint32_t n);
   void commit_triangle() { ++triangle_count; }
   const TriangleSetup& triangle(uint32_t i) const {
     return *reinterpret_cast<const TriangleSetup*>(setups.data() + size_t(i) * setup_stride);
   }
   size_t bytes() const { return setups.capacity() + entries.capacity() * sizeof(uint32_t); }
+  uint32_t tile_begin(uint32_t tile) const { return tile_start[tile]; }
+  uint32_t tile_end(uint32_t tile) const { return tile_start[tile + 1]; }
 };
 
 // Fills batch.tile_start and batch.entries from its triangles.

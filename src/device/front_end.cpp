@@ -265,19 +265,22 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
   group.vertices = vout;
   group.stride = rec.vertex_stride;
   const size_t record = setup_bytes(nvary);
-  alignas(16) std::byte scratch[kSetupGroup * (sizeof(TriangleSetup) + kMaxVaryingComponents * sizeof(Interpolant))];
   SetupResult results[kSetupGroup];
+  // Set up straight into the batch, then close the gaps culled ones leave.
   auto flush_group = [&]() {
     if (group.count == 0) return;
-    setup_group_(group, rec.setup, scratch, record, results);
+    auto* base = reinterpret_cast<std::byte*>(out.reserve(group.count));
+    setup_group_(group, rec.setup, base, record, results);
+    uint32_t kept = 0;
     for (uint32_t i = 0; i < group.count; ++i) {
-      if (results[i] == SetupResult::kEmitted) {
-        std::memcpy(out.next_triangle(), scratch + i * record, record);
-        out.commit_triangle();
-      } else {
+      if (results[i] != SetupResult::kEmitted) {
         ++stats.primitives_culled;
+        continue;
       }
+      if (kept != i) std::memcpy(base + kept * record, base + i * record, record);
+      ++kept;
     }
+    for (uint32_t i = 0; i < kept; ++i) out.commit_triangle();
     group.count = 0;
   };
 
