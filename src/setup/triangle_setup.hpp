@@ -76,9 +76,11 @@ int32_t snap_coordinate(float v);
 // the triangle is kept.
 SetupResult cull_triangle(const WinVertex v[3], const SetupParams& params);
 
-// Bytes of one TriangleSetup with its varying planes.
+// Bytes of one TriangleSetup with its interpolants, rounded up so that
+// records laid end to end keep TriangleSetup's alignment.
 inline size_t setup_bytes(uint32_t varying_count) {
-  return sizeof(TriangleSetup) + varying_count * sizeof(Interpolant);
+  const size_t bytes = sizeof(TriangleSetup) + varying_count * sizeof(Interpolant);
+  return (bytes + alignof(TriangleSetup) - 1) & ~(alignof(TriangleSetup) - 1);
 }
 
 // A 1-pixel-wide line as a parallelogram: offset by half a pixel either side
