@@ -938,8 +938,14 @@ inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE:
   // Round to nearest: clamp to [0, 1] (NaN to 0), scale by 255, add 0.5,
   // truncate. Every step is exact or IEEE-rounded, the same on all targets.
   auto to_u8 = [&](Float<Lanes> x) {
+#if HWY_ARCH_X86
+    // x86 max returns its second operand when the first is NaN: NaN -> 0,
+    // as the explicit test gives on other targets.
+    auto v = hn::Min(hn::Max(x.v, hn::Zero(d)), hn::Set(d, 1.0f));
+#else
     auto v = hn::IfThenZeroElse(hn::IsNaN(x.v), x.v);
     v = hn::Min(hn::Max(v, hn::Zero(d)), hn::Set(d, 1.0f));
+#endif
     v = hn::Add(hn::Mul(v, hn::Set(d, 255.0f)), hn::Set(d, 0.5f));
     return hn::ConvertTo(di, v);
   };
@@ -954,8 +960,11 @@ inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE:
     auto packed = hn::Or(hn::Or(to_u8(c.x), hn::ShiftLeft<8>(to_u8(c.y))),
                          hn::Or(hn::ShiftLeft<16>(to_u8(c.z)), hn::ShiftLeft<24>(to_u8(c.w))));
     int32_t* p = static_cast<int32_t*>(plane) + index;
-    auto old = hn::LoadU(di, p);
-    hn::StoreU(hn::IfThenElse(hn::RebindMask(di, live), packed, old), di, p);
+    if (hn::AllTrue(d, live)) {
+      hn::StoreU(packed, di, p);
+    } else {
+      hn::StoreU(hn::IfThenElse(hn::RebindMask(di, live), packed, hn::LoadU(di, p)), di, p);
+    }
   } else {
     constexpr size_t N = hn::MaxLanes(d);
     HWY_ALIGN int32_t v[N];
@@ -1023,6 +1032,7 @@ void run_fragment(const FragmentJob& job) {
   // 1/w without slope (no perspective across the triangle): w is one value.
   const bool constant_w = tri.inv_w.d1 == 0.0f && tri.inv_w.d2 == 0.0f;
   const Float<Lanes> w_constant(1.0f / tri.inv_w.f0);
+  const bool w_is_one = constant_w && tri.inv_w.f0 == 1.0f;
   // Barycentric steps: edge e's value at a lane is its value at the block's
   // first sample plus A*256*lx + B*256*ly, all within 32 bits (contract.hpp).
   // Only triangles on that path are small enough for the products to fit.
@@ -1133,7 +1143,7 @@ void run_fragment(const FragmentJob& job) {
 
       // Shade every lane of the quads (helper lanes included) so that
       // derivatives are defined at triangle edges.
-      Float<Lanes> inv_w = value(1);
+      Float<Lanes> inv_w = constant_w ? Float<Lanes>(tri.inv_w.f0) : value(1);
       Float<Lanes> w = constant_w ? w_constant : Float<Lanes>(1.0f) / inv_w;
       typename T::Varyings vars;
       uint32_t k = 2;
@@ -1146,7 +1156,8 @@ void run_fragment(const FragmentJob& job) {
           } else if constexpr (mode == Interp::kNoPerspective) {
             field[c] = value(k);
           } else {
-            field[c] = value(k) * w;
+            // w == 1 (no perspective at all) leaves the value as it is.
+            field[c] = w_is_one ? value(k) : value(k) * w;
           }
         }
       });
