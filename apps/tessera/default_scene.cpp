@@ -107,16 +107,50 @@ struct Object {
 
 }  // namespace
 
-Result<Image> render_default_scene(Device& device, const DefaultSceneOptions& options) {
+struct DefaultScene::State {
+  struct Draw {
+    Buffer vb, ib;
+    IndexType type;
+    uint32_t count;
+    LitUniforms u;
+  };
+  Device* device = nullptr;
+  Texture color{}, depth{};
+  Pipeline pipe{};
+  std::vector<Draw> draws;
+
+  ~State() {
+    if (device == nullptr) return;
+    for (const Draw& d : draws) {
+      (void)device->destroy(d.vb);
+      (void)device->destroy(d.ib);
+    }
+    (void)device->destroy(pipe);
+    (void)device->destroy(color);
+    (void)device->destroy(depth);
+  }
+};
+
+DefaultScene::DefaultScene(std::unique_ptr<State> state) : state_(std::move(state)) {}
+DefaultScene::DefaultScene(DefaultScene&&) noexcept = default;
+DefaultScene& DefaultScene::operator=(DefaultScene&&) noexcept = default;
+DefaultScene::~DefaultScene() = default;
+
+Result<DefaultScene> DefaultScene::create(Device& device, const DefaultSceneOptions& options) {
+  auto st = std::make_unique<State>();
+  st->device = &device;
   auto color = device.create_texture({.width = options.width, .height = options.height,
                                       .format = Format::kRGBA8_UNORM});
   if (!color) return color.error();
+  st->color = *color;
   auto depth = device.create_texture({.width = options.width, .height = options.height,
                                       .format = Format::kD32_FLOAT});
   if (!depth) return depth.error();
+  st->depth = *depth;
   auto pipe = device.create_pipeline(Lit_program(), {.cull = Cull::kBack,
                                                      .depth = {.test = true, .compare = Compare::kLess}});
   if (!pipe) return pipe.error();
+  st->pipe = *pipe;
 
   std::vector<Object> objects;
   objects.push_back({make_floor(6.0f, 12, {0.85f, 0.82f, 0.75f}), Mat4f::identity(), {1.0f, 0.1f, 16, 0}});
@@ -136,14 +170,6 @@ Result<Image> render_default_scene(Device& device, const DefaultSceneOptions& op
   const Mat4f view_proj = perspective(radians(45), aspect, 0.1f, 100.0f) *
                           look_at(eye, {0.0f, 0.4f, -0.3f}, {0, 1, 0});
   const Vec3f light = normalize({0.5f, 1.0f, 0.35f});
-
-  struct Draw {
-    Buffer vb, ib;
-    IndexType type;
-    uint32_t count;
-    LitUniforms u;
-  };
-  std::vector<Draw> draws;
   for (const Object& o : objects) {
     auto vb = device.create_buffer({bytes(o.mesh.vertices)});
     if (!vb) return vb.error();
@@ -154,7 +180,10 @@ Result<Image> render_default_scene(Device& device, const DefaultSceneOptions& op
     } else {
       ib = device.create_buffer({bytes(o.mesh.indices)});
     }
-    if (!ib) return ib.error();
+    if (!ib) {
+      (void)device.destroy(*vb);
+      return ib.error();
+    }
     LitUniforms u;
     u.view_proj = view_proj;
     u.model = o.model;
@@ -162,33 +191,40 @@ Result<Image> render_default_scene(Device& device, const DefaultSceneOptions& op
     u.eye = {eye.x, eye.y, eye.z, 1};
     u.base_color = {1, 1, 1, 1};
     u.params = o.params;
-    draws.push_back({*vb, *ib, o.index16 ? IndexType::kUint16 : IndexType::kUint32,
-                     uint32_t(o.mesh.indices.size()), u});
+    st->draws.push_back({*vb, *ib, o.index16 ? IndexType::kUint16 : IndexType::kUint32,
+                         uint32_t(o.mesh.indices.size()), u});
   }
+  return DefaultScene(std::move(st));
+}
 
+Status DefaultScene::render() {
+  Device& device = *state_->device;
   PassDesc pass;
-  pass.color[0] = {.texture = *color, .clear = true, .clear_color = {0.45f, 0.6f, 0.8f, 1.0f}};
-  pass.depth = {.texture = *depth, .clear = true, .clear_depth = 1.0f};
-  if (Status s = device.begin_pass(pass); !s) return s.error();
-  for (const Draw& d : draws) {
+  pass.color[0] = {.texture = state_->color, .clear = true, .clear_color = {0.45f, 0.6f, 0.8f, 1.0f}};
+  pass.depth = {.texture = state_->depth, .clear = true, .clear_depth = 1.0f};
+  if (Status s = device.begin_pass(pass); !s) return s;
+  for (const State::Draw& d : state_->draws) {
     DrawDesc dd;
     dd.vertex_buffers[0] = {d.vb, 0};
     dd.index_buffer = d.ib;
     dd.index_type = d.type;
     dd.count = d.count;
     dd.uniforms = as_bytes(d.u);
-    if (Status s = device.draw(*pipe, dd); !s) return s.error();
+    if (Status s = device.draw(state_->pipe, dd); !s) {
+      (void)device.end_pass();
+      return s;
+    }
   }
-  if (Status s = device.end_pass(); !s) return s.error();
-  auto image = device.read_image(*color);
-  for (const Draw& d : draws) {
-    (void)device.destroy(d.vb);
-    (void)device.destroy(d.ib);
-  }
-  (void)device.destroy(*pipe);
-  (void)device.destroy(*color);
-  (void)device.destroy(*depth);
-  return image;
+  return device.end_pass();
+}
+
+Result<Image> DefaultScene::image() const { return state_->device->read_image(state_->color); }
+
+Result<Image> render_default_scene(Device& device, const DefaultSceneOptions& options) {
+  auto scene = DefaultScene::create(device, options);
+  if (!scene) return scene.error();
+  if (Status s = scene->render(); !s) return s.error();
+  return scene->image();
 }
 
 }  // namespace tessera::app

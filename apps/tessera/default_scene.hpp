@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 
 #include "tessera/device.hpp"
 
@@ -12,6 +13,25 @@ namespace tessera::app {
 struct DefaultSceneOptions {
   uint32_t width = 1920;
   uint32_t height = 1080;
+};
+
+// The scene's resources on a device: built once, then drawn any number of
+// times (each frame is the same image).
+class DefaultScene {
+ public:
+  static Result<DefaultScene> create(Device& device, const DefaultSceneOptions& options);
+  DefaultScene(DefaultScene&&) noexcept;
+  DefaultScene& operator=(DefaultScene&&) noexcept;
+  ~DefaultScene();
+
+  // One frame: clear, every draw, the pass run to completion.
+  Status render();
+  Result<Image> image() const;
+
+ private:
+  struct State;
+  explicit DefaultScene(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
 };
 
 // Renders one frame into a new RGBA8 image.

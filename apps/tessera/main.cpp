@@ -51,6 +51,7 @@ constexpr const char* kBenchUsage =
 
 constexpr const char* kRenderUsage =
     "usage: tessera render [-o FILE] [--size WxH] [--threads N] [--simd TARGET] [--tile N]\n"
+    "                      [--frames N] [--stats]\n"
     "\n"
     "Renders the built-in default scene (a lit floor, cube, spheres and a torus\n"
     "in perspective) to a PNG file.\n"
@@ -64,7 +65,9 @@ constexpr const char* kRenderUsage =
     "                     image is the same for every target\n"
     "  --tile N           tile size in pixels, 16..128 in steps of 16, or 0 to\n"
     "                     choose from the formats (default: 0)\n"
-    "  --stats            print pipeline statistics and timings\n"
+    "  --frames N         render the frame N times (default: 1) and report the\n"
+    "                     median time of one frame; every frame is identical\n"
+    "  --stats            print the last frame's pipeline statistics\n"
     "  -h, --help         show this help\n";
 
 [[noreturn]] void fail(const std::string& message) {
@@ -253,6 +256,7 @@ int cmd_render(int argc, char** argv) {
   tessera::app::DefaultSceneOptions scene;
   tessera::DeviceDesc dev_desc;
   bool stats = false;
+  uint32_t frames = 1;
   for (int i = 0; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&]() -> const char* {
@@ -284,6 +288,10 @@ int cmd_render(int argc, char** argv) {
     } else if (a == "--simd") {
       std::string v = value();
       if (!parse_simd(v, &dev_desc.simd)) fail("--simd takes best, avx512, avx2, sse4 or neon, not '" + v + "'");
+    } else if (a == "--frames") {
+      const char* v = value();
+      if (!parse_uint(v, 100000, &frames) || frames == 0)
+        fail(std::string("--frames takes a whole number from 1 to 100000, not '") + v + "'");
     } else if (a == "--stats") {
       stats = true;
     } else {
@@ -292,13 +300,23 @@ int cmd_render(int argc, char** argv) {
   }
   auto device = tessera::Device::create(dev_desc);
   if (!device) fail(device.error().message);
-  const auto t0 = std::chrono::steady_clock::now();
-  auto image = tessera::app::render_default_scene(*device, scene);
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  auto prepared = tessera::app::DefaultScene::create(*device, scene);
+  if (!prepared) fail(prepared.error().message);
+  std::vector<double> times;
+  for (uint32_t f = 0; f < frames; ++f) {
+    device->reset_stats();
+    const auto t0 = std::chrono::steady_clock::now();
+    if (tessera::Status s = prepared->render(); !s) fail(s.error().message);
+    times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(times.begin(), times.end());
+  const double ms = times[times.size() / 2];
+  auto image = prepared->image();
   if (!image) fail(image.error().message);
   if (tessera::Status s = tessera::save_png(*image, output); !s) fail(s.error().message);
-  std::printf("wrote %s (%ux%u, %u threads, %s, %.1f ms)\n", output.c_str(), scene.width, scene.height,
-              device->thread_count(), tessera::to_string(device->simd_target()), ms);
+  std::printf("wrote %s (%ux%u, %u threads, %s, %.2f ms a frame%s)\n", output.c_str(), scene.width,
+              scene.height, device->thread_count(), tessera::to_string(device->simd_target()), ms,
+              frames > 1 ? ", median" : "");
   if (stats) {
     const tessera::FrameStats st = device->stats();
     std::printf("primitives in %llu, culled %llu, clipped %llu; vertices shaded %llu\n"
