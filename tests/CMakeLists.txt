@@ -47,3 +47,19 @@ add_test(NAME consumer_test
           ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
 set_tests_properties(consumer_test PROPERTIES LABELS consumer TIMEOUT 900)
 tessera_test(setup_test unit setup_test.cpp)
+
+# The command line: a render succeeds and writes its PNG; bad options and
+# values fail with one line.
+if(TARGET tessera_cli)
+  add_test(NAME cli_render COMMAND tessera_cli render --size 64x36 --threads 2 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_render.png)
+  add_test(NAME cli_bad_option COMMAND tessera_cli render --no-such-option)
+  add_test(NAME cli_bad_size COMMAND tessera_cli render --size 0x10)
+  add_test(NAME cli_bad_threads COMMAND tessera_cli render --threads many)
+  add_test(NAME cli_unknown_scene COMMAND tessera_cli bench --scene nope)
+  # Each must print its one clear line (a crash would not).
+  set_tests_properties(cli_bad_option PROPERTIES PASS_REGULAR_EXPRESSION "tessera: unknown option '--no-such-option'")
+  set_tests_properties(cli_bad_size PROPERTIES PASS_REGULAR_EXPRESSION "tessera: --size takes WxH")
+  set_tests_properties(cli_bad_threads PROPERTIES PASS_REGULAR_EXPRESSION "tessera: --threads takes a whole number")
+  set_tests_properties(cli_unknown_scene PROPERTIES PASS_REGULAR_EXPRESSION "tessera: unknown scene 'nope'; the scenes are: fill_flat")
+  set_tests_properties(cli_render cli_bad_option cli_bad_size cli_bad_threads cli_unknown_scene PROPERTIES LABELS "unit;badinput")
+endif()

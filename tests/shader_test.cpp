@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "support/render_helpers.hpp"
 #include "support/test_shaders.hpp"
@@ -89,6 +90,37 @@ TEST(ShaderMath, SpecialValues) {
   EXPECT_EQ(rgba32f_at(out.color[1], 8, 3, 3, 1), -INFINITY);              // log2(0)
   EXPECT_LE(std::fabs(rgba32f_at(out.color[1], 8, 3, 3, 2)), 1.0f);         // sin(1e30)
   EXPECT_LE(std::fabs(rgba32f_at(out.color[1], 8, 3, 3, 3)), 1.0f);         // cos(1e30)
+}
+
+// A shader's sample mask removes samples like coverage does: with one
+// sample per pixel, a pixel whose bit 0 is clear is neither written nor
+// counted, and its depth stays the cleared value.
+TEST(ShaderOutputs, SampleMaskRemovesSamples) {
+  auto device = Device::create({.threads = 1});
+  ASSERT_TRUE(device.ok());
+  DrawSpec d;
+  d.program = SampleMask_program();
+  d.pipeline.topology = Topology::kTriangleStrip;
+  d.pipeline.depth = {.test = true, .write = true, .compare = Compare::kLess};
+  d.uniforms.mvp = window_to_clip(32, 8);
+  d.uniforms.params.x = 0.5f;
+  // colour.x runs 0 .. 1 left to right, no perspective: kept where x >= 16.
+  const float c[4][8] = {{0, 0, 0, 1, 0, 1, 0, 1}, {32, 0, 0, 1, 1, 1, 0, 1}, {0, 8, 0, 1, 0, 1, 0, 1}, {32, 8, 0, 1, 1, 1, 0, 1}};
+  for (const auto& v : c) d.vertices.insert(d.vertices.end(), v, v + 8);
+  TargetSpec t{.width = 32, .height = 8, .depth = Format::kD32_FLOAT};
+  Rendered out = render(*device, t, std::span(&d, 1));
+  ASSERT_EQ(out.color.size(), 1u);
+  for (uint32_t y = 0; y < 8; ++y) {
+    for (uint32_t x = 0; x < 32; ++x) {
+      const bool kept = (float(x) + 0.5f) / 32.0f >= 0.5f;
+      const uint32_t px = rgba8_at(out.color[0], 32, x, y);
+      float depth;
+      std::memcpy(&depth, out.depth.data() + (y * 32 + x) * 4, 4);
+      EXPECT_EQ(px != 0, kept) << x << "," << y;
+      EXPECT_EQ(depth, kept ? 0.5f : 1.0f) << x << "," << y;
+    }
+  }
+  EXPECT_EQ(out.stats.pixels_written, 16u * 8u);
 }
 
 }  // namespace

@@ -120,6 +120,19 @@ struct DepthOut : PassColor {
   }
 };
 
+struct SampleMask : PassColor {
+  static constexpr ShaderFeatures kFeatures{.writes_sample_mask = true};
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms& u) {
+    FragmentOut<D> out;
+    out.color[0] = in.color;
+    const Mask<D> keep = in.color.x >= Float<D>(u.params.x);
+    out.sample_mask = Int<D>(hn::IfThenElseZero(hn::RebindMask(hn::RebindToSigned<D>(), keep.m),
+                                                 hn::Set(hn::RebindToSigned<D>(), 1)));
+    return out;
+  }
+};
+
 struct Instanced {
   using Uniforms = TestUniforms;
   template <class D>
@@ -205,4 +218,5 @@ TESSERA_REGISTER_SHADER(tessera::test, Discard)
 TESSERA_REGISTER_SHADER(tessera::test, DepthOut)
 TESSERA_REGISTER_SHADER(tessera::test, Instanced)
 TESSERA_REGISTER_SHADER(tessera::test, Funcs)
+TESSERA_REGISTER_SHADER(tessera::test, SampleMask)
 TESSERA_REGISTER_SHADER(tessera::test, Solid)

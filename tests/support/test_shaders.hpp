@@ -34,6 +34,9 @@ Program Instanced_program();
 // (exp2 v.x, log2 v.y, sin v.z, cos v.z), (pow(v.y, v.w), sqrt v.y,
 // inversesqrt v.y, fract v.z): the shading language's own maths, read back.
 Program Funcs_program();
+// Attributes {Vec4 pos, Vec4 color}; writes the sample mask: a pixel keeps
+// its sample only where color.x >= params.x (one sample per pixel).
+Program SampleMask_program();
 // Attributes {Vec4 pos}; uniform colour; red when front-facing, blue when
 // back-facing if params.x != 0.
 Program Solid_program();
