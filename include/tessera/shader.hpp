@@ -1195,24 +1195,30 @@ void run_fragment(const FragmentJob& job) {
     }
     // Hierarchical depth: refresh the block's bounds where depth was written.
     if (wrote_depth && tile.hiz_max != nullptr) {
+      // Min and max of the block's 16 depths, a vector at a time (depths are
+      // never NaN: they are clamped to [0, 1] before they are stored).
       float lo, hi;
       if constexpr (DL == DepthLayout::kD32F) {
-        lo = hi = tile.depth32[block_index * kBlockPixels];
-        for (int l = 1; l < 16; ++l) {
-          float v = tile.depth32[block_index * kBlockPixels + l];
-          lo = v < lo ? v : lo;
-          hi = v > hi ? v : hi;
+        const float* z = tile.depth32 + block_index * kBlockPixels;
+        auto vlo = hn::LoadU(d, z), vhi = vlo;
+        for (size_t i = N; i < 16; i += N) {
+          const auto v = hn::LoadU(d, z + i);
+          vlo = hn::Min(vlo, v);
+          vhi = hn::Max(vhi, v);
         }
+        lo = hn::GetLane(hn::MinOfLanes(d, vlo));
+        hi = hn::GetLane(hn::MaxOfLanes(d, vhi));
       } else {
-        uint32_t ulo, uhi;
-        ulo = uhi = tile.depth24[block_index * kBlockPixels];
-        for (int l = 1; l < 16; ++l) {
-          uint32_t v = tile.depth24[block_index * kBlockPixels + l];
-          ulo = v < ulo ? v : ulo;
-          uhi = v > uhi ? v : uhi;
+        // 24-bit values are non-negative, so signed 32-bit order is theirs.
+        const auto* z = reinterpret_cast<const int32_t*>(tile.depth24) + block_index * kBlockPixels;
+        auto vlo = hn::LoadU(di, z), vhi = vlo;
+        for (size_t i = N; i < 16; i += N) {
+          const auto v = hn::LoadU(di, z + i);
+          vlo = hn::Min(vlo, v);
+          vhi = hn::Max(vhi, v);
         }
-        lo = float(ulo) / 16777215.0f;
-        hi = float(uhi) / 16777215.0f;
+        lo = float(hn::GetLane(hn::MinOfLanes(di, vlo))) / 16777215.0f;
+        hi = float(hn::GetLane(hn::MaxOfLanes(di, vhi))) / 16777215.0f;
       }
       tile.hiz_min[block_index] = lo;
       tile.hiz_max[block_index] = hi;
