@@ -110,7 +110,7 @@ struct DeviceDesc {
   uint32_t threads = 0;       // threads doing rendering work, the caller included; 0: all cores
   uint32_t tile_size = 0;     // 0: chosen per pass from bytes per pixel; else 16..128, multiple of 16
   SimdTarget simd = SimdTarget::kBest;
-  size_t bin_memory = 64u << 20;  // front-end output held before the back end must run
+  size_t bin_memory = 16u << 20;  // front-end output held before the back end must run
 };
 
 struct BufferDesc {
