@@ -867,6 +867,17 @@ inline Float<Lanes> fetch_component(const AttributeSource& src, uint32_t first, 
     }
     return Float<Lanes>(value);
   }
+  // Float attributes on 4-byte strides and alignment (the usual case) are
+  // one gather; element indices stay below 2^31 / stride floats.
+  const auto base_addr = reinterpret_cast<uintptr_t>(src.base);
+  if (src.format != VertexFormat::kUnorm8x4 && src.stride % 4 == 0 && base_addr % 4 == 0 &&
+      uint64_t(last) * (src.stride / 4) < (uint64_t(1) << 31) && uint64_t(last) + N < (uint64_t(1) << 31)) {
+    const hn::RebindToSigned<Lanes> di;
+    const auto lane = hn::Add(hn::Set(di, int32_t(first)), hn::Iota(di, 0));
+    const auto element = hn::Min(lane, hn::Set(di, int32_t(last)));
+    const auto index = hn::Add(hn::Mul(element, hn::Set(di, int32_t(src.stride / 4))), hn::Set(di, comp));
+    return Float<Lanes>(hn::GatherIndex(d, reinterpret_cast<const float*>(src.base), index));
+  }
   for (size_t i = 0; i < N; ++i) {
     uint32_t e = first + uint32_t(i);
     e = e < last ? e : last;
