@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
 # Installs from Debian 12 (bookworm) packages everything Tessera needs to build
 # and test: compiler, CMake, Ninja, pkg-config, Highway, libspng, GoogleTest,
-# GoogleMock, Google Benchmark and git. Does nothing when all are installed;
-# uses sudo only when not run as root. Called by render.sh, test.sh, .ci/run.
+# GoogleMock, Google Benchmark and git, and any further packages named as
+# arguments (install-llvmpipe.sh passes its own). Does nothing when all are
+# installed; uses sudo only when not run as root. Called by render.sh,
+# test.sh, .ci/run and install-llvmpipe.sh.
 set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
   libhwy-dev libspng-dev libgtest-dev libgmock-dev libbenchmark-dev
+  "$@"
 )
 
 if ! command -v dpkg-query >/dev/null || ! command -v apt-get >/dev/null; then
