@@ -171,6 +171,7 @@ uint32_t RasterizeTile(const TriangleSetup& tri, const TileRect& tile, const Hiz
     z_hi_off = 3.0 * (std::max(zp.dx, 0.0) + std::max(zp.dy, 0.0)) + zp.margin;
   }
   constexpr int64_t kBlockStep = int64_t(kBlockSize) * kSubpixelScale;
+  const bool scissored = (tri.flags & kTriangleScissored) != 0;
   uint32_t n = 0;
   for (int32_t by = by0; by < by1; ++by, [&] {
          for (int i = 0; i < active_count; ++i) row_origin[i] += int64_t(tri.edge_b[active[i]]) * kBlockStep;
@@ -182,7 +183,7 @@ uint32_t RasterizeTile(const TriangleSetup& tri, const TileRect& tile, const Hiz
       const int32_t px = tile.x0 + bx * kBlockSize;
       uint16_t mask = 0xFFFF;
       // Pixels of the block outside the clipped bounds (scissor, target edge).
-      if (px < x0 || py < y0 || px + kBlockSize > x1 || py + kBlockSize > y1)
+      if (scissored && (px < x0 || py < y0 || px + kBlockSize > x1 || py + kBlockSize > y1))
         mask = rect_mask(x0 - px, y0 - py, x1 - px, y1 - py);
       for (int i = 0; i < active_count && mask; ++i) {
         const int e = active[i];

@@ -92,6 +92,8 @@ SetupResult setup_edges(const int32_t xs[3], const int32_t ys[3], const SetupPar
   int64_t px1 = floor_div(int64_t(max_x) - kSubpixelHalf, kSubpixelScale) + 1;
   int64_t py0 = -floor_div(-(int64_t(min_y) - kSubpixelHalf), kSubpixelScale);
   int64_t py1 = floor_div(int64_t(max_y) - kSubpixelHalf, kSubpixelScale) + 1;
+  const bool scissored = px0 < params.scissor.x0 || py0 < params.scissor.y0 || px1 > params.scissor.x1 ||
+                         py1 > params.scissor.y1;
   px0 = std::max<int64_t>(px0, params.scissor.x0);
   py0 = std::max<int64_t>(py0, params.scissor.y0);
   px1 = std::min<int64_t>(px1, params.scissor.x1);
@@ -102,7 +104,7 @@ SetupResult setup_edges(const int32_t xs[3], const int32_t ys[3], const SetupPar
   // A = y_i - y_j, B = x_j - x_i, positive inside. Top-left edges (D3D's rule
   // in y-down space: dy < 0, or dy == 0 and dx > 0) include E == 0; the others
   // need E >= 1, folded into C so the test is E >= 0 everywhere.
-  uint32_t flags = front ? kTriangleFrontFacing : 0;
+  uint32_t flags = (front ? kTriangleFrontFacing : 0) | (scissored ? kTriangleScissored : 0);
   for (int i = 0; i < 3; ++i) {
     int j = (i + 1) % 3;
     int32_t a = y[i] - y[j];

@@ -85,6 +85,9 @@ inline constexpr uint32_t kTriangleFrontFacing = 1u << 0;
 inline constexpr uint32_t kTriangleExactBarycentrics = 1u << 1;
 // Bit kTriangleTopLeftEdge0 << i: edge i is a top or left edge.
 inline constexpr uint32_t kTriangleTopLeftEdge0 = 1u << 2;
+// The scissor cut the pixel bounds: blocks on them need masking (otherwise
+// the edges alone decide coverage inside the bounds).
+inline constexpr uint32_t kTriangleScissored = 1u << 5;
 
 // Fixed-point edge functions and interpolants of one triangle, as triangle
 // setup (src/setup) leaves them for the rasterizer and the fragment kernel.
