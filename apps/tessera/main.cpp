@@ -31,6 +31,7 @@ constexpr const char* kUsage =
 constexpr const char* kBenchUsage =
     "usage: tessera bench [--scene NAME[,NAME...]] [--threads N] [--frames N]\n"
     "                     [--min-seconds S] [--png-dir DIR] [--csv] [--list] [--simd TARGET]\n"
+    "                     [--tile N]\n"
     "\n"
     "Renders the reference scenes (defined exactly so other renderers can draw the\n"
     "same frames): 2 warm-up frames, then at least --frames frames (default 10) and\n"
@@ -47,6 +48,8 @@ constexpr const char* kBenchUsage =
     "  --csv            print scene,threads,ms_per_frame,rate,unit only\n"
     "  --list           list the scenes and whether each is available\n"
     "  --simd TARGET    best, avx512, avx2, sse4 or neon (default: best)\n"
+    "  --tile N         tile size, 16..128 in steps of 16, or 0 to choose from\n"
+    "                   the formats (default: 0)\n"
     "  -h, --help       show this help\n";
 
 constexpr const char* kRenderUsage =
@@ -156,6 +159,11 @@ int cmd_bench(int argc, char** argv) {
     } else if (a == "--simd") {
       std::string v = value();
       if (!parse_simd(v, &dev_desc.simd)) fail("--simd takes best, avx512, avx2, sse4 or neon, not '" + v + "'");
+    } else if (a == "--tile") {
+      std::string v = value();
+      if (!parse_uint(v.c_str(), 128, &dev_desc.tile_size) ||
+          (dev_desc.tile_size != 0 && (dev_desc.tile_size < 16 || dev_desc.tile_size % 16 != 0)))
+        fail("--tile takes 0 or a multiple of 16 from 16 to 128, not '" + v + "'");
     } else {
       fail("unknown option '" + a + "' for bench (see 'tessera bench --help')");
     }
