@@ -19,6 +19,7 @@
 
 #include "raster/rasterizer.hpp"
 #include "setup/triangle_setup.hpp"
+#include "support/rng.hpp"
 #include "support/reference_raster.hpp"
 #include "support/render_helpers.hpp"
 #include "support/test_shaders.hpp"
@@ -36,23 +37,6 @@ using detail::TileRect;
 using detail::TriangleSetup;
 using detail::WinVertex;
 
-// splitmix64: the same sequence on every standard library, which
-// std::uniform_real_distribution does not promise.
-class Rng {
- public:
-  explicit Rng(uint64_t seed) : s_(seed) {}
-  uint64_t next() {
-    uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * double(next() >> 11) * 0x1p-53; }
-  int range(int lo, int hi) { return lo + int(next() % uint64_t(hi - lo + 1)); }  // inclusive
-
- private:
-  uint64_t s_;
-};
 
 // A triangle in window pixels, in floats as setup takes them; the reference
 // gets the same values widened to double.

@@ -21,6 +21,7 @@
 #include "clip/clipper.hpp"
 #include "raster/rasterizer.hpp"
 #include "setup/triangle_setup.hpp"
+#include "support/rng.hpp"
 #include "support/reference_raster.hpp"
 #include "support/render_helpers.hpp"
 #include "support/test_shaders.hpp"
@@ -35,23 +36,6 @@ constexpr uint32_t kSize = 256;  // the target, square
 constexpr int kTile = 64;
 constexpr double kTwoPi = 6.283185307179586;
 
-// splitmix64: the same meshes with every standard library.
-class Rng {
- public:
-  explicit Rng(uint64_t seed) : s_(seed) {}
-  uint64_t next() {
-    uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * double(next() >> 11) * 0x1p-53; }
-  int range(int lo, int hi) { return lo + int(next() % uint64_t(hi - lo + 1)); }  // inclusive
-  bool coin() { return (next() >> 63) != 0; }
-
- private:
-  uint64_t s_;
-};
 
 // Clip-space vertices (each computed once, so shared vertices are shared bit
 // for bit) and triangles indexing them.

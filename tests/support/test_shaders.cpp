@@ -158,24 +158,12 @@ struct Instanced {
   }
 };
 
-struct Funcs {
-  using Uniforms = TestUniforms;
+struct Funcs : ColorShader<NoPerspective> {
   static constexpr ShaderFeatures kFeatures{.color_outputs = 3};
-  template <class D>
-  using Attributes = PosColor<D>;
-  template <class D>
-  struct Varyings {
-    NoPerspective<Vec4<D>> v;
-  };
-  template <class D>
-  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
-    out.v = in.color;
-    return u.mvp * in.pos;
-  }
   template <class D>
   static FragmentOut<D, 3> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
     FragmentOut<D, 3> out;
-    const Vec4<D>& v = in.v;
+    const Vec4<D>& v = in.color;
     out.color[0] = v;
     out.color[1] = Vec4<D>(exp2(v.x), log2(v.y), sin(v.z), cos(v.z));
     out.color[2] = Vec4<D>(pow(v.y, v.w), sqrt(v.y), inversesqrt(v.y), fract(v.z));
