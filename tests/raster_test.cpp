@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/simd_targets.hpp"
 #include "raster/rasterizer.hpp"
 #include "setup/triangle_setup.hpp"
 #include "support/rng.hpp"
@@ -217,6 +218,16 @@ std::string describe(const Tri2& t) {
         RasterCounters counters;
         const uint32_t n = detail::rasterize_tile(tri, rect, HizView{}, blocks.data(), &counters);
         if (n > blocks.size()) return ::testing::AssertionFailure() << n << " blocks in a tile of " << blocks.size();
+        // Every SIMD target lists the same blocks with the same masks.
+        for (int64_t target : detail::runnable_targets()) {
+          std::vector<Block> other(blocks.size());
+          RasterCounters c2;
+          const uint32_t n2 = detail::rasterize_tile_for(target)(tri, rect, HizView{}, other.data(), &c2);
+          bool same = n2 == n;
+          for (uint32_t k = 0; k < n && same; ++k)
+            same = other[k].bx == blocks[k].bx && other[k].by == blocks[k].by && other[k].mask == blocks[k].mask;
+          if (!same) return ::testing::AssertionFailure() << "target " << target << " lists other blocks";
+        }
         std::fill(listed.begin(), listed.end(), uint8_t(0));
         int64_t prev = -1;
         for (uint32_t k = 0; k < n; ++k) {

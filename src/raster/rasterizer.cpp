@@ -111,6 +111,70 @@ uint16_t EdgeMask32(int64_t e_origin, int32_t a, int32_t b) {
   return uint16_t(m);
 }
 
+// RasterizeTile's path for triangles over at most 2 x 2 blocks of the tile,
+// [bx0, bx1) x [by0, by1), whose edge values there fit 32 bits; origin[e] is
+// edge e at the first sample of block (bx0, by0).
+HWY_NOINLINE uint32_t RasterizeSmall(const TriangleSetup& tri, const TileRect& tile, const HizView& hiz,
+                                     int32_t bx0, int32_t bx1, int32_t by0, int32_t by1, int32_t x0, int32_t y0,
+                                     int32_t x1, int32_t y1, const int64_t origin[3], Block* out,
+                                     RasterCounters* counters) {
+  const hn::CappedTag<int32_t, 16> d;
+  constexpr size_t N = hn::MaxLanes(d);
+  constexpr size_t kSteps = 16 / N;
+  alignas(64) static constexpr int32_t kX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
+  alignas(64) static constexpr int32_t kY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
+  int32_t step_x[3], step_y[3];
+  hn::Vec<decltype(d)> lane_off[3][kSteps];
+  for (int e = 0; e < 3; ++e) {
+    const int32_t a = tri.edge_a[e] * int32_t(kPixelStep), b = tri.edge_b[e] * int32_t(kPixelStep);
+    step_x[e] = a * kBlockSize;
+    step_y[e] = b * kBlockSize;
+    for (size_t s = 0; s < kSteps; ++s)
+      lane_off[e][s] = hn::Add(hn::Add(hn::Mul(hn::Set(d, a), hn::Load(d, kX + s * N)),
+                                       hn::Mul(hn::Set(d, b), hn::Load(d, kY + s * N))),
+                               hn::Set(d, int32_t(origin[e])));
+  }
+  const bool scissored = (tri.flags & kTriangleScissored) != 0;
+  // Hierarchical depth from the vertices' depth range (tight over a block
+  // or two), with the margin of RasterizeTile's plane.
+  constexpr double kVertexMargin = 1.0 / (1 << 20);
+  const double z_lo = double(tri.z.f0) + std::min({0.0f, tri.z.d1, tri.z.d2}) - kVertexMargin;
+  const double z_hi = double(tri.z.f0) + std::max({0.0f, tri.z.d1, tri.z.d2}) + kVertexMargin;
+  uint32_t n = 0;
+  for (int32_t by = by0; by < by1; ++by) {
+    const int32_t py = tile.y0 + by * kBlockSize;
+    for (int32_t bx = bx0; bx < bx1; ++bx) {
+      const int32_t px = tile.x0 + bx * kBlockSize;
+      uint32_t mask = 0;
+      for (size_t s = 0; s < kSteps; ++s) {
+        auto inside = hn::Gt(hn::Add(lane_off[0][s], hn::Set(d, step_x[0] * (bx - bx0) + step_y[0] * (by - by0))),
+                             hn::Set(d, -1));
+        for (int e = 1; e < 3; ++e) {
+          const auto v = hn::Add(lane_off[e][s], hn::Set(d, step_x[e] * (bx - bx0) + step_y[e] * (by - by0)));
+          inside = hn::And(inside, hn::Gt(v, hn::Set(d, -1)));
+        }
+        uint8_t bits[8] = {};
+        hn::StoreMaskBits(d, inside, bits);
+        mask |= (uint32_t(bits[0]) | (uint32_t(bits[1]) << 8)) << (s * N);
+      }
+      if (scissored && (px < x0 || py < y0 || px + kBlockSize > x1 || py + kBlockSize > y1))
+        mask &= rect_mask(x0 - px, y0 - py, x1 - px, y1 - py);
+      if (mask == 0) continue;
+      if (hiz.test != HizView::Test::kNone) {
+        const size_t b = size_t(by) * tile.blocks_x + size_t(bx);
+        const bool reject = hiz.test == HizView::Test::kLess ? std::min(z_lo, 1.0) > double(hiz.max[b])
+                                                              : std::max(z_hi, 0.0) < double(hiz.min[b]);
+        if (reject) {
+          counters->hiz_rejected_samples += uint64_t(std::popcount(mask));
+          continue;
+        }
+      }
+      out[n++] = Block{uint8_t(bx), uint8_t(by), uint16_t(mask)};
+    }
+  }
+  return n;
+}
+
 uint32_t RasterizeTile(const TriangleSetup& tri, const TileRect& tile, const HizView& hiz, Block* out,
                        RasterCounters* counters) {
   const int32_t tile_x1 = tile.x0 + int32_t(tile.blocks_x) * kBlockSize;
@@ -120,6 +184,23 @@ uint32_t RasterizeTile(const TriangleSetup& tri, const TileRect& tile, const Hiz
   if (x0 >= x1 || y0 >= y1) return 0;
   const int32_t bx0 = (x0 - tile.x0) / kBlockSize, bx1 = (x1 - tile.x0 + kBlockSize - 1) / kBlockSize;
   const int32_t by0 = (y0 - tile.y0) / kBlockSize, by1 = (y1 - tile.y0 + kBlockSize - 1) / kBlockSize;
+
+  // Small triangles (at most 2 x 2 blocks here, most of a dense mesh's)
+  // skip the bookkeeping that pays off on large ones: all three edges are
+  // tested on every block, in 32 bits, which suffice when the edge values at
+  // the region's first sample are under 2^30 and |A|, |B| under 2^16 (the
+  // region's 7-pixel spans add under 2^28).
+  if (bx1 - bx0 <= 2 && by1 - by0 <= 2) {
+    const int64_t sx = sample_pos(tile.x0 + bx0 * kBlockSize), sy = sample_pos_y(tile.y0 + by0 * kBlockSize);
+    int64_t origin[3];
+    bool fits = true;
+    for (int e = 0; e < 3; ++e) {
+      origin[e] = int64_t(tri.edge_a[e]) * sx + int64_t(tri.edge_b[e]) * sy + tri.edge_c[e];
+      fits = fits && std::abs(origin[e]) < (int64_t(1) << 30) && std::abs(tri.edge_a[e]) < (1 << 16) &&
+             std::abs(tri.edge_b[e]) < (1 << 16);
+    }
+    if (fits) return RasterizeSmall(tri, tile, hiz, bx0, bx1, by0, by1, x0, y0, x1, y1, origin, out, counters);
+  }
 
   // Per edge: the offsets from a block's first sample to the sample where
   // the edge is smallest and largest, and whether 32 bits suffice.
@@ -172,6 +253,85 @@ uint32_t RasterizeTile(const TriangleSetup& tri, const TileRect& tile, const Hiz
   }
   constexpr int64_t kBlockStep = int64_t(kBlockSize) * kSubpixelScale;
   const bool scissored = (tri.flags & kTriangleScissored) != 0;
+
+  // Hierarchical depth: whether block b, of the ones the triangle covers,
+  // lies behind what is stored (counted as rejected samples when it does).
+  auto hiz_rejects = [&](int32_t bx, int32_t by, uint16_t mask) {
+    if (hiz.test == HizView::Test::kNone) return false;
+    const size_t b = size_t(by) * tile.blocks_x + size_t(bx);
+    double lo = z_vertex_lo, hi = z_vertex_hi;
+    if (!small) {
+      const double zc = z_first + zp.dx * double((bx - bx0) * kBlockSize) + zp.dy * double((by - by0) * kBlockSize);
+      lo = std::max(lo, zc + z_lo_off);
+      hi = std::min(hi, zc + z_hi_off);
+    }
+    const bool reject = hiz.test == HizView::Test::kLess ? std::min(lo, 1.0) > double(hiz.max[b])
+                                                          : std::max(hi, 0.0) < double(hiz.min[b]);
+    if (reject) counters->hiz_rejected_samples += uint64_t(std::popcount(mask));
+    return reject;
+  };
+
+  // When every active edge stays within 32 bits over the whole region (all
+  // triangles but the large ones), each block's masks are one vector add
+  // and compare per edge, in wrapping 32-bit arithmetic whose results are
+  // exact because the true values fit.
+  bool region32 = true;
+  for (int i = 0; i < active_count && region32; ++i) {
+    const int e = active[i];
+    const int64_t a = tri.edge_a[e], b = tri.edge_b[e];
+    const int64_t lo = row_origin[i] + std::min<int64_t>(a * span_x, 0) + std::min<int64_t>(b * span_y, 0);
+    const int64_t hi = row_origin[i] + std::max<int64_t>(a * span_x, 0) + std::max<int64_t>(b * span_y, 0);
+    region32 = lo >= INT32_MIN && hi <= INT32_MAX;
+  }
+  if (region32) {
+    const hn::CappedTag<int32_t, 16> d;
+    constexpr size_t N = hn::MaxLanes(d);
+    constexpr size_t kSteps = 16 / N;
+    alignas(64) static constexpr int32_t kX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
+    alignas(64) static constexpr int32_t kY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
+    // Per active edge: its value at each lane relative to the block's first
+    // sample, and its steps per block; unsigned so that wrapping is defined.
+    hn::Vec<decltype(d)> lane_off[3][kSteps];
+    uint32_t step_x[3], step_y[3], origin[3];
+    for (int i = 0; i < active_count; ++i) {
+      const uint32_t a = uint32_t(tri.edge_a[active[i]]) * uint32_t(kPixelStep);
+      const uint32_t b = uint32_t(tri.edge_b[active[i]]) * uint32_t(kPixelStep);
+      for (size_t s = 0; s < kSteps; ++s)
+        lane_off[i][s] = hn::Add(hn::Mul(hn::Set(d, int32_t(a)), hn::Load(d, kX + s * N)),
+                                 hn::Mul(hn::Set(d, int32_t(b)), hn::Load(d, kY + s * N)));
+      step_x[i] = a * uint32_t(kBlockSize);
+      step_y[i] = b * uint32_t(kBlockSize);
+      origin[i] = uint32_t(row_origin[i]);
+    }
+    uint32_t n = 0;
+    for (int32_t by = by0; by < by1; ++by) {
+      const int32_t py = tile.y0 + by * kBlockSize;
+      uint32_t e_blk[3];
+      for (int i = 0; i < active_count; ++i) e_blk[i] = origin[i] + uint32_t(by - by0) * step_y[i];
+      for (int32_t bx = bx0; bx < bx1; ++bx) {
+        const int32_t px = tile.x0 + bx * kBlockSize;
+        uint32_t mask = 0xFFFF;
+        if (scissored && (px < x0 || py < y0 || px + kBlockSize > x1 || py + kBlockSize > y1))
+          mask = rect_mask(x0 - px, y0 - py, x1 - px, y1 - py);
+        for (size_t s = 0; s < kSteps; ++s) {
+          auto inside = hn::FirstN(d, N);
+          for (int i = 0; i < active_count; ++i) {
+            const auto e = hn::Add(hn::Set(d, int32_t(e_blk[i])), lane_off[i][s]);
+            inside = hn::And(inside, hn::Gt(e, hn::Set(d, -1)));
+          }
+          uint8_t bits[8] = {};
+          hn::StoreMaskBits(d, inside, bits);
+          const uint32_t m = uint32_t(bits[0]) | (uint32_t(bits[1]) << 8);
+          mask &= ~(((1u << N) - 1) << (s * N)) | (m << (s * N));
+        }
+        for (int i = 0; i < active_count; ++i) e_blk[i] += step_x[i];
+        if (mask == 0 || hiz_rejects(bx, by, uint16_t(mask))) continue;
+        out[n++] = Block{uint8_t(bx), uint8_t(by), uint16_t(mask)};
+      }
+    }
+    return n;
+  }
+
   uint32_t n = 0;
   for (int32_t by = by0; by < by1; ++by, [&] {
          for (int i = 0; i < active_count; ++i) row_origin[i] += int64_t(tri.edge_b[active[i]]) * kBlockStep;
@@ -195,22 +355,7 @@ uint32_t RasterizeTile(const TriangleSetup& tri, const TileRect& tile, const Hiz
         }
       }
       for (int i = 0; i < active_count; ++i) e_origin[i] += int64_t(tri.edge_a[active[i]]) * kBlockStep;
-      if (!mask) continue;
-      if (hiz.test != HizView::Test::kNone) {
-        const size_t b = size_t(by) * tile.blocks_x + size_t(bx);
-        double lo = z_vertex_lo, hi = z_vertex_hi;
-        if (!small) {
-          const double zc = z_first + zp.dx * double((bx - bx0) * kBlockSize) + zp.dy * double((by - by0) * kBlockSize);
-          lo = std::max(lo, zc + z_lo_off);
-          hi = std::min(hi, zc + z_hi_off);
-        }
-        const bool reject = hiz.test == HizView::Test::kLess ? std::min(lo, 1.0) > double(hiz.max[b])
-                                                              : std::max(hi, 0.0) < double(hiz.min[b]);
-        if (reject) {
-          counters->hiz_rejected_samples += uint64_t(std::popcount(mask));
-          continue;
-        }
-      }
+      if (!mask || hiz_rejects(bx, by, mask)) continue;
       out[n++] = Block{uint8_t(bx), uint8_t(by), mask};
     }
   }
