@@ -1,9 +1,11 @@
 // The SIMD triangle setup against the scalar one it mirrors: for seeded
 // random triangles (all windings, slivers, degenerate and culled ones, every
-// interpolation mode), every compiled target gives the scalar result and
-// the same bytes.
+// interpolation mode; large ones and small ones, which take the lanes'
+// 32-bit edge path, mixed in the same groups), every compiled target gives
+// the scalar result and the same bytes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -32,6 +34,19 @@ TEST(SetupSimd, MatchesScalarSetupOnEveryTarget) {
     for (uint32_t v = 0; v < kVertices; ++v) {
       const float w = wd(rng);
       float x = ndc(rng), y = ndc(rng);
+      if (seed % 2 == 0) {
+        // Small triangles (the lanes' 32-bit path) with some larger ones
+        // mixed into the same groups: vertices near the triangle's first.
+        const uint32_t t = v / 3;
+        const float reach = t % 5 == 0 ? 0.3f : t % 5 == 1 ? 0.002f : 0.08f;
+        if (v % 3 != 0) {
+          x = soa[0 * stride + 3 * t] / soa[3 * stride + 3 * t] + ndc(rng) * reach;
+          y = soa[1 * stride + 3 * t] / soa[3 * stride + 3 * t] + ndc(rng) * reach;
+        }
+        // On a 2-pixel grid: horizontal and vertical edges, for the
+        // top-left rule's ties.
+        if (t % 5 == 3) x = std::round(x * 160.0f) / 160.0f, y = std::round(y * 90.0f) / 90.0f;
+      }
       if (v % 3 == 2 && v % 7 == 0) x = soa[0 * stride + v - 1] / soa[3 * stride + v - 1], y = soa[1 * stride + v - 1] / soa[3 * stride + v - 1];
       soa[0 * stride + v] = x * w;
       soa[1 * stride + v] = y * w;

@@ -1,8 +1,10 @@
 // Stage 6 on SIMD lanes: setup of a group of up to 16 filled triangles that
 // need no clipping, one triangle per lane for the divide by w, the viewport,
-// snapping and the interpolants; the 64-bit edge functions and bounds reuse
-// the scalar setup_edges per lane. Gives the same bytes as setup_triangle
-// (tested), so the front end can mix both in submission order.
+// snapping, the interpolants, and for triangles under 64 pixels across the
+// culling, bounds and edges too (in 32 bits; only the 64-bit constants C
+// are scalar); larger ones reuse the scalar setup_edges per lane. Gives the
+// same bytes as setup_triangle (tested), so the front end can mix both in
+// submission order.
 #pragma once
 
 #include <cstddef>
