@@ -25,9 +25,31 @@ void copy_tile(T* tile, const TargetPlane& plane, int32_t x0, int32_t y0, uint32
   const uint32_t h = std::min<uint32_t>(size, plane.height - uint32_t(y0));
   const uint32_t blocks_x = size / kBlockSize;
   T* rows = reinterpret_cast<T*>(plane.data);
+  // Whole blocks inside the plane: row r of a block is the lane pairs
+  // (0,1) (4,5), (2,3) (6,7), (8,9) (12,13), (10,11) (14,15) for r = 0..3.
+  static constexpr uint8_t kRowPairs[4][2] = {{0, 4}, {2, 6}, {8, 12}, {10, 14}};
+  const uint32_t full_w = w / kBlockSize * kBlockSize, full_h = h / kBlockSize * kBlockSize;
+  for (uint32_t by = 0; by < full_h; by += kBlockSize) {
+    T* block = tile + size_t(by / kBlockSize) * blocks_x * kBlockPixels;
+    for (uint32_t r = 0; r < 4; ++r) {
+      T* row = rows + (size_t(y0) + by + r) * plane.width + x0;
+      T* b = block;
+      for (uint32_t x = 0; x < full_w; x += kBlockSize, b += kBlockPixels) {
+        if constexpr (Store) {
+          std::memcpy(row + x, b + kRowPairs[r][0], 2 * sizeof(T));
+          std::memcpy(row + x + 2, b + kRowPairs[r][1], 2 * sizeof(T));
+        } else {
+          std::memcpy(b + kRowPairs[r][0], row + x, 2 * sizeof(T));
+          std::memcpy(b + kRowPairs[r][1], row + x + 2, 2 * sizeof(T));
+        }
+      }
+    }
+  }
+  // The rest, pixel pairs at a time: the columns right of the whole blocks,
+  // and the rows below them.
   for (uint32_t y = 0; y < h; ++y) {
     T* row = rows + (size_t(y0) + y) * plane.width + x0;
-    uint32_t x = 0;
+    uint32_t x = y < full_h ? full_w : 0;
     for (; x + 2 <= w; x += 2) {
       T* t = tile + tile_index(x, y, blocks_x);  // lanes of x and x + 1 are adjacent
       if constexpr (Store) {
