@@ -20,6 +20,7 @@ function(tessera_test name label)
   set_tests_properties(${name} PROPERTIES LABELS "${label}" TIMEOUT 600)
 endfunction()
 
+tessera_test(assembler_test unit assembler_test.cpp)
 tessera_test(clip_test unit clip_test.cpp)
 tessera_test(image_test "unit;badinput" image_test.cpp)
 tessera_test(reference_raster_test unit reference_raster_test.cpp)

@@ -116,6 +116,37 @@ void Assembly::vertices(uint32_t p, uint32_t out[3]) const {
   for (uint32_t k = 0; k < per; ++k) out[k] = id_at(pos[k]);
 }
 
+void Assembly::vertices(uint32_t first, uint32_t count, uint32_t* out) const {
+  const uint32_t per = vertices_per_primitive(topology_);
+  // Lists read their indices in order: one loop per index type, without
+  // the per-id dispatch (the hot case of large indexed meshes).
+  const bool list = topology_ == Topology::kPointList || topology_ == Topology::kLineList ||
+                    topology_ == Topology::kTriangleList;
+  if (resolved_.empty() && list && src_.data != nullptr) {
+    const size_t n = size_t(count) * per, at = size_t(first) * per;
+    const int64_t base = src_.base_vertex;
+    auto id = [&](uint32_t index) {
+      const int64_t v = int64_t(index) + base;
+      return v < 0 || v >= int64_t(kInvalidVertex) ? kInvalidVertex : uint32_t(v);
+    };
+    if (src_.type == IndexType::kUint16) {
+      for (size_t i = 0; i < n; ++i) {
+        uint16_t v;
+        std::memcpy(&v, src_.data + 2 * (at + i), 2);
+        out[i] = id(v);
+      }
+    } else {
+      for (size_t i = 0; i < n; ++i) {
+        uint32_t v;
+        std::memcpy(&v, src_.data + 4 * (at + i), 4);
+        out[i] = id(v);
+      }
+    }
+    return;
+  }
+  for (uint32_t p = 0; p < count; ++p) vertices(first + p, out + size_t(p) * per);
+}
+
 bool Assembly::vertex_range(uint32_t* lo, uint32_t* hi) const {
   uint32_t mn = kInvalidVertex, mx = 0;
   bool any = false;

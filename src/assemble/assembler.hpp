@@ -34,6 +34,9 @@ class Assembly {
   // Vertex ids of primitive p (vertices_per_primitive of them); an id that
   // an index plus base vertex makes negative is kInvalidVertex.
   void vertices(uint32_t p, uint32_t out[3]) const;
+  // The same for primitives [first, first + count): vertices_per_primitive
+  // ids each, one after another.
+  void vertices(uint32_t first, uint32_t count, uint32_t* out) const;
   // Smallest and largest valid vertex id any primitive uses; false if none.
   bool vertex_range(uint32_t* lo, uint32_t* hi) const;
 

@@ -284,13 +284,22 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
     group.count = 0;
   };
 
-  for (uint64_t prim = range.first; prim < range.first + range.count; ++prim) {
-    ++stats.primitives_in;
+  // Vertex ids a run of primitives of one instance at a time.
+  uint32_t run_ids[kPrimitiveBatch * 3];
+  uint64_t run_end = range.first;
+  const uint32_t* ids = run_ids;
+  stats.primitives_in += range.count;
+  for (uint64_t prim = range.first; prim < range.first + range.count; ++prim, ids += per) {
     emitted = false;
     const uint32_t instance = uint32_t(prim / rec.primitives_per_instance);
     const uint32_t local = uint32_t(prim % rec.primitives_per_instance);
-    uint32_t ids[3];
-    rec.assembly->vertices(local, ids);
+    if (prim == run_end) {
+      const uint32_t n = uint32_t(std::min<uint64_t>(range.first + range.count - prim,
+                                                     rec.primitives_per_instance - local));
+      rec.assembly->vertices(local, n, run_ids);
+      ids = run_ids;
+      run_end = prim + n;
+    }
     bool valid = true;
     uint32_t oc_and = 0xFFFFFFFFu, oc_or = 0;
     uint32_t slots[3] = {0, 0, 0};
