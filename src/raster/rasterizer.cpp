@@ -114,7 +114,7 @@ uint16_t EdgeMask32(int64_t e_origin, int32_t a, int32_t b) {
 // RasterizeTile's path for triangles over at most 2 x 2 blocks of the tile,
 // [bx0, bx1) x [by0, by1), whose edge values there fit 32 bits; origin[e] is
 // edge e at the first sample of block (bx0, by0).
-HWY_NOINLINE uint32_t RasterizeSmall(const TriangleSetup& tri, const TileRect& tile, const HizView& hiz,
+HWY_INLINE uint32_t RasterizeSmall(const TriangleSetup& tri, const TileRect& tile, const HizView& hiz,
                                      int32_t bx0, int32_t bx1, int32_t by0, int32_t by1, int32_t x0, int32_t y0,
                                      int32_t x1, int32_t y1, const int64_t origin[3], Block* out,
                                      RasterCounters* counters) {
