@@ -19,8 +19,10 @@ struct TileGrid {
 };
 
 // The front end's output for one batch: set-up triangles of one draw, and
-// per tile the numbers of those that touch it.
-struct BinBatch {
+// per tile the numbers of those that touch it. Workers fill neighbouring
+// batches at the same time, and the counts change with every triangle: each
+// batch has cache lines of its own.
+struct alignas(64) BinBatch {
   uint32_t draw = 0;
   size_t setup_stride = 0;           // bytes per TriangleSetup with its planes
   uint32_t triangle_count = 0;
