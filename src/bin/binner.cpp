@@ -35,13 +35,24 @@ bool triangle_touches_tile(const TriangleSetup& tri, int32_t x0, int32_t y0, int
 
 namespace {
 
+// Pixel coordinate to tile coordinate by a multiplication. With
+// m = ceil(2^32 / size) = (2^32 + e) / size, e < size, the product's high
+// half is floor(x / size) whenever x * e < 2^32: pixel bounds lie inside
+// the target (x <= kMaxRenderTargetSize = 2^14) and size <= 128.
+struct TileDivider {
+  uint64_t recip;
+  explicit TileDivider(uint32_t size) : recip(((uint64_t(1) << 32) + size - 1) / size) {}
+  uint32_t operator()(int32_t px) const { return uint32_t((uint64_t(uint32_t(px)) * recip) >> 32); }
+};
+static_assert(uint64_t(kMaxRenderTargetSize) * 128 < (uint64_t(1) << 32));
+
 // Tiles a triangle's bounds cover; those of triangles spanning more than a
 // few tiles are also tested against the edges.
 template <class F>
-void for_each_tile(const TriangleSetup& tri, const TileGrid& grid, F&& f) {
+void for_each_tile(const TriangleSetup& tri, const TileGrid& grid, const TileDivider& div, F&& f) {
   const int32_t s = int32_t(grid.tile_size);
-  const uint32_t tx0 = uint32_t(tri.min_x) / grid.tile_size, tx1 = uint32_t(tri.max_x - 1) / grid.tile_size;
-  const uint32_t ty0 = uint32_t(tri.min_y) / grid.tile_size, ty1 = uint32_t(tri.max_y - 1) / grid.tile_size;
+  const uint32_t tx0 = div(tri.min_x), tx1 = div(tri.max_x - 1);
+  const uint32_t ty0 = div(tri.min_y), ty1 = div(tri.max_y - 1);
   const bool test_edges = (tx1 - tx0 + 1) * (ty1 - ty0 + 1) > 4;
   for (uint32_t ty = ty0; ty <= ty1; ++ty) {
     for (uint32_t tx = tx0; tx <= tx1; ++tx) {
@@ -60,18 +71,18 @@ void bin_triangles(BinBatch& batch, const TileGrid& grid) {
   if (batch.single_tile.size() < n) batch.single_tile.resize(n);
   // Most triangles are small and touch one tile: find it once, count it,
   // and remember it for the fill pass.
-  const uint32_t ts = grid.tile_size;
+  const TileDivider div(grid.tile_size);
   for (uint32_t i = 0; i < n; ++i) {
     const TriangleSetup& tri = batch.triangle(i);
-    const uint32_t tx0 = uint32_t(tri.min_x) / ts, tx1 = uint32_t(tri.max_x - 1) / ts;
-    const uint32_t ty0 = uint32_t(tri.min_y) / ts, ty1 = uint32_t(tri.max_y - 1) / ts;
+    const uint32_t tx0 = div(tri.min_x), tx1 = div(tri.max_x - 1);
+    const uint32_t ty0 = div(tri.min_y), ty1 = div(tri.max_y - 1);
     if (tx0 == tx1 && ty0 == ty1) {
       const uint32_t t = ty0 * grid.tiles_x + tx0;
       batch.single_tile[i] = t;
       ++batch.tile_start[t + 1];
     } else {
       batch.single_tile[i] = ~0u;
-      for_each_tile(tri, grid, [&](uint32_t t) { ++batch.tile_start[t + 1]; });
+      for_each_tile(tri, grid, div, [&](uint32_t t) { ++batch.tile_start[t + 1]; });
     }
   }
   for (uint32_t t = 0; t < tiles; ++t) batch.tile_start[t + 1] += batch.tile_start[t];
@@ -83,7 +94,7 @@ void bin_triangles(BinBatch& batch, const TileGrid& grid) {
     if (batch.single_tile[i] != ~0u) {
       batch.entries[start[batch.single_tile[i]]++] = i;
     } else {
-      for_each_tile(batch.triangle(i), grid, [&](uint32_t t) { batch.entries[start[t]++] = i; });
+      for_each_tile(batch.triangle(i), grid, div, [&](uint32_t t) { batch.entries[start[t]++] = i; });
     }
   }
   // start[t] now holds the end of tile t, i.e. the start of t + 1.

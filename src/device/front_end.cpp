@@ -289,10 +289,12 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
   uint64_t run_end = range.first;
   const uint32_t* ids = run_ids;
   stats.primitives_in += range.count;
-  for (uint64_t prim = range.first; prim < range.first + range.count; ++prim, ids += per) {
+  // The instance and the primitive within it, stepped rather than divided.
+  uint32_t instance = uint32_t(range.first / rec.primitives_per_instance);
+  uint32_t local = uint32_t(range.first % rec.primitives_per_instance);
+  for (uint64_t prim = range.first; prim < range.first + range.count;
+       ++prim, ids += per, local = local + 1 == rec.primitives_per_instance ? (++instance, 0) : local + 1) {
     emitted = false;
-    const uint32_t instance = uint32_t(prim / rec.primitives_per_instance);
-    const uint32_t local = uint32_t(prim % rec.primitives_per_instance);
     if (prim == run_end) {
       const uint32_t n = uint32_t(std::min<uint64_t>(range.first + range.count - prim,
                                                      rec.primitives_per_instance - local));
