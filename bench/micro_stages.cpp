@@ -451,6 +451,56 @@ void BM_Fragment(benchmark::State& state, float leg, DepthLayout depth, int64_t 
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(in.blocks.size()) * kBlockPixels);
 }
 
+// many_tris' small triangles (small_triangles()), each shaded over the
+// blocks the rasterizer gives it in its tile, depth LESS_EQUAL into D32F:
+// the per-call cost of the fragment kernel on triangles of a pixel or two.
+void BM_FragmentSmall(benchmark::State& state, int64_t target) {
+  const RasterInput in = small_triangles();
+  struct Call {
+    uint32_t tri, first_block, block_count;
+    TileRect tile;
+  };
+  std::vector<Call> calls;
+  std::vector<Block> blocks, scratch(kTileBlocks * kTileBlocks);
+  RasterCounters counters;
+  for (const auto& [tri, tile] : in.jobs) {
+    const uint32_t n = rasterize_tile(in.setups.triangle(tri), tile, HizView{}, scratch.data(), &counters);
+    if (n == 0) continue;
+    calls.push_back({tri, uint32_t(blocks.size()), n, tile});
+    blocks.insert(blocks.end(), scratch.begin(), scratch.begin() + n);
+  }
+  if (!require(state, !calls.empty(), "no triangle covers a block")) return;
+  const TargetKernels* kernels = app::VertexColor_program().kernels_for(target);
+  const FragmentKernel kernel =
+      kernels == nullptr ? nullptr : kernels->fragment[size_t(ColorLayout::kRGBA8)][size_t(DepthLayout::kD32F)];
+  if (!require(state, kernel != nullptr, "no fragment kernel for this target")) return;
+  TileStore store;
+  store.prepare({.color_count = 1, .color_bytes = 4, .depth = DepthLayout::kD32F, .tile_size = kTileSize});
+  store.begin_tile(0, 0);
+  const float black[4] = {0, 0, 0, 1};
+  store.clear_color(0, black);
+  store.clear_depth(1.0f, 0);
+  const FragmentState fs{.color_count = 1, .depth_test = true, .depth_write = true, .depth_less = true,
+                         .depth_equal = true};
+  const Mat4f uniforms{};
+  WorkerStats stats;
+  FragmentJob job{.tile = &store.buffers(), .uniforms = reinterpret_cast<const std::byte*>(&uniforms),
+                  .state = &fs, .stats = &stats};
+  for (auto _ : state) {
+    for (const Call& c : calls) {
+      store.buffers().x0 = c.tile.x0;
+      store.buffers().y0 = c.tile.y0;
+      job.tri = &in.setups.triangle(c.tri);
+      job.blocks = blocks.data() + c.first_block;
+      job.block_count = c.block_count;
+      kernel(job);
+    }
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(calls.size()));
+  state.counters["blocks_per_call"] = double(blocks.size()) / double(calls.size());
+}
+
 void BM_Fragment_Baseline(benchmark::State& state) {
   const FragmentInput in(128, DepthLayout::kNone);
   for (auto _ : state) {
@@ -616,6 +666,8 @@ void register_all() {
     for (int64_t t : ts)
       RegisterBenchmark(("fragment/" + std::string(v.name) + "/" + target_name(t)).c_str(), BM_Fragment, v.leg,
                         v.depth, t);
+  for (int64_t t : ts)
+    RegisterBenchmark(("fragment/small_tris/" + target_name(t)).c_str(), BM_FragmentSmall, t);
   RegisterBenchmark("fragment/baseline", BM_Fragment_Baseline);
 
   for (int64_t t : ts) {
