@@ -176,7 +176,7 @@ class DeviceImpl {
   std::vector<uint32_t> vertex_outcodes_;  // per shaded vertex; kOutcodeNonFinite for NaN or inf
   std::vector<BinBatch> bins_;
   std::vector<TileStore> tile_stores_;
-  std::vector<std::vector<Block>> block_scratch_;
+  std::vector<CacheAlignedVector<Block>> block_scratch_;
   std::vector<WorkerStats> worker_stats_;
 };
 

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/cache_aligned.hpp"
 #include "tessera/detail/contract.hpp"
 
 namespace tessera::detail {
@@ -26,7 +27,7 @@ struct TileLayout {
   uint32_t tile_size = 64;
 };
 
-class TileStore {
+class alignas(kCacheLine) TileStore {
  public:
   // Sizes the buffers for `layout`; allocates only when they grow.
   void prepare(const TileLayout& layout);
@@ -46,10 +47,10 @@ class TileStore {
   void refresh_hiz();
 
   TileLayout layout_;
-  std::vector<uint32_t> color_[kMaxColorTargets];  // sized in bytes / 4, rounded up
-  std::vector<uint32_t> depth_;
-  std::vector<uint8_t> stencil_;
-  std::vector<float> hiz_max_, hiz_min_;
+  CacheAlignedVector<uint32_t> color_[kMaxColorTargets];  // sized in bytes / 4, rounded up
+  CacheAlignedVector<uint32_t> depth_;
+  CacheAlignedVector<uint8_t> stencil_;
+  CacheAlignedVector<float> hiz_max_, hiz_min_;
   TileBuffers buffers_;
 };
 
