@@ -2,7 +2,33 @@
 // jobs from one atomic counter while a run lasts.
 #include "core/thread_pool.hpp"
 
+#include <chrono>
+
 namespace tessera::detail {
+
+namespace {
+
+void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+
+// Spins until done() or about 50 microseconds have passed; true if done().
+template <class F>
+bool spin_until(F&& done) {
+  constexpr auto kSpin = std::chrono::microseconds(50);
+  const auto start = std::chrono::steady_clock::now();
+  for (uint32_t i = 1;; ++i) {
+    if (done()) return true;
+    cpu_relax();
+    if (i % 64 == 0 && std::chrono::steady_clock::now() - start > kSpin) return done();
+  }
+}
+
+}  // namespace
 
 ThreadPool::ThreadPool(uint32_t threads) {
   for (uint32_t i = 1; i < threads; ++i) workers_.emplace_back([this, i] { worker_main(i); });
@@ -11,7 +37,7 @@ ThreadPool::ThreadPool(uint32_t threads) {
 ThreadPool::~ThreadPool() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    stop_ = true;
+    stop_.store(true);
   }
   wake_.notify_all();
   for (auto& t : workers_) t.join();
@@ -37,29 +63,32 @@ void ThreadPool::run(uint32_t job_count,
     fn_ = &fn;
     job_count_ = job_count;
     next_job_.store(0, std::memory_order_relaxed);
-    busy_workers_ = uint32_t(workers_.size());
-    ++generation_;
+    busy_workers_.store(uint32_t(workers_.size()));
+    generation_.fetch_add(1);  // publishes fn_ and job_count_ to spinning workers
   }
   wake_.notify_all();
   work(0);
-  std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [this] { return busy_workers_ == 0; });
+  if (!spin_until([this] { return busy_workers_.load() == 0; })) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_.wait(lock, [this] { return busy_workers_.load() == 0; });
+  }
   fn_ = nullptr;
 }
 
 void ThreadPool::worker_main(uint32_t worker) {
   uint64_t seen = 0;
   for (;;) {
-    {
+    auto ready = [&] { return stop_.load() || generation_.load() != seen; };
+    if (!spin_until(ready)) {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
+      wake_.wait(lock, ready);
     }
+    if (stop_.load()) return;
+    seen = generation_.load();
     work(worker);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (--busy_workers_ == 0) done_.notify_one();
+      if (busy_workers_.fetch_sub(1) == 1) done_.notify_one();
     }
   }
 }

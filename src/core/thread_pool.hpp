@@ -1,7 +1,10 @@
 // A fixed pool of worker threads for the front end and the back end. The
 // calling thread works too, so a pool of N runs N jobs at once with N - 1
 // threads of its own. Jobs are taken in index order from an atomic counter;
-// which worker runs a job never changes what the job computes.
+// which worker runs a job never changes what the job computes. Between runs
+// and at the end of one, threads spin for a few tens of microseconds before
+// they sleep: a pass runs the pool a few dozen times, and waking a sleeping
+// (virtual) CPU can take longer than a run's jobs.
 #pragma once
 
 #include <atomic>
@@ -38,9 +41,9 @@ class ThreadPool {
   const std::function<void(uint32_t, uint32_t)>* fn_ = nullptr;
   uint32_t job_count_ = 0;
   std::atomic<uint32_t> next_job_{0};
-  uint32_t busy_workers_ = 0;
-  uint64_t generation_ = 0;
-  bool stop_ = false;
+  std::atomic<uint32_t> busy_workers_{0};
+  std::atomic<uint64_t> generation_{0};
+  std::atomic<bool> stop_{false};
 };
 
 }  // namespace tessera::detail
