@@ -1,7 +1,8 @@
 // Unit and property tests of stage 5, clip (src/clip/clipper.cpp): hand-worked
 // triangles and lines against each kind of plane, bit-identical vertices on
-// shared edges, the guard band in window coordinates, NaN outcodes, and seeded
-// random triangles checked against a double-precision Sutherland-Hodgman.
+// shared edges, the guard band in window coordinates, NaN outcodes, the SIMD
+// outcodes against the scalar ones, and seeded random triangles checked
+// against a double-precision Sutherland-Hodgman.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -12,6 +13,9 @@
 #include <vector>
 
 #include "clip/clipper.hpp"
+#include "clip/outcode_simd.hpp"
+#include "core/simd_targets.hpp"
+#include "support/rng.hpp"
 
 namespace tessera::detail {
 namespace {
@@ -694,6 +698,47 @@ TEST(ClipPropertyTest, AllPlanesKeepTheInvariants) {
     }
   }
   EXPECT_GT(nonempty, 2000);
+}
+
+// The SIMD outcodes give clip_outcode's bits on every target: positions
+// inside, outside and exactly on planes, with w at and around the epsilon,
+// non-finite ones, ragged counts, and user planes.
+TEST(Clip, SimdOutcodesMatchScalar) {
+  test::Rng rng(11);
+  const float user[2][4] = {{1, -1, 0, 0.25f}, {0, 0.5f, 1, 0}};
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  for (uint32_t user_count : {0u, 2u}) {
+    const ClipPlanes planes = make_clip_planes(0, 0, 640, 480, user, user_count);
+    for (uint32_t count : {1u, 15u, 16u, 17u, 100u}) {
+      const size_t stride = count + 16;  // a whole vector past the end, as the vertex stage leaves
+      std::vector<float> pos(4 * stride, 0.0f);
+      for (uint32_t i = 0; i < count; ++i) {
+        float v[4];
+        for (float& c : v) c = float(rng.uniform(-2.0, 2.0));
+        switch (rng.range(0, 5)) {
+          case 0: v[2] = v[3]; break;           // on the far plane
+          case 1: v[3] = 1e-6f; break;          // on the w plane
+          case 2: v[3] = rng.coin() ? 5e-7f : 2e-6f; break;
+          case 3: v[rng.range(0, 3)] = rng.coin() ? (rng.coin() ? inf : -inf) : nan; break;
+          case 4: v[0] = -v[3]; break;          // on a side
+          default: break;
+        }
+        for (int c = 0; c < 4; ++c) pos[size_t(c) * stride + i] = v[c];
+      }
+      for (int64_t target : runnable_targets()) {
+        SCOPED_TRACE(::testing::Message() << "target " << target << " count " << count << " user " << user_count);
+        const OutcodesFn fn = outcodes_for(target);
+        ASSERT_NE(fn, nullptr);
+        std::vector<uint32_t> codes(count + 16, 0xDEADBEEFu);
+        fn(pos.data(), stride, count, planes, codes.data());
+        for (uint32_t i = 0; i < count; ++i) {
+          const float v[4] = {pos[i], pos[stride + i], pos[2 * stride + i], pos[3 * stride + i]};
+          ASSERT_EQ(codes[i], clip_outcode(v, planes)) << "vertex " << i;
+        }
+        EXPECT_EQ(codes[count], 0xDEADBEEFu) << "wrote past the count";
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -14,11 +14,6 @@
 namespace tessera::detail {
 namespace {
 
-// Clipping to w >= kWEpsilon rather than w >= 0 keeps the divide by w in setup
-// finite. Near and far together already imply w >= 0 (-w <= z <= w), so this
-// plane only cuts primitives that reach the eye plane itself.
-constexpr float kWEpsilon = 1e-6f;
-
 // The guard band planes sit this many pixels inside [-kGuardBand,
 // kGuardBand - 1]. A vertex on a plane reaches setup with the plane's
 // coefficient rounded to float (2^-24 relative: under 0.002 px at 32768 px),

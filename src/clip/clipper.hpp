@@ -29,6 +29,11 @@ enum ClipPlaneIndex : uint32_t {
   kClipFirstUser = 7,
 };
 inline constexpr int kMaxClipPlanes = kClipFirstUser + int(kMaxUserClipPlanes);
+
+// Clipping to w >= kWEpsilon rather than w >= 0 keeps the divide by w in setup
+// finite. Near and far together already imply w >= 0 (-w <= z <= w), so this
+// plane only cuts primitives that reach the eye plane itself.
+inline constexpr float kWEpsilon = 1e-6f;
 inline constexpr int kMaxClipVertices = 3 + kMaxClipPlanes;
 inline constexpr int kMaxClipStride = 4 + int(kMaxVaryingComponents);
 

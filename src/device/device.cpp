@@ -39,7 +39,8 @@ detail::DeviceImpl::DeviceImpl(const DeviceDesc& d, uint32_t threads, int64_t t)
       textures(buffers.tag()),
       pipelines(buffers.tag()),
       setup_group_(setup_group_for(t)),
-      rasterize_tile_(rasterize_tile_for(t)) {
+      rasterize_tile_(rasterize_tile_for(t)),
+      outcodes_(outcodes_for(t)) {
   tile_stores_.resize(threads);
   block_scratch_.resize(threads);
   worker_stats_.resize(threads);

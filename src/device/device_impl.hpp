@@ -13,6 +13,7 @@
 #include "assemble/assembler.hpp"
 #include "bin/binner.hpp"
 #include "clip/clipper.hpp"
+#include "clip/outcode_simd.hpp"
 #include "core/thread_pool.hpp"
 #include "output/tile_buffer.hpp"
 #include "raster/rasterizer.hpp"
@@ -170,6 +171,7 @@ class DeviceImpl {
 
   SetupGroupFn setup_group_ = nullptr;        // SIMD setup for the device's target
   RasterizeTileFn rasterize_tile_ = nullptr;  // and its rasterizer
+  OutcodesFn outcodes_ = nullptr;             // and its clip outcodes
   std::vector<VertexBatch> vertex_batches_;
   std::vector<BatchRange> batch_ranges_;
   std::vector<float> vertex_outputs_;

@@ -178,6 +178,10 @@ Status DeviceImpl::shade_vertices(PassState& p) {
     worker_stats_[worker].vertices_shaded += b.count;
     // Outcodes once per vertex rather than once per primitive using it.
     uint32_t* codes = vertex_outcodes_.data() + rec.outcode_offset + job.out_first;
+    if (outcodes_ != nullptr) {
+      outcodes_(job.out + job.out_first, job.out_stride, b.count, rec.planes, codes);
+      return;
+    }
     for (uint32_t i = 0; i < b.count; ++i) {
       float pos[4];
       for (int c = 0; c < 4; ++c) pos[c] = job.out[size_t(c) * job.out_stride + job.out_first + i];
