@@ -10,6 +10,7 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <string>
 #include <utility>
@@ -454,8 +455,21 @@ void BM_Fragment(benchmark::State& state, float leg, DepthLayout depth, int64_t 
 // many_tris' small triangles (small_triangles()), each shaded over the
 // blocks the rasterizer gives it in its tile, depth LESS_EQUAL into D32F:
 // the per-call cost of the fragment kernel on triangles of a pixel or two.
-void BM_FragmentSmall(benchmark::State& state, int64_t target) {
-  const RasterInput in = small_triangles();
+void BM_FragmentSmall(benchmark::State& state, int64_t target, uint32_t copies) {
+  RasterInput in = small_triangles();
+  // Copies of the records at other addresses: many copies stream the records
+  // from memory, as a large mesh's do, instead of finding them in cache.
+  {
+    const uint32_t n = in.setups.triangle_count;
+    const std::vector<std::byte> one(in.setups.setups.begin(), in.setups.setups.begin() + size_t(n) * in.setups.setup_stride);
+    const auto jobs = in.jobs;
+    for (uint32_t c = 1; c < copies; ++c) {
+      auto* dst = reinterpret_cast<std::byte*>(in.setups.reserve(n));
+      std::memcpy(dst, one.data(), one.size());
+      for (uint32_t i = 0; i < n; ++i) in.setups.commit_triangle();
+      for (const auto& [tri, tile] : jobs) in.jobs.push_back({tri + c * n, tile});
+    }
+  }
   struct Call {
     uint32_t tri, first_block, block_count;
     TileRect tile;
@@ -667,7 +681,9 @@ void register_all() {
       RegisterBenchmark(("fragment/" + std::string(v.name) + "/" + target_name(t)).c_str(), BM_Fragment, v.leg,
                         v.depth, t);
   for (int64_t t : ts)
-    RegisterBenchmark(("fragment/small_tris/" + target_name(t)).c_str(), BM_FragmentSmall, t);
+    RegisterBenchmark(("fragment/small_tris/" + target_name(t)).c_str(), BM_FragmentSmall, t, 1u);
+  RegisterBenchmark(("fragment/small_tris_streamed/" + target_name(ts.front())).c_str(), BM_FragmentSmall,
+                    ts.front(), 256u);
   RegisterBenchmark("fragment/baseline", BM_Fragment_Baseline);
 
   for (int64_t t : ts) {
