@@ -110,7 +110,12 @@ struct DeviceDesc {
   uint32_t threads = 0;       // threads doing rendering work, the caller included; 0: all cores
   uint32_t tile_size = 0;     // 0: chosen per pass from bytes per pixel; else 16..128, multiple of 16
   SimdTarget simd = SimdTarget::kBest;
-  size_t bin_memory = 16u << 20;  // front-end output held before the back end must run
+  // Front-end output (set-up triangles and bins) held before the back end
+  // must run; at least 64 KiB. Each flush reloads and stores the tiles it
+  // touches, and with several threads the records cross between CPUs'
+  // caches, so fewer flushes are faster: 64 MiB takes a 1080p frame of a
+  // million two-pixel triangles in three.
+  size_t bin_memory = 64u << 20;
 };
 
 struct BufferDesc {
