@@ -325,6 +325,43 @@ RasterInput small_triangles() {
   return in;
 }
 
+// Small and irregular: many_tris-sized cells (1.92 x 2.16 pixels, two
+// triangles each) over a 256 x 256 pixel region, 64 tiles, with every
+// vertex jittered by up to 0.4 pixel: some 31000 triangles, none like the
+// next, in submission order, so that neither the caches nor the branch
+// predictor see one short sequence over and over.
+RasterInput jittered_small_triangles() {
+  RasterInput in;
+  in.setups.reset(0, record_bytes());
+  constexpr int kCols = 133, kRows = 118;  // 256 / 1.92, 256 / 2.16
+  std::vector<WinVertex> v(size_t(kCols + 1) * (kRows + 1));
+  uint64_t seed = 12345;
+  auto jitter = [&] {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return (float((seed >> 40) & 0xFFFF) / 65535.0f - 0.5f) * 0.8f;
+  };
+  static const float kColour[4] = {0.5f, 0.25f, 0.75f, 1};
+  for (int j = 0; j <= kRows; ++j)
+    for (int i = 0; i <= kCols; ++i)
+      v[size_t(j) * (kCols + 1) + i] = {512 + 1.92f * float(i) + jitter(), 256 + 2.16f * float(j) + jitter(),
+                                        0.5f, 1, kColour};
+  for (int j = 0; j < kRows; ++j) {
+    for (int i = 0; i < kCols; ++i) {
+      const WinVertex& a = v[size_t(j) * (kCols + 1) + i];
+      const WinVertex& b = v[size_t(j) * (kCols + 1) + i + 1];
+      const WinVertex& c = v[size_t(j + 1) * (kCols + 1) + i + 1];
+      const WinVertex& d = v[size_t(j + 1) * (kCols + 1) + i];
+      add_window_triangle(in.setups, {a, b, c});
+      add_window_triangle(in.setups, {a, c, d});
+    }
+  }
+  for (uint32_t i = 0; i < in.setups.triangle_count; ++i) {
+    const TriangleSetup& t = in.setups.triangle(i);
+    in.jobs.push_back({i, tile_at(t.min_x, t.min_y)});
+  }
+  return in;
+}
+
 // Medium: 64 triangles of about 450 pixels (legs of some 30 pixels) from an
 // 8 x 8 lattice over one tile, so many run past its edges.
 RasterInput medium_triangles() {
@@ -455,8 +492,9 @@ void BM_Fragment(benchmark::State& state, float leg, DepthLayout depth, int64_t 
 // many_tris' small triangles (small_triangles()), each shaded over the
 // blocks the rasterizer gives it in its tile, depth LESS_EQUAL into D32F:
 // the per-call cost of the fragment kernel on triangles of a pixel or two.
-void BM_FragmentSmall(benchmark::State& state, int64_t target, uint32_t copies) {
-  RasterInput in = small_triangles();
+void BM_FragmentSmall(benchmark::State& state, RasterInput (*make)(), int64_t target, uint32_t copies,
+                      bool with_raster) {
+  RasterInput in = make();
   // Copies of the records at other addresses: many copies stream the records
   // from memory, as a large mesh's do, instead of finding them in cache.
   {
@@ -500,14 +538,28 @@ void BM_FragmentSmall(benchmark::State& state, int64_t target, uint32_t copies) 
   WorkerStats stats;
   FragmentJob job{.tile = &store.buffers(), .uniforms = reinterpret_cast<const std::byte*>(&uniforms),
                   .state = &fs, .stats = &stats};
+  const RasterizeTileFn raster = rasterize_tile_for(target);
   for (auto _ : state) {
-    for (const Call& c : calls) {
-      store.buffers().x0 = c.tile.x0;
-      store.buffers().y0 = c.tile.y0;
-      job.tri = &in.setups.triangle(c.tri);
-      job.blocks = blocks.data() + c.first_block;
-      job.block_count = c.block_count;
-      kernel(job);
+    if (with_raster) {
+      // As the back end runs them: rasterize, then shade what it listed.
+      for (const auto& [tri, tile] : in.jobs) {
+        job.tri = &in.setups.triangle(tri);
+        job.block_count = raster(*job.tri, tile, HizView{}, scratch.data(), &counters);
+        if (job.block_count == 0) continue;
+        store.buffers().x0 = tile.x0;
+        store.buffers().y0 = tile.y0;
+        job.blocks = scratch.data();
+        kernel(job);
+      }
+    } else {
+      for (const Call& c : calls) {
+        store.buffers().x0 = c.tile.x0;
+        store.buffers().y0 = c.tile.y0;
+        job.tri = &in.setups.triangle(c.tri);
+        job.blocks = blocks.data() + c.first_block;
+        job.block_count = c.block_count;
+        kernel(job);
+      }
     }
     benchmark::ClobberMemory();
   }
@@ -681,9 +733,17 @@ void register_all() {
       RegisterBenchmark(("fragment/" + std::string(v.name) + "/" + target_name(t)).c_str(), BM_Fragment, v.leg,
                         v.depth, t);
   for (int64_t t : ts)
-    RegisterBenchmark(("fragment/small_tris/" + target_name(t)).c_str(), BM_FragmentSmall, t, 1u);
+    RegisterBenchmark(("fragment/small_tris/" + target_name(t)).c_str(), BM_FragmentSmall, small_triangles, t, 1u, false);
   RegisterBenchmark(("fragment/small_tris_streamed/" + target_name(ts.front())).c_str(), BM_FragmentSmall,
-                    ts.front(), 256u);
+                    small_triangles, ts.front(), 256u, false);
+  RegisterBenchmark(("raster+fragment/small_tris/" + target_name(ts.front())).c_str(), BM_FragmentSmall,
+                    small_triangles, ts.front(), 1u, true);
+  RegisterBenchmark(("raster+fragment/small_tris_streamed/" + target_name(ts.front())).c_str(), BM_FragmentSmall,
+                    small_triangles, ts.front(), 256u, true);
+  RegisterBenchmark(("raster+fragment/jittered_tris/" + target_name(ts.front())).c_str(), BM_FragmentSmall,
+                    jittered_small_triangles, ts.front(), 1u, true);
+  RegisterBenchmark(("fragment/jittered_tris/" + target_name(ts.front())).c_str(), BM_FragmentSmall,
+                    jittered_small_triangles, ts.front(), 1u, false);
   RegisterBenchmark("fragment/baseline", BM_Fragment_Baseline);
 
   for (int64_t t : ts) {
