@@ -327,9 +327,10 @@ RasterInput small_triangles() {
 
 // Small and irregular: many_tris-sized cells (1.92 x 2.16 pixels, two
 // triangles each) over a 256 x 256 pixel region, 64 tiles, with every
-// vertex jittered by up to 0.4 pixel: some 31000 triangles, none like the
-// next, in submission order, so that neither the caches nor the branch
-// predictor see one short sequence over and over.
+// vertex jittered by up to 0.4 pixel and given its own depth and w (as
+// many_tris' wave does, so interpolation is perspective-correct): some
+// 31000 triangles, none like the next, in submission order, with many_tris'
+// share of triangles over two blocks (1.27 blocks a call).
 RasterInput jittered_small_triangles() {
   RasterInput in;
   in.setups.reset(0, record_bytes());
@@ -344,7 +345,7 @@ RasterInput jittered_small_triangles() {
   for (int j = 0; j <= kRows; ++j)
     for (int i = 0; i <= kCols; ++i)
       v[size_t(j) * (kCols + 1) + i] = {512 + 1.92f * float(i) + jitter(), 256 + 2.16f * float(j) + jitter(),
-                                        0.5f, 1, kColour};
+                                        0.5f + 0.01f * jitter(), 1.0f / (2.0f + 0.1f * jitter()), kColour};
   for (int j = 0; j < kRows; ++j) {
     for (int i = 0; i < kCols; ++i) {
       const WinVertex& a = v[size_t(j) * (kCols + 1) + i];
