@@ -46,6 +46,10 @@ constexpr std::array<std::array<uint16_t, 5>, 5> axis_masks(const uint8_t (&coor
         if (coord[l] >= a && coord[l] < b) m[a][b] = uint16_t(m[a][b] | (1u << l));
   return m;
 }
+// Lane l's pixel offset in its block as 32-bit lanes (kBlockLaneX/Y).
+alignas(64) constexpr int32_t kLaneX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
+alignas(64) constexpr int32_t kLaneY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
+
 constexpr auto kColumnMask = axis_masks(kBlockLaneX);
 constexpr auto kRowMask = axis_masks(kBlockLaneY);
 
@@ -97,13 +101,11 @@ namespace hn = hwy::HWY_NAMESPACE;
 uint16_t EdgeMask32(int64_t e_origin, int32_t a, int32_t b) {
   const hn::CappedTag<int32_t, 16> d;
   constexpr size_t N = hn::MaxLanes(d);
-  alignas(64) static constexpr int32_t kX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
-  alignas(64) static constexpr int32_t kY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
   const auto e0 = hn::Set(d, int32_t(e_origin));
   const auto sa = hn::Set(d, a * int32_t(kPixelStep)), sb = hn::Set(d, b * int32_t(kPixelStep));
   uint32_t m = 0;
   for (size_t i = 0; i < 16; i += N) {
-    const auto e = hn::Add(e0, hn::Add(hn::Mul(sa, hn::Load(d, kX + i)), hn::Mul(sb, hn::Load(d, kY + i))));
+    const auto e = hn::Add(e0, hn::Add(hn::Mul(sa, hn::Load(d, kLaneX + i)), hn::Mul(sb, hn::Load(d, kLaneY + i))));
     uint8_t bits[8] = {};
     hn::StoreMaskBits(d, hn::Gt(e, hn::Set(d, -1)), bits);  // e >= 0
     m |= (uint32_t(bits[0]) | (uint32_t(bits[1]) << 8)) << i;
@@ -121,8 +123,6 @@ HWY_INLINE uint32_t RasterizeSmall(const TriangleSetup& tri, const TileRect& til
   const hn::CappedTag<int32_t, 16> d;
   constexpr size_t N = hn::MaxLanes(d);
   constexpr size_t kSteps = 16 / N;
-  alignas(64) static constexpr int32_t kX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
-  alignas(64) static constexpr int32_t kY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
   int32_t step_x[3], step_y[3];
   hn::Vec<decltype(d)> lane_off[3][kSteps];
   for (int e = 0; e < 3; ++e) {
@@ -130,8 +130,8 @@ HWY_INLINE uint32_t RasterizeSmall(const TriangleSetup& tri, const TileRect& til
     step_x[e] = a * kBlockSize;
     step_y[e] = b * kBlockSize;
     for (size_t s = 0; s < kSteps; ++s)
-      lane_off[e][s] = hn::Add(hn::Add(hn::Mul(hn::Set(d, a), hn::Load(d, kX + s * N)),
-                                       hn::Mul(hn::Set(d, b), hn::Load(d, kY + s * N))),
+      lane_off[e][s] = hn::Add(hn::Add(hn::Mul(hn::Set(d, a), hn::Load(d, kLaneX + s * N)),
+                                       hn::Mul(hn::Set(d, b), hn::Load(d, kLaneY + s * N))),
                                hn::Set(d, int32_t(origin[e])));
   }
   const bool scissored = (tri.flags & kTriangleScissored) != 0;
@@ -287,8 +287,6 @@ uint32_t RasterizeTile(const TriangleSetup& tri, const TileRect& tile, const Hiz
     const hn::CappedTag<int32_t, 16> d;
     constexpr size_t N = hn::MaxLanes(d);
     constexpr size_t kSteps = 16 / N;
-    alignas(64) static constexpr int32_t kX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
-    alignas(64) static constexpr int32_t kY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
     // Per active edge: its value at each lane relative to the block's first
     // sample, and its steps per block; unsigned so that wrapping is defined.
     hn::Vec<decltype(d)> lane_off[3][kSteps];
@@ -297,8 +295,8 @@ uint32_t RasterizeTile(const TriangleSetup& tri, const TileRect& tile, const Hiz
       const uint32_t a = uint32_t(tri.edge_a[active[i]]) * uint32_t(kPixelStep);
       const uint32_t b = uint32_t(tri.edge_b[active[i]]) * uint32_t(kPixelStep);
       for (size_t s = 0; s < kSteps; ++s)
-        lane_off[i][s] = hn::Add(hn::Mul(hn::Set(d, int32_t(a)), hn::Load(d, kX + s * N)),
-                                 hn::Mul(hn::Set(d, int32_t(b)), hn::Load(d, kY + s * N)));
+        lane_off[i][s] = hn::Add(hn::Mul(hn::Set(d, int32_t(a)), hn::Load(d, kLaneX + s * N)),
+                                 hn::Mul(hn::Set(d, int32_t(b)), hn::Load(d, kLaneY + s * N)));
       step_x[i] = a * uint32_t(kBlockSize);
       step_y[i] = b * uint32_t(kBlockSize);
       origin[i] = uint32_t(row_origin[i]);

@@ -59,7 +59,7 @@ void SetupTriangles(const SetupGroup& g, const SetupParams& params, std::byte* o
                                hn::And(hn::Lt(hn::Abs(dx2), limit), hn::Lt(hn::Abs(dy2), limit)));
     const auto area_signed = hn::Sub(hn::Mul(dx1, dy2), hn::Mul(dx2, dy1));
     const auto zero = hn::Zero(di);
-    const auto swap_i = hn::Lt(area_signed, zero);  // negative: clockwise in GL's terms
+    const auto swap_i = hn::Lt(area_signed, zero);  // negative: counter-clockwise in GL's (y-up) terms
     const auto ccw = swap_i;
     const auto front = params.front_face == FrontFace::kCounterClockwise ? ccw : hn::Not(ccw);
     const auto no = hn::Lt(zero, zero);
