@@ -213,10 +213,12 @@ def compare_images(ours, ref):
 
 # ---- Running the renderers ----------------------------------------------------
 
-def run(cmd, env=None, what=""):
+def run(cmd, env=None, what="", cpus=None):
+    """Runs cmd; with `cpus` (a set of CPU numbers), only on those CPUs."""
+    pin = (lambda: os.sched_setaffinity(0, cpus)) if cpus else None
     try:
         p = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                           timeout=RUN_TIMEOUT_S)
+                           timeout=RUN_TIMEOUT_S, preexec_fn=pin)
     except subprocess.TimeoutExpired:
         raise Failure("%s: no result after %d s: %s" % (what, RUN_TIMEOUT_S, " ".join(cmd)))
     except OSError as e:
@@ -250,6 +252,7 @@ class Renderers:
             self.timing += ["--min-seconds", args.min_seconds]
         self.gl_renderer = self.gl_version = None
         self.simd = None
+        self.cpus = args.cpus
 
     def tessera_simd(self):
         """The SIMD target Tessera runs (the widest `tessera info` lists)."""
@@ -283,7 +286,7 @@ class Renderers:
         if png_dir:
             cmd += ["--png-dir", png_dir]
         what = "tessera bench --scene %s --threads %d" % (scene, threads)
-        out, _ = run(cmd, what=what)
+        out, _ = run(cmd, what=what, cpus=self.cpus)
         return parse_csv(out, scene, what)
 
     def run_reference(self, scene, threads, png_dir):
@@ -292,7 +295,7 @@ class Renderers:
             cmd += ["--png-dir", png_dir]
         env = dict(os.environ, LP_NUM_THREADS=str(threads))
         what = "LP_NUM_THREADS=%d tessera-gl-reference --scene %s" % (threads, scene)
-        out, err = run(cmd, env=env, what=what)
+        out, err = run(cmd, env=env, what=what, cpus=self.cpus)
         for line in err.splitlines():
             if line.startswith("renderer: "):
                 self.gl_renderer = line[len("renderer: "):].strip()
@@ -364,6 +367,8 @@ def report(args, renderers, scenes, skipped, results, images):
         ("llvmpipe", "Mesa %s, %s" % (mesa_version(renderers.gl_version), renderers.gl_renderer or "renderer unknown")),
         ("Runs", "median of %d per scene and thread count; load average %.2f at the end" % (args.runs, load)),
     ]
+    if args.cpus:
+        facts.append(("Pinned", "both renderers on CPUs %s only" % ",".join(str(c) for c in sorted(args.cpus))))
     for label, value in facts:
         print("**%s:** %s  " % (label, value) if md else "%-9s %s" % (label + ":", value))
     print(("\n" if md else "") + "Tessera's N threads are all its threads, the caller included; llvmpipe's N is "
@@ -423,6 +428,9 @@ def parse_args(argv):
     p.add_argument("--out", default=None, metavar="DIR",
                    help="keep the images (DIR/<renderer>-<N>t/<scene>.png) and every run (DIR/runs.csv) here")
     p.add_argument("--markdown", action="store_true", help="print the tables as Markdown")
+    p.add_argument("--cpus", default=None, metavar="LIST",
+                   help="run both renderers on these CPUs only, e.g. 0 or 0,1 or 0-3 (default: any): "
+                        "on machines whose CPUs differ in speed, one-thread runs otherwise land on either")
     args = p.parse_args(argv)
     try:
         args.threads = [int(t) for t in args.threads.split(",") if t.strip()]
@@ -431,6 +439,22 @@ def parse_args(argv):
     if not args.threads or any(t < 1 or t > 256 for t in args.threads):
         p.error("--threads takes whole numbers from 1 to 256")
     args.threads = sorted(set(args.threads))
+    if args.cpus is not None:
+        cpus = set()
+        try:
+            for part in args.cpus.split(","):
+                lo, _, hi = part.strip().partition("-")
+                first, last = int(lo), int(hi) if hi else int(lo)
+                if first < 0 or last < first:
+                    raise ValueError
+                cpus.update(range(first, last + 1))
+        except ValueError:
+            p.error("--cpus takes CPU numbers and ranges separated by commas (0,2-3), not '%s'" % args.cpus)
+        available = os.sched_getaffinity(0)
+        if not cpus <= available:
+            p.error("--cpus names CPUs this process cannot run on: %s (it can use %s)"
+                    % (",".join(str(c) for c in sorted(cpus - available)), ",".join(str(c) for c in sorted(available))))
+        args.cpus = cpus
     if args.runs < 1:
         p.error("--runs must be at least 1")
     if args.frames is not None and args.frames < 1:
