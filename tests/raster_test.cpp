@@ -1,7 +1,8 @@
 // Unit tests of stages 6 and 8, setup and raster (src/setup, src/raster):
 // seeded random triangles set up and rasterized tile by tile, checked block by
 // block against the 64-bit block reference and pixel by pixel against the
-// independent reference rasterizer, on both in-block paths (32- and 64-bit).
+// independent reference rasterizer, on both in-block paths (32- and 64-bit)
+// and on the small-triangle path (tiny triangles over block and tile edges).
 // Then end to end through the Device with the Solid shader: the top-left fill
 // rule on hand-built cases, the scissor, and hierarchical depth, which must
 // never change what per-pixel depth decides.
@@ -171,6 +172,8 @@ Tri2 random_triangle(Rng& rng, Kind kind, double gx, double gy) {
 struct PathCounts {
   uint64_t partial32 = 0;  // (block, edge) pairs an edge crosses on the 32-bit path
   uint64_t partial64 = 0;  // ... and on the 64-bit path
+  uint64_t small_tiles = 0;  // (triangle, tile) pairs within 2 x 2 blocks: the small-triangle path
+  uint64_t other_tiles = 0;  // ... and the others
 };
 
 std::string describe(const Tri2& t) {
@@ -216,6 +219,14 @@ std::string describe(const Tri2& t) {
       for (int tx = 0; tx < kGrid / tile_size; ++tx) {
         const TileRect rect{gx + tx * tile_size, gy + ty * tile_size, nb, nb};
         RasterCounters counters;
+        // Which path the rasterizer takes: at most 2 x 2 blocks of the tile
+        // inside the bounds (its small-triangle path when the edges fit too).
+        const int32_t bx0 = std::max(tri.min_x, rect.x0), bx1 = std::min(tri.max_x, rect.x0 + tile_size);
+        const int32_t by0 = std::max(tri.min_y, rect.y0), by1 = std::min(tri.max_y, rect.y0 + tile_size);
+        if (bx0 < bx1 && by0 < by1) {
+          const bool small = (bx1 - 1) / 4 - bx0 / 4 < 2 && (by1 - 1) / 4 - by0 / 4 < 2;
+          (small ? paths->small_tiles : paths->other_tiles) += 1;
+        }
         const uint32_t n = detail::rasterize_tile(tri, rect, HizView{}, blocks.data(), &counters);
         if (n > blocks.size()) return ::testing::AssertionFailure() << n << " blocks in a tile of " << blocks.size();
         // Every SIMD target lists the same blocks with the same masks.
@@ -334,6 +345,47 @@ TEST(RasterTiles, RandomTrianglesMatchBlockReferenceAndReferenceRasterizer) {
   EXPECT_GT(paths.partial32, 5000u);
   EXPECT_GT(paths.partial64, 1000u);
   EXPECT_GT(per_kind[int(Kind::kHuge)].partial64, 1000u);
+  // And both tile paths: triangles within 2 x 2 blocks of a tile, and larger.
+  EXPECT_GT(paths.small_tiles, 50u);
+  EXPECT_GT(paths.other_tiles, 500u);
+}
+
+// Tiny triangles, a pixel or two as in a dense mesh, many on block and tile
+// boundaries: the rasterizer's small-triangle path, with and without a
+// scissor, on every tile size.
+TEST(RasterTiles, TinyTrianglesMatchBlockReferenceAndReferenceRasterizer) {
+  constexpr int kTileSizes[] = {16, 32, 64, 128};
+  PathCounts paths;
+  int failures = 0;
+  for (uint64_t seed = 1; seed <= 3000 && failures < 5; ++seed) {
+    Rng rng(seed * 104729);
+    const int32_t gx = 128 * rng.range(0, (16384 - kGrid) / 128);
+    const int32_t gy = 128 * rng.range(0, (16384 - kGrid) / 128);
+    const int tile_size = kTileSizes[rng.range(0, 3)];
+    PixelRect scissor{gx, gy, gx + kGrid, gy + kGrid};
+    // Centres anywhere, or near a block corner (a multiple of 4 pixels).
+    double cx = rng.uniform(gx + 4, gx + kGrid - 4), cy = rng.uniform(gy + 4, gy + kGrid - 4);
+    if (rng.coin()) cx = 4 * std::floor(cx / 4) + rng.uniform(-1, 1), cy = 4 * std::floor(cy / 4) + rng.uniform(-1, 1);
+    if (rng.range(0, 3) == 0) {
+      // A scissor edge through the triangle's neighbourhood.
+      scissor.x0 = int32_t(cx) - rng.range(-2, 2);
+      scissor.y1 = int32_t(cy) + rng.range(-2, 2) + 1;
+    }
+    Tri2 t{};
+    const double reach = rng.coin() ? 2.5 : 1.0;
+    for (int i = 0; i < 3; ++i) {
+      t.x[i] = as_float(cx + rng.uniform(-reach, reach));
+      t.y[i] = as_float(cy + rng.uniform(-reach, reach));
+    }
+    const auto ok = check_triangle(t, gx, gy, tile_size, scissor, &paths);
+    if (!ok) {
+      ++failures;
+      ADD_FAILURE() << "seed " << seed << " (tile " << tile_size << ", grid at " << gx << ", " << gy
+                    << ", scissor [" << scissor.x0 << ", " << scissor.x1 << ") x [" << scissor.y0 << ", "
+                    << scissor.y1 << "), vertices" << describe(t) << "): " << ok.message();
+    }
+  }
+  EXPECT_GT(paths.small_tiles, 2000u);
 }
 
 // Hand-made triangles on the paths' boundary: a long edge whose |A| + |B|
