@@ -48,6 +48,13 @@ void run_positions(Topology t, uint32_t i, uint32_t out[3]) {
   }
 }
 
+// The vertex id of an index: index + base vertex, or kInvalidVertex where
+// that is negative or past the 32-bit ids.
+uint32_t vertex_id(uint32_t index, int32_t base_vertex) {
+  const int64_t id = int64_t(index) + base_vertex;
+  return id < 0 || id >= int64_t(kInvalidVertex) ? kInvalidVertex : uint32_t(id);
+}
+
 }  // namespace
 
 Assembly::Assembly(Topology topology, const IndexSource& indices, bool restart)
@@ -96,8 +103,7 @@ uint32_t Assembly::id_at(uint32_t i) const {
   } else {
     std::memcpy(&index, src_.data + 4 * size_t(i), 4);
   }
-  int64_t id = int64_t(index) + src_.base_vertex;
-  return id < 0 || id >= int64_t(kInvalidVertex) ? kInvalidVertex : uint32_t(id);
+  return vertex_id(index, src_.base_vertex);
 }
 
 void Assembly::vertices(uint32_t p, uint32_t out[3]) const {
@@ -124,22 +130,17 @@ void Assembly::vertices(uint32_t first, uint32_t count, uint32_t* out) const {
                     topology_ == Topology::kTriangleList;
   if (resolved_.empty() && list && src_.data != nullptr) {
     const size_t n = size_t(count) * per, at = size_t(first) * per;
-    const int64_t base = src_.base_vertex;
-    auto id = [&](uint32_t index) {
-      const int64_t v = int64_t(index) + base;
-      return v < 0 || v >= int64_t(kInvalidVertex) ? kInvalidVertex : uint32_t(v);
-    };
     if (src_.type == IndexType::kUint16) {
       for (size_t i = 0; i < n; ++i) {
         uint16_t v;
         std::memcpy(&v, src_.data + 2 * (at + i), 2);
-        out[i] = id(v);
+        out[i] = vertex_id(v, src_.base_vertex);
       }
     } else {
       for (size_t i = 0; i < n; ++i) {
         uint32_t v;
         std::memcpy(&v, src_.data + 4 * (at + i), 4);
-        out[i] = id(v);
+        out[i] = vertex_id(v, src_.base_vertex);
       }
     }
     return;

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/cache_aligned.hpp"
 #include "tessera/detail/contract.hpp"
 
 namespace tessera::detail {
@@ -22,7 +23,7 @@ struct TileGrid {
 // per tile the numbers of those that touch it. Workers fill neighbouring
 // batches at the same time, and the counts change with every triangle: each
 // batch has cache lines of its own.
-struct alignas(64) BinBatch {
+struct alignas(kCacheLine) BinBatch {
   uint32_t draw = 0;
   size_t setup_stride = 0;           // bytes per TriangleSetup with its planes
   uint32_t triangle_count = 0;
