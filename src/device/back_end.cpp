@@ -8,14 +8,15 @@
 
 namespace tessera::detail {
 
-void DeviceImpl::run_back_end(PassState& p, const TileGrid& grid, size_t batch_count, bool first_chunk) {
+void DeviceImpl::run_back_end(PassState& p, const TileGrid& grid, size_t batch_count, bool first_chunk,
+                              bool last_chunk) {
   pool.run(grid.count(), [&](uint32_t tile, uint32_t worker) {
-    process_tile(p, grid, tile, batch_count, first_chunk, worker);
+    process_tile(p, grid, tile, batch_count, first_chunk, last_chunk, worker);
   });
 }
 
 void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile, size_t batch_count,
-                              bool first_chunk, uint32_t worker) {
+                              bool first_chunk, bool last_chunk, uint32_t worker) {
   bool has_work = false;
   for (size_t b = 0; b < batch_count && !has_work; ++b)
     has_work = bins_[b].tile_start[tile + 1] > bins_[b].tile_start[tile];
@@ -80,10 +81,13 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
   }
   stats.fragments_depth_rejected += counters.hiz_rejected_samples;
 
-  for (uint32_t i = 0; i < p.desc.color_count; ++i) ts.store_color(i, p.color[i]->target_plane());
+  // The last chunk's stores bypass the caches: nothing reads the tile again
+  // this pass, while an earlier chunk's tile is loaded again by the next.
+  for (uint32_t i = 0; i < p.desc.color_count; ++i) ts.store_color(i, p.color[i]->target_plane(), last_chunk);
   if (p.depth != nullptr) {
     TargetPlane stencil = p.depth->stencil_plane();
-    ts.store_depth(p.depth->target_plane(), p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr);
+    ts.store_depth(p.depth->target_plane(), p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr,
+                   last_chunk);
   }
 }
 

@@ -40,7 +40,8 @@ detail::DeviceImpl::DeviceImpl(const DeviceDesc& d, uint32_t threads, int64_t t)
       pipelines(buffers.tag()),
       setup_group_(setup_group_for(t)),
       rasterize_tile_(rasterize_tile_for(t)),
-      outcodes_(outcodes_for(t)) {
+      outcodes_(outcodes_for(t)),
+      store_blocks32_(store_blocks32_for(t)) {
   tile_stores_.resize(threads);
   block_scratch_.resize(threads);
   worker_stats_.resize(threads);
@@ -401,7 +402,7 @@ Result<Image> Device::read_image(Texture texture) const {
   img.width = t->desc.width;
   img.height = t->desc.height;
   img.channels = t->desc.format == Format::kR8_UNORM ? 1 : 4;
-  img.pixels = t->plane;
+  img.pixels.assign(t->plane.begin(), t->plane.end());
   return img;
 }
 

@@ -74,8 +74,9 @@ struct BufferResource {
 
 struct TextureResource {
   TextureDesc desc;
-  std::vector<uint8_t> plane;    // colour, or depth (float or 24-bit in uint32)
-  std::vector<uint8_t> stencil;  // D24S8 only
+  // Cache-aligned, so that a tile row of 16 pixels is whole cache lines.
+  CacheAlignedVector<uint8_t> plane;    // colour, or depth (float or 24-bit in uint32)
+  CacheAlignedVector<uint8_t> stencil;  // D24S8 only
   TargetPlane target_plane() {
     return TargetPlane{plane.data(), desc.width, desc.height,
                        is_color_format(desc.format) ? bytes_per_pixel(desc.format) : 4u};
@@ -165,13 +166,16 @@ class DeviceImpl {
                      size_t first, size_t count);
   void process_batch(PassState& pass, const TileGrid& grid, const BatchRange& range, BinBatch& out,
                      WorkerStats& stats);
-  void run_back_end(PassState& pass, const TileGrid& grid, size_t batch_count, bool first_chunk);
+  // A pass's bins flush in chunks: the first clears tiles, the last is the
+  // pass's final word on them.
+  void run_back_end(PassState& pass, const TileGrid& grid, size_t batch_count, bool first_chunk, bool last_chunk);
   void process_tile(PassState& pass, const TileGrid& grid, uint32_t tile, size_t batch_count,
-                    bool first_chunk, uint32_t worker);
+                    bool first_chunk, bool last_chunk, uint32_t worker);
 
   SetupGroupFn setup_group_ = nullptr;        // SIMD setup for the device's target
   RasterizeTileFn rasterize_tile_ = nullptr;  // and its rasterizer
   OutcodesFn outcodes_ = nullptr;             // and its clip outcodes
+  StoreBlocks32Fn store_blocks32_ = nullptr;  // and its tile stores
   std::vector<VertexBatch> vertex_batches_;
   std::vector<BatchRange> batch_ranges_;
   std::vector<float> vertex_outputs_;

@@ -52,6 +52,7 @@ Status DeviceImpl::execute_pass() {
   layout.color_bytes = p.color_layout == ColorLayout::kR8 ? 1 : p.color_layout == ColorLayout::kRGBA32F ? 16 : 4;
   layout.depth = p.depth_layout;
   layout.tile_size = tile_size;
+  layout.store_blocks32 = store_blocks32_;
   for (auto& ts : tile_stores_) ts.prepare(layout);
   for (auto& b : block_scratch_) b.resize(size_t(tile_size / kBlockSize) * (tile_size / kBlockSize));
 
@@ -86,7 +87,7 @@ Status DeviceImpl::execute_pass() {
     run_front_end(p, grid, batches, next, count);
     front_ms += ms_since(t0);
     t0 = std::chrono::steady_clock::now();
-    run_back_end(p, grid, count, first_chunk);
+    run_back_end(p, grid, count, first_chunk, next + count == batches.size());
     back_ms += ms_since(t0);
     ++flushes;
     first_chunk = false;

@@ -16,39 +16,13 @@ inline size_t tile_index(uint32_t x, uint32_t y, uint32_t blocks_x) {
   return block * kBlockPixels + kLane[y % kBlockSize][x % kBlockSize];
 }
 
-// Copies a tile of T elements to (Store) or from (!Store) linear rows,
-// clipped to the plane. Whole 4 x 4 blocks move as pairs of adjacent lanes
-// (a quad row is two adjacent pixels).
+// The part of a tile copy outside the whole blocks, pixel pairs at a time:
+// the columns right of them, and the rows below them.
 template <class T, bool Store>
-void copy_tile(T* tile, const TargetPlane& plane, int32_t x0, int32_t y0, uint32_t size) {
-  const uint32_t w = std::min<uint32_t>(size, plane.width - uint32_t(x0));
-  const uint32_t h = std::min<uint32_t>(size, plane.height - uint32_t(y0));
-  const uint32_t blocks_x = size / kBlockSize;
-  T* rows = reinterpret_cast<T*>(plane.data);
-  // Whole blocks inside the plane: row r of a block is the lane pairs
-  // (0,1) (4,5), (2,3) (6,7), (8,9) (12,13), (10,11) (14,15) for r = 0..3.
-  static constexpr uint8_t kRowPairs[4][2] = {{0, 4}, {2, 6}, {8, 12}, {10, 14}};
-  const uint32_t full_w = w / kBlockSize * kBlockSize, full_h = h / kBlockSize * kBlockSize;
-  for (uint32_t by = 0; by < full_h; by += kBlockSize) {
-    T* block = tile + size_t(by / kBlockSize) * blocks_x * kBlockPixels;
-    for (uint32_t r = 0; r < 4; ++r) {
-      T* row = rows + (size_t(y0) + by + r) * plane.width + x0;
-      T* b = block;
-      for (uint32_t x = 0; x < full_w; x += kBlockSize, b += kBlockPixels) {
-        if constexpr (Store) {
-          std::memcpy(row + x, b + kRowPairs[r][0], 2 * sizeof(T));
-          std::memcpy(row + x + 2, b + kRowPairs[r][1], 2 * sizeof(T));
-        } else {
-          std::memcpy(b + kRowPairs[r][0], row + x, 2 * sizeof(T));
-          std::memcpy(b + kRowPairs[r][1], row + x + 2, 2 * sizeof(T));
-        }
-      }
-    }
-  }
-  // The rest, pixel pairs at a time: the columns right of the whole blocks,
-  // and the rows below them.
+void copy_rest(T* tile, T* rows, uint32_t width, int32_t x0, int32_t y0, uint32_t w, uint32_t h, uint32_t full_w,
+               uint32_t full_h, uint32_t blocks_x) {
   for (uint32_t y = 0; y < h; ++y) {
-    T* row = rows + (size_t(y0) + y) * plane.width + x0;
+    T* row = rows + (size_t(y0) + y) * width + x0;
     uint32_t x = y < full_h ? full_w : 0;
     for (; x + 2 <= w; x += 2) {
       T* t = tile + tile_index(x, y, blocks_x);  // lanes of x and x + 1 are adjacent
@@ -67,6 +41,47 @@ void copy_tile(T* tile, const TargetPlane& plane, int32_t x0, int32_t y0, uint32
       }
     }
   }
+}
+
+// Copies a tile of T elements to (Store) or from (!Store) linear rows,
+// clipped to the plane. Whole 4 x 4 blocks move as pairs of adjacent lanes
+// (a quad row is two adjacent pixels); a store of 32-bit pixels may hand
+// them to `simd` instead (tile_store_simd.hpp).
+template <class T, bool Store>
+void copy_tile(T* tile, const TargetPlane& plane, int32_t x0, int32_t y0, uint32_t size,
+               StoreBlocks32Fn simd = nullptr, bool stream = false) {
+  const uint32_t w = std::min<uint32_t>(size, plane.width - uint32_t(x0));
+  const uint32_t h = std::min<uint32_t>(size, plane.height - uint32_t(y0));
+  const uint32_t blocks_x = size / kBlockSize;
+  T* rows = reinterpret_cast<T*>(plane.data);
+  // Whole blocks inside the plane: row r of a block is the lane pairs
+  // (0,1) (4,5), (2,3) (6,7), (8,9) (12,13), (10,11) (14,15) for r = 0..3.
+  static constexpr uint8_t kRowPairs[4][2] = {{0, 4}, {2, 6}, {8, 12}, {10, 14}};
+  const uint32_t full_w = w / kBlockSize * kBlockSize, full_h = h / kBlockSize * kBlockSize;
+  if constexpr (Store && sizeof(T) == 4) {
+    if (simd != nullptr && full_w > 0 && full_h > 0) {
+      simd(reinterpret_cast<const uint32_t*>(tile), blocks_x, full_w / kBlockSize, full_h / kBlockSize,
+           reinterpret_cast<uint32_t*>(rows + size_t(y0) * plane.width + x0), plane.width, stream);
+      return copy_rest<T, Store>(tile, rows, plane.width, x0, y0, w, h, full_w, full_h, blocks_x);
+    }
+  }
+  for (uint32_t by = 0; by < full_h; by += kBlockSize) {
+    T* block = tile + size_t(by / kBlockSize) * blocks_x * kBlockPixels;
+    for (uint32_t r = 0; r < 4; ++r) {
+      T* row = rows + (size_t(y0) + by + r) * plane.width + x0;
+      T* b = block;
+      for (uint32_t x = 0; x < full_w; x += kBlockSize, b += kBlockPixels) {
+        if constexpr (Store) {
+          std::memcpy(row + x, b + kRowPairs[r][0], 2 * sizeof(T));
+          std::memcpy(row + x + 2, b + kRowPairs[r][1], 2 * sizeof(T));
+        } else {
+          std::memcpy(b + kRowPairs[r][0], row + x, 2 * sizeof(T));
+          std::memcpy(b + kRowPairs[r][1], row + x + 2, 2 * sizeof(T));
+        }
+      }
+    }
+  }
+  copy_rest<T, Store>(tile, rows, plane.width, x0, y0, w, h, full_w, full_h, blocks_x);
 }
 
 // RGBA32F: pixel (x, y) of the tile has channel c at
@@ -183,13 +198,13 @@ void TileStore::load_color(uint32_t target, const TargetPlane& plane) {
   }
 }
 
-void TileStore::store_color(uint32_t target, const TargetPlane& plane) const {
+void TileStore::store_color(uint32_t target, const TargetPlane& plane, bool stream) const {
   if (layout_.color_bytes == 16) {
     copy_float_tile<true>(reinterpret_cast<float*>(const_cast<uint32_t*>(color_[target].data())), plane,
                           buffers_.x0, buffers_.y0, layout_.tile_size);
   } else if (layout_.color_bytes == 4) {
     copy_tile<uint32_t, true>(const_cast<uint32_t*>(color_[target].data()), plane, buffers_.x0,
-                              buffers_.y0, layout_.tile_size);
+                              buffers_.y0, layout_.tile_size, layout_.store_blocks32, stream);
   } else {
     copy_tile<uint8_t, true>(reinterpret_cast<uint8_t*>(const_cast<uint32_t*>(color_[target].data())),
                              plane, buffers_.x0, buffers_.y0, layout_.tile_size);
@@ -207,9 +222,9 @@ void TileStore::load_depth(const TargetPlane& depth, const TargetPlane* stencil)
   refresh_hiz();
 }
 
-void TileStore::store_depth(const TargetPlane& depth, const TargetPlane* stencil) const {
+void TileStore::store_depth(const TargetPlane& depth, const TargetPlane* stencil, bool stream) const {
   copy_tile<uint32_t, true>(const_cast<uint32_t*>(depth_.data()), depth, buffers_.x0, buffers_.y0,
-                            layout_.tile_size);
+                            layout_.tile_size, layout_.store_blocks32, stream);
   if (stencil != nullptr && layout_.depth == DepthLayout::kD24S8)
     copy_tile<uint8_t, true>(const_cast<uint8_t*>(stencil_.data()), *stencil, buffers_.x0,
                              buffers_.y0, layout_.tile_size);

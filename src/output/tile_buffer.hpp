@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/cache_aligned.hpp"
+#include "output/tile_store_simd.hpp"
 #include "tessera/detail/contract.hpp"
 
 namespace tessera::detail {
@@ -25,6 +26,8 @@ struct TileLayout {
   uint32_t color_bytes = 4;  // per pixel (1, 4 or 16), shared by all colour targets of a pass
   DepthLayout depth = DepthLayout::kNone;
   uint32_t tile_size = 64;
+  // Whole blocks of 32-bit planes go out through this (SIMD) when set.
+  StoreBlocks32Fn store_blocks32 = nullptr;
 };
 
 class alignas(kCacheLine) TileStore {
@@ -39,9 +42,11 @@ class alignas(kCacheLine) TileStore {
   void clear_depth(float depth, uint8_t stencil);
   // Copy between the tile and the targets' rows, clipped to the target.
   void load_color(uint32_t target, const TargetPlane& plane);
-  void store_color(uint32_t target, const TargetPlane& plane) const;
+  // `stream`: the tile is final for the pass, so the store may bypass the
+  // caches (tile_store_simd.hpp).
+  void store_color(uint32_t target, const TargetPlane& plane, bool stream = false) const;
   void load_depth(const TargetPlane& depth, const TargetPlane* stencil);
-  void store_depth(const TargetPlane& depth, const TargetPlane* stencil) const;
+  void store_depth(const TargetPlane& depth, const TargetPlane* stencil, bool stream = false) const;
 
  private:
   void refresh_hiz();
