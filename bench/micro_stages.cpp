@@ -455,8 +455,10 @@ struct FragmentInput {
     store.clear_color(0, black);
     if (depth != DepthLayout::kNone) store.clear_depth(1.0f, 0);
     // LESS_EQUAL, so every repetition passes and writes as the first did.
-    state = {.color_count = 1, .depth_test = depth != DepthLayout::kNone,
-             .depth_write = depth != DepthLayout::kNone, .depth_less = true, .depth_equal = true};
+    state = FragmentState{};
+    state.color_count = 1;
+    state.depth_test = state.depth_write = depth != DepthLayout::kNone;
+    state.depth_less = state.depth_equal = true;
   }
   bool full_tile() const {
     if (blocks.size() != kTileBlocks * kTileBlocks) return false;

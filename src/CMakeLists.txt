@@ -16,7 +16,7 @@ tessera_stage(clip clip/clipper.cpp clip/outcode_simd.cpp)
 tessera_stage(setup setup/triangle_setup.cpp setup/setup_simd.cpp)
 tessera_stage(bin bin/binner.cpp)
 tessera_stage(raster raster/rasterizer.cpp)
-tessera_stage(output output/tile_buffer.cpp output/tile_store_simd.cpp)
+tessera_stage(output output/tile_buffer.cpp output/tile_store_simd.cpp output/blend.cpp)
 tessera_stage(device device/device.cpp device/front_end.cpp device/back_end.cpp)
 
 add_library(tessera STATIC

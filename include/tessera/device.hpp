@@ -48,6 +48,9 @@ class Device {
   // Texture contents as stored: RGBA8 4 bytes, R8 1, D32F a float, D24S8 a
   // uint32 (depth << 8 | stencil) per pixel, rows top to bottom.
   Status read_texture(Texture texture, std::span<std::byte> out) const;
+  // Replaces a texture's contents, in read_texture's layout (not while a
+  // pass is open; D32F values must lie in [0, 1]).
+  Status write_texture(Texture texture, std::span<const std::byte> data);
   // A colour texture as an image (RGBA8: 4 channels, R8: 1).
   Result<Image> read_image(Texture texture) const;
 

@@ -988,6 +988,128 @@ inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE:
   }
 }
 
+// Blending and colour write masks (types.hpp's BlendState) for N lanes of
+// a target: the target's colour is read (UNORM bytes as b / 255), the
+// shader's colour and the constant are clamped to [0, 1] on UNORM targets
+// (NaN to 0), each channel becomes op(src * sf, dst * df), and the result
+// is stored as store_color would store it, channels outside the write
+// mask keeping their old bits. Min and max are `a < b ? a : b` and
+// `a > b ? a : b`. src/output/blend.cpp is the scalar reference, with the
+// same float operations in the same order.
+template <ColorLayout CL>
+HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAMESPACE::Vec4<Lanes>& src_in,
+                        const tessera::HWY_NAMESPACE::Vec4<Lanes>& src1_in, hn::Mask<Lanes> live,
+                        const BlendState& bs, const float* constant) {
+  const Lanes d;
+  const hn::RebindToSigned<Lanes> di;
+  using V = hn::Vec<Lanes>;
+  constexpr bool kUnorm = CL != ColorLayout::kRGBA32F;
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  auto clamp01 = [&](V x) { return hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(x), x), zero), one); };
+  V s[4], s1[4], dst[4], k[4];
+  for (int c = 0; c < 4; ++c) {
+    s[c] = kUnorm ? clamp01(src_in[c].v) : src_in[c].v;
+    s1[c] = kUnorm ? clamp01(src1_in[c].v) : src1_in[c].v;
+    k[c] = hn::Set(d, kUnorm ? std::fmin(std::fmax(std::isnan(constant[c]) ? 0.0f : constant[c], 0.0f), 1.0f)
+                             : constant[c]);
+  }
+  hn::Vec<decltype(di)> old_packed;
+  float* fplanes = nullptr;
+  if constexpr (CL == ColorLayout::kRGBA8) {
+    old_packed = hn::LoadU(di, static_cast<const int32_t*>(plane) + index);
+    const V inv = hn::Set(d, 255.0f);
+    dst[0] = hn::Div(hn::ConvertTo(d, hn::And(old_packed, hn::Set(di, 0xFF))), inv);
+    dst[1] = hn::Div(hn::ConvertTo(d, hn::And(hn::ShiftRight<8>(old_packed), hn::Set(di, 0xFF))), inv);
+    dst[2] = hn::Div(hn::ConvertTo(d, hn::And(hn::ShiftRight<16>(old_packed), hn::Set(di, 0xFF))), inv);
+    dst[3] = hn::Div(hn::ConvertTo(d, hn::And(hn::ShiftRight<24>(old_packed), hn::Set(di, 0xFF))), inv);
+  } else if constexpr (CL == ColorLayout::kR8) {
+    constexpr size_t N = hn::MaxLanes(d);
+    HWY_ALIGN int32_t bytes[N];
+    const uint8_t* p = static_cast<const uint8_t*>(plane) + index;
+    for (size_t i = 0; i < N; ++i) bytes[i] = p[i];
+    old_packed = hn::Load(di, bytes);
+    dst[0] = hn::Div(hn::ConvertTo(d, old_packed), hn::Set(d, 255.0f));
+    dst[1] = dst[2] = zero;  // R8 reads as (r, 0, 0, 1)
+    dst[3] = one;
+  } else {
+    fplanes = static_cast<float*>(plane) + (index & ~size_t(15)) * 4 + (index & 15);
+    for (int c = 0; c < 4; ++c) dst[c] = hn::LoadU(d, fplanes + c * 16);
+  }
+  auto factor = [&](BlendFactor f, int c) -> V {
+    switch (f) {
+      case BlendFactor::kZero: return zero;
+      case BlendFactor::kOne: return one;
+      case BlendFactor::kSrcColor: return s[c];
+      case BlendFactor::kOneMinusSrcColor: return hn::Sub(one, s[c]);
+      case BlendFactor::kDstColor: return dst[c];
+      case BlendFactor::kOneMinusDstColor: return hn::Sub(one, dst[c]);
+      case BlendFactor::kSrcAlpha: return s[3];
+      case BlendFactor::kOneMinusSrcAlpha: return hn::Sub(one, s[3]);
+      case BlendFactor::kDstAlpha: return dst[3];
+      case BlendFactor::kOneMinusDstAlpha: return hn::Sub(one, dst[3]);
+      case BlendFactor::kConstantColor: return k[c];
+      case BlendFactor::kOneMinusConstantColor: return hn::Sub(one, k[c]);
+      case BlendFactor::kConstantAlpha: return k[3];
+      case BlendFactor::kOneMinusConstantAlpha: return hn::Sub(one, k[3]);
+      case BlendFactor::kSrcAlphaSaturate: {
+        if (c == 3) return one;
+        const V a = s[3], b = hn::Sub(one, dst[3]);
+        return hn::IfThenElse(hn::Lt(a, b), a, b);
+      }
+      case BlendFactor::kSrc1Color: return s1[c];
+      case BlendFactor::kOneMinusSrc1Color: return hn::Sub(one, s1[c]);
+      case BlendFactor::kSrc1Alpha: return s1[3];
+      case BlendFactor::kOneMinusSrc1Alpha: return hn::Sub(one, s1[3]);
+    }
+    return zero;
+  };
+  V r[4];
+  for (int c = 0; c < 4; ++c) {
+    if (!bs.enable) {
+      r[c] = s[c];
+      continue;
+    }
+    const BlendOp op = c == 3 ? bs.alpha_op : bs.color_op;
+    switch (op) {
+      case BlendOp::kMin: r[c] = hn::IfThenElse(hn::Lt(s[c], dst[c]), s[c], dst[c]); continue;
+      case BlendOp::kMax: r[c] = hn::IfThenElse(hn::Gt(s[c], dst[c]), s[c], dst[c]); continue;
+      default: break;
+    }
+    const V a = hn::Mul(s[c], factor(c == 3 ? bs.src_alpha : bs.src_color, c));
+    const V b = hn::Mul(dst[c], factor(c == 3 ? bs.dst_alpha : bs.dst_color, c));
+    r[c] = op == BlendOp::kAdd ? hn::Add(a, b) : op == BlendOp::kSubtract ? hn::Sub(a, b) : hn::Sub(b, a);
+  }
+  if constexpr (CL == ColorLayout::kRGBA32F) {
+    for (int c = 0; c < 4; ++c) {
+      if (!(bs.write_mask & (1u << c))) continue;
+      float* p = fplanes + c * 16;
+      hn::StoreU(hn::IfThenElse(live, r[c], dst[c]), d, p);
+    }
+  } else {
+    // As store_color: clamp (NaN to 0), scale by 255, add 0.5, truncate.
+    auto to_u8 = [&](V x) { return hn::ConvertTo(di, hn::Add(hn::Mul(clamp01(x), hn::Set(d, 255.0f)), hn::Set(d, 0.5f))); };
+    const auto lanes_live = hn::RebindMask(di, live);
+    if constexpr (CL == ColorLayout::kRGBA8) {
+      auto packed = hn::Or(hn::Or(to_u8(r[0]), hn::ShiftLeft<8>(to_u8(r[1]))),
+                           hn::Or(hn::ShiftLeft<16>(to_u8(r[2])), hn::ShiftLeft<24>(to_u8(r[3]))));
+      uint32_t keep = 0;
+      for (int c = 0; c < 4; ++c)
+        if (bs.write_mask & (1u << c)) keep |= 0xFFu << (8 * c);
+      const auto m = hn::Set(di, int32_t(keep));
+      packed = hn::Or(hn::And(packed, m), hn::AndNot(m, old_packed));
+      int32_t* p = static_cast<int32_t*>(plane) + index;
+      hn::StoreU(hn::IfThenElse(lanes_live, packed, old_packed), di, p);
+    } else {
+      if (!(bs.write_mask & kWriteR)) return;
+      constexpr size_t N = hn::MaxLanes(d);
+      HWY_ALIGN int32_t v[N];
+      hn::Store(hn::IfThenElse(lanes_live, to_u8(r[0]), old_packed), di, v);
+      uint8_t* p = static_cast<uint8_t*>(plane) + index;
+      for (size_t i = 0; i < N; ++i) p[i] = uint8_t(v[i]);
+    }
+  }
+}
+
 // Fragment kernel: for each block a triangle covers in a tile, N lanes per
 // step: interpolate depth, test early where the shader allows, interpolate
 // the varyings (smooth ones as (v/w) / (1/w)), shade, test late where it
@@ -1001,8 +1123,10 @@ inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE:
 // pixel-centre offset in that region: under 128 pixels, so float steps
 // lose little on triangles large enough to take this path, and the regions
 // do not depend on the tile size, so neither do the bits.
+// Flattened: every call the shader and the shading language make is
+// inlined, however large the kernel grows (blend_color stays a call).
 template <class S, ColorLayout CL, DepthLayout DL>
-void run_fragment(const FragmentJob& job) {
+HWY_FLATTEN void run_fragment(const FragmentJob& job) {
   using T = ShaderTypes<S>;
   using tessera::HWY_NAMESPACE::FragmentIn;
   using tessera::HWY_NAMESPACE::Vec4;
@@ -1053,6 +1177,8 @@ void run_fragment(const FragmentJob& job) {
   const int32_t step_b2 = bary ? tri.edge_b[2] * kSubpixelStep : 0;
   const int32_t unbias0 = (tri.flags & (kTriangleTopLeftEdge0 << 0)) ? 0 : 1;
   const int32_t unbias2 = (tri.flags & (kTriangleTopLeftEdge0 << 2)) ? 0 : 1;
+  bool blends = false;  // any target blending or masking channels
+  for (uint32_t t = 0; t < st.color_count; ++t) blends = blends || st.blend[t].enable || st.blend[t].write_mask != kWriteAll;
   const bool depth_on = DL != DepthLayout::kNone && st.depth_test;
   const bool depth_write = depth_on && st.depth_write;
   const auto m_less = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, st.depth_less ? -1 : 0)));
@@ -1200,8 +1326,16 @@ void run_fragment(const FragmentJob& job) {
         }
       }
       if (hn::AllFalse(d, live)) continue;
-      for (uint32_t t = 0; t < st.color_count && t < features.color_outputs; ++t)
-        store_color<CL>(tile.color[t], index, out.color[t], live);
+      if (!blends) {
+        for (uint32_t t = 0; t < st.color_count && t < features.color_outputs; ++t)
+          store_color<CL>(tile.color[t], index, out.color[t], live);
+      } else {
+        for (uint32_t t = 0; t < st.color_count && t < features.color_outputs; ++t) {
+          // Dual-source blending reads the second output (one target only).
+          blend_color<CL>(tile.color[t], index, out.color[t], out.color[features.color_outputs > 1 ? 1 : 0],
+                          live, st.blend[t], st.blend_constant);
+        }
+      }
       written += hn::CountTrue(d, live);
     }
     // Hierarchical depth: refresh the block's bounds where depth was written.

@@ -155,6 +155,65 @@ struct DepthState {
   Compare compare = Compare::kLess;
 };
 
+// Blending (OpenGL's and Vulkan's): per colour channel,
+//   result = op(src * src_factor, dst * dst_factor)
+// with src the shader's colour and dst the target's, each in [0, 1] on
+// UNORM targets (src and the constant are clamped first) and unclamped on
+// float ones; kMin and kMax ignore the factors. Colour and alpha have their
+// own factors and op. The Src1 factors read the shader's second output
+// (dual-source blending: the pass may then have one colour target only).
+enum class BlendFactor : uint8_t {
+  kZero,
+  kOne,
+  kSrcColor,
+  kOneMinusSrcColor,
+  kDstColor,
+  kOneMinusDstColor,
+  kSrcAlpha,
+  kOneMinusSrcAlpha,
+  kDstAlpha,
+  kOneMinusDstAlpha,
+  kConstantColor,
+  kOneMinusConstantColor,
+  kConstantAlpha,
+  kOneMinusConstantAlpha,
+  kSrcAlphaSaturate,  // min(src alpha, 1 - dst alpha) on colour, 1 on alpha
+  kSrc1Color,
+  kOneMinusSrc1Color,
+  kSrc1Alpha,
+  kOneMinusSrc1Alpha,
+};
+inline constexpr uint32_t kBlendFactorCount = 19;
+enum class BlendOp : uint8_t { kAdd, kSubtract, kReverseSubtract, kMin, kMax };
+inline constexpr uint32_t kBlendOpCount = 5;
+const char* to_string(BlendFactor f);
+const char* to_string(BlendOp op);
+
+// Colour write mask bits; a channel whose bit is clear keeps its value.
+inline constexpr uint8_t kWriteR = 1, kWriteG = 2, kWriteB = 4, kWriteA = 8, kWriteAll = 15;
+
+struct BlendState {
+  bool enable = false;
+  BlendFactor src_color = BlendFactor::kOne;
+  BlendFactor dst_color = BlendFactor::kZero;
+  BlendOp color_op = BlendOp::kAdd;
+  BlendFactor src_alpha = BlendFactor::kOne;
+  BlendFactor dst_alpha = BlendFactor::kZero;
+  BlendOp alpha_op = BlendOp::kAdd;
+  uint8_t write_mask = kWriteAll;
+};
+
+// src * alpha + dst * (1 - alpha) on all four channels, the usual
+// transparency.
+inline constexpr BlendState kBlendAlpha{true,
+                                        BlendFactor::kSrcAlpha,
+                                        BlendFactor::kOneMinusSrcAlpha,
+                                        BlendOp::kAdd,
+                                        BlendFactor::kSrcAlpha,
+                                        BlendFactor::kOneMinusSrcAlpha,
+                                        BlendOp::kAdd,
+                                        kWriteAll};
+
 struct PipelineDesc {
   Topology topology = Topology::kTriangleList;
   PolygonMode polygon_mode = PolygonMode::kFill;
@@ -170,6 +229,9 @@ struct PipelineDesc {
   // User clip planes in clip space: a point is kept where dot(plane, posClip) >= 0.
   std::array<std::array<float, 4>, kMaxUserClipPlanes> clip_planes{};
   uint32_t clip_plane_count = 0;
+  // Per colour target.
+  std::array<BlendState, kMaxColorTargets> blend{};
+  std::array<float, 4> blend_constant{0, 0, 0, 0};
 };
 
 struct ColorAttachment {

@@ -42,6 +42,20 @@ uint32_t bytes_per_pixel(Format f) {
   return 0;
 }
 
+const char* to_string(BlendFactor f) {
+  static constexpr const char* kNames[kBlendFactorCount] = {
+      "ZERO", "ONE", "SRC_COLOR", "ONE_MINUS_SRC_COLOR", "DST_COLOR", "ONE_MINUS_DST_COLOR", "SRC_ALPHA",
+      "ONE_MINUS_SRC_ALPHA", "DST_ALPHA", "ONE_MINUS_DST_ALPHA", "CONSTANT_COLOR", "ONE_MINUS_CONSTANT_COLOR",
+      "CONSTANT_ALPHA", "ONE_MINUS_CONSTANT_ALPHA", "SRC_ALPHA_SATURATE", "SRC1_COLOR", "ONE_MINUS_SRC1_COLOR",
+      "SRC1_ALPHA", "ONE_MINUS_SRC1_ALPHA"};
+  return uint32_t(f) < kBlendFactorCount ? kNames[uint32_t(f)] : "?";
+}
+
+const char* to_string(BlendOp op) {
+  static constexpr const char* kNames[kBlendOpCount] = {"ADD", "SUBTRACT", "REVERSE_SUBTRACT", "MIN", "MAX"};
+  return uint32_t(op) < kBlendOpCount ? kNames[uint32_t(op)] : "?";
+}
+
 const char* to_string(SimdTarget t) {
   switch (t) {
     case SimdTarget::kBest: return "best";

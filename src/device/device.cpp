@@ -9,6 +9,7 @@
 
 #include "core/simd_targets.hpp"
 #include "device/device_impl.hpp"
+#include "output/blend.hpp"
 
 namespace tessera {
 
@@ -167,6 +168,21 @@ Result<Pipeline> Device::create_pipeline(const Program& program, const PipelineD
       uint8_t(d.polygon_mode) > uint8_t(PolygonMode::kPoint) || uint8_t(d.cull) > uint8_t(Cull::kBack) ||
       uint8_t(d.depth.compare) > uint8_t(Compare::kAlways))
     return invalid(ErrorCode::kInvalidArgument, "pipeline state holds an unknown enum value");
+  for (uint32_t t = 0; t < kMaxColorTargets; ++t) {
+    const BlendState& b = d.blend[t];
+    const std::string which = "blend state of colour target " + std::to_string(t);
+    if (uint8_t(b.src_color) >= kBlendFactorCount || uint8_t(b.dst_color) >= kBlendFactorCount ||
+        uint8_t(b.src_alpha) >= kBlendFactorCount || uint8_t(b.dst_alpha) >= kBlendFactorCount ||
+        uint8_t(b.color_op) >= kBlendOpCount || uint8_t(b.alpha_op) >= kBlendOpCount)
+      return invalid(ErrorCode::kInvalidArgument, which + " holds an unknown factor or op");
+    if (b.write_mask > kWriteAll)
+      return invalid(ErrorCode::kInvalidArgument, which + ": write mask has bits beyond R, G, B, A");
+    if (detail::uses_dual_source(b) && (t != 0 || info.color_outputs < 2))
+      return invalid(ErrorCode::kInvalidArgument,
+                     which + " uses a SRC1 factor: dual-source blending needs colour target 0 and a shader with "
+                             "two outputs (shader " + info.name + " has " + std::to_string(info.color_outputs) +
+                             ")");
+  }
   detail::PipelineResource p;
   p.program = program;
   p.kernels = kernels;
@@ -281,6 +297,10 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
                                                     std::to_string(info.uniform_size) +
                                                     " bytes of uniforms, got " +
                                                     std::to_string(desc.uniforms.size()));
+  if (detail::uses_dual_source(pipe->desc.blend[0]) && pass.desc.color_count > 1)
+    return invalid(ErrorCode::kInvalidArgument, "draw: the pipeline blends with SRC1 factors (dual-source), "
+                                                "which allows one colour target; the pass has " +
+                                                    std::to_string(pass.desc.color_count));
   if (desc.count == 0 || desc.instance_count == 0) return {};
 
   detail::DrawRecord rec;
@@ -345,6 +365,8 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   fs.depth_less = c & 1;
   fs.depth_equal = c & 2;
   fs.depth_greater = c & 4;
+  for (uint32_t t = 0; t < kMaxColorTargets; ++t) fs.blend[t] = pipe->desc.blend[t];
+  for (int i = 0; i < 4; ++i) fs.blend_constant[i] = pipe->desc.blend_constant[i];
   if (fs.depth_test) {
     if (ds.compare == Compare::kLess || ds.compare == Compare::kLessEqual) rec.hiz_test = detail::HizView::Test::kLess;
     if (ds.compare == Compare::kGreater || ds.compare == Compare::kGreaterEqual)
@@ -387,6 +409,39 @@ Status Device::read_texture(Texture texture, std::span<std::byte> out) const {
     }
   } else {
     std::memcpy(out.data(), t->plane.data(), need);
+  }
+  return {};
+}
+
+Status Device::write_texture(Texture texture, std::span<const std::byte> data) {
+  if (impl_->pass) return invalid(ErrorCode::kInvalidState, "write_texture: a pass is open");
+  auto* t = impl_->textures.get(texture);
+  if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "write_texture: stale or unknown texture");
+  const size_t pixels = size_t(t->desc.width) * t->desc.height;
+  const size_t need = pixels * bytes_per_pixel(t->desc.format);
+  if (data.size() != need)
+    return invalid(ErrorCode::kInvalidSize, "write_texture: needs " + std::to_string(need) + " bytes, got " +
+                                                std::to_string(data.size()));
+  if (t->desc.format == Format::kD24_UNORM_S8_UINT) {
+    for (size_t i = 0; i < pixels; ++i) {
+      uint32_t v;
+      std::memcpy(&v, data.data() + 4 * i, 4);
+      const uint32_t depth = v >> 8;
+      std::memcpy(t->plane.data() + 4 * i, &depth, 4);
+      t->stencil[i] = uint8_t(v & 0xFF);
+    }
+  } else if (t->desc.format == Format::kD32_FLOAT) {
+    // Depth tests read stored values as they are: keep them in [0, 1].
+    for (size_t i = 0; i < pixels; ++i) {
+      float v;
+      std::memcpy(&v, data.data() + 4 * i, 4);
+      if (!(v >= 0.0f && v <= 1.0f))
+        return invalid(ErrorCode::kInvalidArgument, "write_texture: D32_FLOAT value " + std::to_string(v) +
+                                                        " at pixel " + std::to_string(i) + " is outside [0, 1]");
+    }
+    std::memcpy(t->plane.data(), data.data(), need);
+  } else {
+    std::memcpy(t->plane.data(), data.data(), need);
   }
   return {};
 }

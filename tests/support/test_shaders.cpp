@@ -194,6 +194,39 @@ struct Solid {
   }
 };
 
+// Two flat colours out: outputs 0 and 1 (dual-source blending, or two
+// targets).
+template <class D>
+struct PosTwoColors {
+  Vec4<D> pos;
+  Vec4<D> color;
+  Vec4<D> color1;
+};
+struct DualColor {
+  using Uniforms = TestUniforms;
+  static constexpr ShaderFeatures kFeatures{.color_outputs = 2};
+  template <class D>
+  using Attributes = PosTwoColors<D>;
+  template <class D>
+  struct Varyings {
+    Flat<Vec4<D>> color;
+    Flat<Vec4<D>> color1;
+  };
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
+    out.color = in.color;
+    out.color1 = in.color1;
+    return u.mvp * in.pos;
+  }
+  template <class D>
+  static FragmentOut<D, 2> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
+    FragmentOut<D, 2> out;
+    out.color[0] = in.color;
+    out.color[1] = in.color1;
+    return out;
+  }
+};
+
 }  // namespace tessera::test::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -208,3 +241,4 @@ TESSERA_REGISTER_SHADER(tessera::test, Instanced)
 TESSERA_REGISTER_SHADER(tessera::test, Funcs)
 TESSERA_REGISTER_SHADER(tessera::test, SampleMask)
 TESSERA_REGISTER_SHADER(tessera::test, Solid)
+TESSERA_REGISTER_SHADER(tessera::test, DualColor)

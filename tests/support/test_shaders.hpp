@@ -40,5 +40,8 @@ Program SampleMask_program();
 // Attributes {Vec4 pos}; uniform colour; red when front-facing, blue when
 // back-facing if params.x != 0.
 Program Solid_program();
+// Attributes {Vec4 pos, Vec4 color, Vec4 color1}; two outputs, both flat:
+// color and color1.
+Program DualColor_program();
 
 }  // namespace tessera::test

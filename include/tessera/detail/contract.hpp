@@ -149,6 +149,9 @@ struct FragmentState {
   // Compare as three bits: passes when (fragment < stored and less) or
   // (== and equal) or (> and greater).
   bool depth_less = false, depth_equal = false, depth_greater = false;
+  // Per colour target; off with every channel written stores as it is.
+  BlendState blend[kMaxColorTargets] = {};
+  float blend_constant[4] = {};
 };
 
 // One per worker, on its own cache line: workers update theirs constantly.

@@ -1,0 +1,32 @@
+// Stage 12's blending as a scalar reference: one pixel's colour after the
+// blend state of types.hpp, with the float operations of the fragment
+// kernel's blend_color (include/tessera/shader.hpp) in the same order, so
+// tests can require equal bits. Also the UNORM conversions both use.
+#pragma once
+
+#include <cstdint>
+
+#include "tessera/types.hpp"
+
+namespace tessera::detail {
+
+// [0, 1] with NaN as 0.
+float clamp_unit(float x);
+// A UNORM byte to [0, 1]: b / 255, correctly rounded.
+float unorm8_to_float(uint8_t b);
+// [0, 1] to a UNORM byte: clamp (NaN to 0), x * 255 + 0.5, truncate: round
+// half up, within half a step of the exact value.
+uint8_t float_to_unorm8(float x);
+
+// out = blend of src (and src1, for the Src1 factors) over dst under `b`;
+// `unorm` clamps src, src1 and the constant to [0, 1] first, as UNORM
+// targets do. dst is what the target holds (UNORM: already in [0, 1]).
+// With blending off out is src (clamped on UNORM). The write mask is not
+// applied here: a masked channel keeps dst's stored value.
+void blend_reference(const BlendState& b, bool unorm, const float src[4], const float src1[4], const float dst[4],
+                     const float constant[4], float out[4]);
+
+// Whether the state uses the shader's second output.
+bool uses_dual_source(const BlendState& b);
+
+}  // namespace tessera::detail
