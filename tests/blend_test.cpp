@@ -6,8 +6,8 @@
 // targets, to test the clamps), the destination random per pixel. The
 // reference gives the blended floats; UNORM results round as stated in
 // blend.hpp (clamp, x * 255 + 0.5, truncate) and must match exactly, as
-// must float results bit for bit. Also: two targets with their own states,
-// and the states a pipeline or draw must refuse.
+// must float results bit for bit. Also: every logic op, two targets with
+// their own states, and the states a pipeline or draw must refuse.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -142,11 +142,17 @@ struct Blender {
     return b;
   }
 
-  // Draws the cells over `before` with state `bs`; returns the target.
-  std::vector<std::byte> draw(const BlendState& bs, const Color& constant, const std::vector<std::byte>& before) {
+  // Draws the cells over `before` with state `bs` (and a logic op when
+  // `logic` is set); returns the target.
+  std::vector<std::byte> draw(const BlendState& bs, const Color& constant, const std::vector<std::byte>& before,
+                              const LogicOp* logic = nullptr) {
     PipelineDesc pd;
     pd.blend[0] = bs;
     pd.blend_constant = constant;
+    if (logic != nullptr) {
+      pd.logic_op_enable = true;
+      pd.logic_op = *logic;
+    }
     auto pipe = device.create_pipeline(DualColor_program(), pd);
     EXPECT_TRUE(pipe.ok()) << pipe.error().message;
     EXPECT_TRUE(device.write_texture(target, before).ok());
@@ -210,6 +216,49 @@ TEST(Blend, EveryFactorAndOpMatchesTheReference) {
               }
             }
           }
+        }
+      }
+    }
+  }
+}
+
+// Every logic op on the UNORM targets, on the bytes a store would write and
+// the old ones, with write masks; float targets ignore logic ops (and
+// blend as the state says, here not at all).
+TEST(Blend, EveryLogicOpOnUnormTargets) {
+  const auto targets = runnable_targets();
+  for (Format f : {Format::kRGBA8_UNORM, Format::kR8_UNORM, Format::kRGBA32_FLOAT}) {
+    const uint64_t seed = 0x10610 + uint64_t(f);
+    Rng rng(seed);
+    const Cells cells = make_cells(rng, f != Format::kRGBA32_FLOAT);
+    const std::vector<std::byte> before = random_target(rng, f);
+    const uint32_t bpp = bytes_per_pixel(f);
+    for (SimdTarget simd : targets) {
+      Blender blender = Blender::make(simd, f, cells);
+      for (uint32_t o = 0; o < kLogicOpCount; ++o) {
+        const LogicOp op = LogicOp(o);
+        BlendState bs;
+        bs.enable = (o % 2) == 1;  // ignored on UNORM targets while the logic op is on
+        bs.write_mask = uint8_t(o % 3 == 0 ? kWriteAll : (o * 5) % 16);
+        const auto got = blender.draw(bs, {0, 0, 0, 0}, before, &op);
+        for (size_t i = 0; i < size_t(kSize) * kSize; ++i) {
+          const uint32_t cell = cell_of(uint32_t(i % kSize), uint32_t(i / kSize));
+          std::byte want[16];
+          if (f == Format::kRGBA32_FLOAT) {
+            expected_pixel(bs, f, cells.src[cell], cells.src1[cell], before, i, {0, 0, 0, 0}, want);
+          } else {
+            std::memcpy(want, before.data() + bpp * i, bpp);
+            const int channels = f == Format::kR8_UNORM ? 1 : 4;
+            for (int c = 0; c < channels; ++c) {
+              if (!(bs.write_mask & (1u << c))) continue;
+              const uint32_t s = float_to_unorm8(cells.src[cell][size_t(c)]);
+              const uint32_t d = uint8_t(before[bpp * i + size_t(c)]);
+              want[c] = std::byte(detail::logic_op_reference(op, s, d) & 0xFF);
+            }
+          }
+          ASSERT_EQ(std::memcmp(got.data() + bpp * i, want, bpp), 0)
+              << to_string(f) << " " << to_string(simd) << " seed " << seed << " logic op " << o << " mask "
+              << int(bs.write_mask) << " pixel " << i;
         }
       }
     }
@@ -340,6 +389,12 @@ TEST(Blend, StatesThatCannotWorkAreRefused) {
     EXPECT_FALSE(dev->create_pipeline(ClipColor_program(), pd).ok());
     pd.blend[0].src_alpha = BlendFactor::kOne;
     pd.blend[0].color_op = BlendOp(9);
+    EXPECT_FALSE(dev->create_pipeline(ClipColor_program(), pd).ok());
+  }
+  {
+    PipelineDesc pd;
+    pd.logic_op_enable = true;
+    pd.logic_op = LogicOp(16);
     EXPECT_FALSE(dev->create_pipeline(ClipColor_program(), pd).ok());
   }
   {

@@ -988,18 +988,44 @@ inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE:
   }
 }
 
+// A logic op (types.hpp) on the stored bits of N lanes.
+template <class V>
+HWY_INLINE V apply_logic_op(LogicOp op, V s, V d) {
+  switch (op) {
+    case LogicOp::kClear: return hn::Xor(s, s);
+    case LogicOp::kAnd: return hn::And(s, d);
+    case LogicOp::kAndReverse: return hn::AndNot(d, s);
+    case LogicOp::kCopy: return s;
+    case LogicOp::kAndInverted: return hn::AndNot(s, d);
+    case LogicOp::kNoOp: return d;
+    case LogicOp::kXor: return hn::Xor(s, d);
+    case LogicOp::kOr: return hn::Or(s, d);
+    case LogicOp::kNor: return hn::Not(hn::Or(s, d));
+    case LogicOp::kEquivalent: return hn::Not(hn::Xor(s, d));
+    case LogicOp::kInvert: return hn::Not(d);
+    case LogicOp::kOrReverse: return hn::Or(s, hn::Not(d));
+    case LogicOp::kCopyInverted: return hn::Not(s);
+    case LogicOp::kOrInverted: return hn::Or(hn::Not(s), d);
+    case LogicOp::kNand: return hn::Not(hn::And(s, d));
+    case LogicOp::kSet: return hn::Not(hn::Xor(s, s));
+  }
+  return s;
+}
+
 // Blending and colour write masks (types.hpp's BlendState) for N lanes of
 // a target: the target's colour is read (UNORM bytes as b / 255), the
 // shader's colour and the constant are clamped to [0, 1] on UNORM targets
 // (NaN to 0), each channel becomes op(src * sf, dst * df), and the result
 // is stored as store_color would store it, channels outside the write
-// mask keeping their old bits. Min and max are `a < b ? a : b` and
+// mask keeping their old bits; with `logic` on a UNORM target the
+// shader's colour as stored is combined with the old bits by the logic op
+// instead of blended. Min and max are `a < b ? a : b` and
 // `a > b ? a : b`. src/output/blend.cpp is the scalar reference, with the
 // same float operations in the same order.
 template <ColorLayout CL>
 HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAMESPACE::Vec4<Lanes>& src_in,
                         const tessera::HWY_NAMESPACE::Vec4<Lanes>& src1_in, hn::Mask<Lanes> live,
-                        const BlendState& bs, const float* constant) {
+                        const BlendState& bs, const float* constant, bool logic, LogicOp logic_op) {
   const Lanes d;
   const hn::RebindToSigned<Lanes> di;
   using V = hn::Vec<Lanes>;
@@ -1065,7 +1091,7 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
   };
   V r[4];
   for (int c = 0; c < 4; ++c) {
-    if (!bs.enable) {
+    if (!bs.enable || (kUnorm && logic)) {  // a logic op replaces blending
       r[c] = s[c];
       continue;
     }
@@ -1092,6 +1118,7 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
     if constexpr (CL == ColorLayout::kRGBA8) {
       auto packed = hn::Or(hn::Or(to_u8(r[0]), hn::ShiftLeft<8>(to_u8(r[1]))),
                            hn::Or(hn::ShiftLeft<16>(to_u8(r[2])), hn::ShiftLeft<24>(to_u8(r[3]))));
+      if (logic) packed = apply_logic_op(logic_op, packed, old_packed);
       uint32_t keep = 0;
       for (int c = 0; c < 4; ++c)
         if (bs.write_mask & (1u << c)) keep |= 0xFFu << (8 * c);
@@ -1103,7 +1130,9 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
       if (!(bs.write_mask & kWriteR)) return;
       constexpr size_t N = hn::MaxLanes(d);
       HWY_ALIGN int32_t v[N];
-      hn::Store(hn::IfThenElse(lanes_live, to_u8(r[0]), old_packed), di, v);
+      auto value = to_u8(r[0]);
+      if (logic) value = hn::And(apply_logic_op(logic_op, value, old_packed), hn::Set(di, 0xFF));
+      hn::Store(hn::IfThenElse(lanes_live, value, old_packed), di, v);
       uint8_t* p = static_cast<uint8_t*>(plane) + index;
       for (size_t i = 0; i < N; ++i) p[i] = uint8_t(v[i]);
     }
@@ -1179,6 +1208,7 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
   const int32_t unbias2 = (tri.flags & (kTriangleTopLeftEdge0 << 2)) ? 0 : 1;
   bool blends = false;  // any target blending or masking channels
   for (uint32_t t = 0; t < st.color_count; ++t) blends = blends || st.blend[t].enable || st.blend[t].write_mask != kWriteAll;
+  blends = blends || st.logic_op_enable;
   const bool depth_on = DL != DepthLayout::kNone && st.depth_test;
   const bool depth_write = depth_on && st.depth_write;
   const auto m_less = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, st.depth_less ? -1 : 0)));
@@ -1333,7 +1363,7 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
         for (uint32_t t = 0; t < st.color_count && t < features.color_outputs; ++t) {
           // Dual-source blending reads the second output (one target only).
           blend_color<CL>(tile.color[t], index, out.color[t], out.color[features.color_outputs > 1 ? 1 : 0],
-                          live, st.blend[t], st.blend_constant);
+                          live, st.blend[t], st.blend_constant, st.logic_op_enable, st.logic_op);
         }
       }
       written += hn::CountTrue(d, live);

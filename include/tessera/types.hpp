@@ -214,6 +214,29 @@ inline constexpr BlendState kBlendAlpha{true,
                                         BlendOp::kAdd,
                                         kWriteAll};
 
+// Logic ops on UNORM targets (Vulkan's order), bitwise on the stored bits:
+// s is the shader's colour as it would be stored, d the target's. They
+// replace blending on UNORM targets; float targets ignore them.
+enum class LogicOp : uint8_t {
+  kClear,         // 0
+  kAnd,           // s & d
+  kAndReverse,    // s & ~d
+  kCopy,          // s
+  kAndInverted,   // ~s & d
+  kNoOp,          // d
+  kXor,           // s ^ d
+  kOr,            // s | d
+  kNor,           // ~(s | d)
+  kEquivalent,    // ~(s ^ d)
+  kInvert,        // ~d
+  kOrReverse,     // s | ~d
+  kCopyInverted,  // ~s
+  kOrInverted,    // ~s | d
+  kNand,          // ~(s & d)
+  kSet,           // all ones
+};
+inline constexpr uint32_t kLogicOpCount = 16;
+
 struct PipelineDesc {
   Topology topology = Topology::kTriangleList;
   PolygonMode polygon_mode = PolygonMode::kFill;
@@ -232,6 +255,8 @@ struct PipelineDesc {
   // Per colour target.
   std::array<BlendState, kMaxColorTargets> blend{};
   std::array<float, 4> blend_constant{0, 0, 0, 0};
+  bool logic_op_enable = false;  // all colour targets; write masks still apply
+  LogicOp logic_op = LogicOp::kCopy;
 };
 
 struct ColorAttachment {

@@ -168,6 +168,8 @@ Result<Pipeline> Device::create_pipeline(const Program& program, const PipelineD
       uint8_t(d.polygon_mode) > uint8_t(PolygonMode::kPoint) || uint8_t(d.cull) > uint8_t(Cull::kBack) ||
       uint8_t(d.depth.compare) > uint8_t(Compare::kAlways))
     return invalid(ErrorCode::kInvalidArgument, "pipeline state holds an unknown enum value");
+  if (uint8_t(d.logic_op) >= kLogicOpCount)
+    return invalid(ErrorCode::kInvalidArgument, "pipeline logic op holds an unknown value");
   for (uint32_t t = 0; t < kMaxColorTargets; ++t) {
     const BlendState& b = d.blend[t];
     const std::string which = "blend state of colour target " + std::to_string(t);
@@ -367,6 +369,9 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   fs.depth_greater = c & 4;
   for (uint32_t t = 0; t < kMaxColorTargets; ++t) fs.blend[t] = pipe->desc.blend[t];
   for (int i = 0; i < 4; ++i) fs.blend_constant[i] = pipe->desc.blend_constant[i];
+  // Logic ops apply to UNORM targets only, as in Vulkan.
+  fs.logic_op_enable = pipe->desc.logic_op_enable && pass.color_layout != detail::ColorLayout::kRGBA32F;
+  fs.logic_op = pipe->desc.logic_op;
   if (fs.depth_test) {
     if (ds.compare == Compare::kLess || ds.compare == Compare::kLessEqual) rec.hiz_test = detail::HizView::Test::kLess;
     if (ds.compare == Compare::kGreater || ds.compare == Compare::kGreaterEqual)

@@ -75,6 +75,28 @@ void blend_reference(const BlendState& b, bool unorm, const float src[4], const 
   }
 }
 
+uint32_t logic_op_reference(LogicOp op, uint32_t s, uint32_t d) {
+  switch (op) {
+    case LogicOp::kClear: return 0;
+    case LogicOp::kAnd: return s & d;
+    case LogicOp::kAndReverse: return s & ~d;
+    case LogicOp::kCopy: return s;
+    case LogicOp::kAndInverted: return ~s & d;
+    case LogicOp::kNoOp: return d;
+    case LogicOp::kXor: return s ^ d;
+    case LogicOp::kOr: return s | d;
+    case LogicOp::kNor: return ~(s | d);
+    case LogicOp::kEquivalent: return ~(s ^ d);
+    case LogicOp::kInvert: return ~d;
+    case LogicOp::kOrReverse: return s | ~d;
+    case LogicOp::kCopyInverted: return ~s;
+    case LogicOp::kOrInverted: return ~s | d;
+    case LogicOp::kNand: return ~(s & d);
+    case LogicOp::kSet: return ~0u;
+  }
+  return s;
+}
+
 bool uses_dual_source(const BlendState& b) {
   if (!b.enable) return false;
   auto dual = [](BlendFactor f) { return f >= BlendFactor::kSrc1Color && f <= BlendFactor::kOneMinusSrc1Alpha; };

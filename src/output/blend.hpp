@@ -26,6 +26,9 @@ uint8_t float_to_unorm8(float x);
 void blend_reference(const BlendState& b, bool unorm, const float src[4], const float src1[4], const float dst[4],
                      const float constant[4], float out[4]);
 
+// A logic op on stored bits (all bits of the word; callers mask).
+uint32_t logic_op_reference(LogicOp op, uint32_t s, uint32_t d);
+
 // Whether the state uses the shader's second output.
 bool uses_dual_source(const BlendState& b);
 

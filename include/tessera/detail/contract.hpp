@@ -152,6 +152,8 @@ struct FragmentState {
   // Per colour target; off with every channel written stores as it is.
   BlendState blend[kMaxColorTargets] = {};
   float blend_constant[4] = {};
+  bool logic_op_enable = false;
+  LogicOp logic_op = LogicOp::kCopy;
 };
 
 // One per worker, on its own cache line: workers update theirs constantly.
