@@ -1024,8 +1024,8 @@ HWY_INLINE V apply_logic_op(LogicOp op, V s, V d) {
 // same float operations in the same order.
 template <ColorLayout CL>
 HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAMESPACE::Vec4<Lanes>& src_in,
-                        const tessera::HWY_NAMESPACE::Vec4<Lanes>& src1_in, hn::Mask<Lanes> live,
-                        const BlendState& bs, const float* constant, bool logic, LogicOp logic_op) {
+                              const tessera::HWY_NAMESPACE::Vec4<Lanes>& src1_in, hn::Mask<Lanes> live,
+                              const BlendState& bs, const float* constant, bool logic, LogicOp logic_op) {
   const Lanes d;
   const hn::RebindToSigned<Lanes> di;
   using V = hn::Vec<Lanes>;
@@ -1207,7 +1207,8 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
   const int32_t unbias0 = (tri.flags & (kTriangleTopLeftEdge0 << 0)) ? 0 : 1;
   const int32_t unbias2 = (tri.flags & (kTriangleTopLeftEdge0 << 2)) ? 0 : 1;
   bool blends = false;  // any target blending or masking channels
-  for (uint32_t t = 0; t < st.color_count; ++t) blends = blends || st.blend[t].enable || st.blend[t].write_mask != kWriteAll;
+  for (uint32_t t = 0; t < st.color_count; ++t)
+    blends = blends || st.blend[t].enable || st.blend[t].write_mask != kWriteAll;
   blends = blends || st.logic_op_enable;
   const bool depth_on = DL != DepthLayout::kNone && st.depth_test;
   const bool depth_write = depth_on && st.depth_write;
