@@ -1211,6 +1211,10 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
     blends = blends || st.blend[t].enable || st.blend[t].write_mask != kWriteAll;
   blends = blends || st.logic_op_enable;
   const bool depth_on = DL != DepthLayout::kNone && st.depth_test;
+  // Tests after shading that can drop a fragment: depth is written after them.
+  const bool alpha_on = st.alpha_test.enable, chroma_on = st.chroma_key.enable;
+  const bool late_write = kLateWrite || alpha_on || chroma_on;
+
   const bool depth_write = depth_on && st.depth_write;
   const auto m_less = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, st.depth_less ? -1 : 0)));
   const auto m_equal = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, st.depth_equal ? -1 : 0)));
@@ -1218,7 +1222,7 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
   const Mask<Lanes> front{hn::RebindMask(
       d, hn::MaskFromVec(hn::Set(di, (tri.flags & kTriangleFrontFacing) ? -1 : 0)))};
 
-  uint64_t shaded = 0, rejected = 0, written = 0;
+  uint64_t shaded = 0, rejected = 0, written = 0, alpha_rejected = 0, chroma_rejected = 0;
   int32_t region_x = INT32_MIN, region_y = INT32_MIN;  // plane path: region c0 holds
   for (uint32_t bi = 0; bi < job.block_count; ++bi) {
     const Block blk = job.blocks[bi];
@@ -1302,7 +1306,7 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
           rejected += hn::CountTrue(d, failed);
           live = hn::And(live, pass);
           if (hn::AllFalse(d, live)) continue;
-          if (depth_write && !kLateWrite) {
+          if (depth_write && !late_write) {
             write_depth(z, live);
             wrote_depth = true;
           }
@@ -1338,8 +1342,38 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
       if constexpr (features.discards) live = hn::AndNot(out.discard.m, live);
       if constexpr (features.writes_sample_mask)
         live = hn::And(live, hn::RebindMask(d, hn::TestBit(out.sample_mask.v, hn::Set(di, 1))));
+      // Alpha test and chroma key on colour 0, in the API's order.
+      if (alpha_on) {
+        const uint8_t ac = uint8_t(st.alpha_test.compare);  // Vulkan's order: bits less, equal, greater
+        const bool alpha_always = st.alpha_test.compare == Compare::kAlways;
+        const auto alpha_ref = hn::Set(d, st.alpha_test.reference);
+        const auto a_less = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, (ac & 1) ? -1 : 0)));
+        const auto a_equal = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, (ac & 2) ? -1 : 0)));
+        const auto a_greater = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, (ac & 4) ? -1 : 0)));
+        const auto a = out.color[0].w.v;
+        const auto pass = hn::Or(hn::Or(hn::And(hn::Lt(a, alpha_ref), a_less), hn::And(hn::Eq(a, alpha_ref), a_equal)),
+                                 hn::And(hn::Gt(a, alpha_ref), a_greater));
+        const auto failed = hn::AndNot(alpha_always ? hn::Not(hn::FirstN(d, 0)) : pass, live);
+        alpha_rejected += hn::CountTrue(d, failed);
+        live = hn::AndNot(failed, live);
+      }
+      if (chroma_on) {
+        const auto key_r = hn::Set(di, int32_t(st.chroma_key.key[0]));
+        const auto key_g = hn::Set(di, int32_t(st.chroma_key.key[1]));
+        const auto key_b = hn::Set(di, int32_t(st.chroma_key.key[2]));
+        auto q = [&](const Float<Lanes>& x) {  // as store_color rounds
+          auto v = hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(x.v), x.v), hn::Zero(d)), hn::Set(d, 1.0f));
+          return hn::ConvertTo(di, hn::Add(hn::Mul(v, hn::Set(d, 255.0f)), hn::Set(d, 0.5f)));
+        };
+        const auto keyed = hn::RebindMask(
+            d, hn::And(hn::And(hn::Eq(q(out.color[0].x), key_r), hn::Eq(q(out.color[0].y), key_g)),
+                       hn::Eq(q(out.color[0].z), key_b)));
+        const auto dropped = hn::And(keyed, live);
+        chroma_rejected += hn::CountTrue(d, dropped);
+        live = hn::AndNot(dropped, live);
+      }
       if constexpr (DL != DepthLayout::kNone) {
-        if (depth_on && kLateWrite) {
+        if (depth_on && late_write) {
           Float<Lanes> zf = z;
           if constexpr (kLateDepth) {
             zf = hn::IfThenZeroElse(hn::IsNaN(out.depth.v), out.depth.v);
@@ -1402,6 +1436,8 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
   }
   job.stats->fragments_shaded += shaded;
   job.stats->fragments_depth_rejected += rejected;
+  job.stats->fragments_alpha_rejected += alpha_rejected;
+  job.stats->fragments_chroma_rejected += chroma_rejected;
   job.stats->pixels_written += written;
 }
 

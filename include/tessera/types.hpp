@@ -237,6 +237,22 @@ enum class LogicOp : uint8_t {
 };
 inline constexpr uint32_t kLogicOpCount = 16;
 
+// Tests on the shader's colour 0 after shading, before stencil and depth
+// (the API order: scissor, alpha, chroma key, stencil, depth). A fragment
+// that fails one is dropped: no colour, depth or stencil write.
+struct AlphaTest {
+  bool enable = false;
+  Compare compare = Compare::kAlways;  // passes when `alpha OP reference`; NaN alpha fails all but kAlways
+  float reference = 0.0f;
+};
+// As on the 3dfx Voodoo: the colour's R, G and B, rounded to 8 bits as an
+// RGBA8 store would round them, equal to the key's means the fragment is
+// dropped (alpha is not compared).
+struct ChromaKey {
+  bool enable = false;
+  std::array<uint8_t, 3> key{0, 0, 0};
+};
+
 struct PipelineDesc {
   Topology topology = Topology::kTriangleList;
   PolygonMode polygon_mode = PolygonMode::kFill;
@@ -257,6 +273,8 @@ struct PipelineDesc {
   std::array<float, 4> blend_constant{0, 0, 0, 0};
   bool logic_op_enable = false;  // all colour targets; write masks still apply
   LogicOp logic_op = LogicOp::kCopy;
+  AlphaTest alpha_test{};
+  ChromaKey chroma_key{};
 };
 
 struct ColorAttachment {
@@ -312,6 +330,8 @@ struct FrameStats {
   uint64_t vertices_shaded = 0;
   uint64_t fragments_shaded = 0;    // covered pixels that ran the fragment shader
   uint64_t fragments_depth_rejected = 0;  // rejected before shading (per pixel or per block)
+  uint64_t fragments_alpha_rejected = 0;  // by the alpha test
+  uint64_t fragments_chroma_rejected = 0; // by the chroma key
   uint64_t pixels_written = 0;
   uint64_t texels_fetched = 0;
   double front_end_ms = 0;

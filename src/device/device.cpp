@@ -168,6 +168,10 @@ Result<Pipeline> Device::create_pipeline(const Program& program, const PipelineD
       uint8_t(d.polygon_mode) > uint8_t(PolygonMode::kPoint) || uint8_t(d.cull) > uint8_t(Cull::kBack) ||
       uint8_t(d.depth.compare) > uint8_t(Compare::kAlways))
     return invalid(ErrorCode::kInvalidArgument, "pipeline state holds an unknown enum value");
+  if (uint8_t(d.alpha_test.compare) > uint8_t(Compare::kAlways))
+    return invalid(ErrorCode::kInvalidArgument, "alpha test compare holds an unknown value");
+  if (d.alpha_test.enable && std::isnan(d.alpha_test.reference))
+    return invalid(ErrorCode::kInvalidArgument, "alpha test reference is NaN");
   if (uint8_t(d.logic_op) >= kLogicOpCount)
     return invalid(ErrorCode::kInvalidArgument, "pipeline logic op holds an unknown value");
   for (uint32_t t = 0; t < kMaxColorTargets; ++t) {
@@ -372,6 +376,8 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   // Logic ops apply to UNORM targets only, as in Vulkan.
   fs.logic_op_enable = pipe->desc.logic_op_enable && pass.color_layout != detail::ColorLayout::kRGBA32F;
   fs.logic_op = pipe->desc.logic_op;
+  fs.alpha_test = pipe->desc.alpha_test;
+  fs.chroma_key = pipe->desc.chroma_key;
   if (fs.depth_test) {
     if (ds.compare == Compare::kLess || ds.compare == Compare::kLessEqual) rec.hiz_test = detail::HizView::Test::kLess;
     if (ds.compare == Compare::kGreater || ds.compare == Compare::kGreaterEqual)

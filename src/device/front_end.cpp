@@ -101,6 +101,8 @@ Status DeviceImpl::execute_pass() {
     totals.vertices_shaded += s.vertices_shaded;
     totals.fragments_shaded += s.fragments_shaded;
     totals.fragments_depth_rejected += s.fragments_depth_rejected;
+    totals.fragments_alpha_rejected += s.fragments_alpha_rejected;
+    totals.fragments_chroma_rejected += s.fragments_chroma_rejected;
     totals.pixels_written += s.pixels_written;
     totals.texels_fetched += s.texels_fetched;
   }

@@ -154,6 +154,8 @@ struct FragmentState {
   float blend_constant[4] = {};
   bool logic_op_enable = false;
   LogicOp logic_op = LogicOp::kCopy;
+  AlphaTest alpha_test{};
+  ChromaKey chroma_key{};
 };
 
 // One per worker, on its own cache line: workers update theirs constantly.
@@ -164,6 +166,8 @@ struct alignas(64) WorkerStats {
   uint64_t vertices_shaded = 0;
   uint64_t fragments_shaded = 0;
   uint64_t fragments_depth_rejected = 0;
+  uint64_t fragments_alpha_rejected = 0;
+  uint64_t fragments_chroma_rejected = 0;
   uint64_t pixels_written = 0;
   uint64_t texels_fetched = 0;
 };

@@ -1,13 +1,20 @@
-// Blending against the scalar reference (src/output/blend.cpp) through the
-// whole pipeline: every colour factor x colour factor x op, with the alpha
+// The fixed-function operations after the shader, through the whole
+// pipeline, against scalar references (src/output/blend.cpp).
+//
+// Blending: every colour factor x colour factor x op, with the alpha
 // factors, alpha op and write mask rotated through all their values, on
 // RGBA8, R8 and RGBA32F targets and every SIMD target this CPU runs. The
 // source is a flat colour per 4 x 4 cell (outside [0, 1] and NaN on UNORM
 // targets, to test the clamps), the destination random per pixel. The
 // reference gives the blended floats; UNORM results round as stated in
 // blend.hpp (clamp, x * 255 + 0.5, truncate) and must match exactly, as
-// must float results bit for bit. Also: every logic op, two targets with
+// must float results bit for bit. Also every logic op, two targets with
 // their own states, and the states a pipeline or draw must refuse.
+//
+// Alpha test and chroma key: every compare function against a reference,
+// NaN and out-of-range alphas included, and keys hit by rounding; a
+// dropped fragment writes neither colour nor depth, and the statistics
+// count each test's rejections.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -446,6 +453,157 @@ TEST(Blend, WriteTextureChecksItsInput) {
   std::vector<std::byte> back(8);
   ASSERT_TRUE(dev->read_texture(z, back).ok());
   EXPECT_EQ(std::memcmp(back.data(), ok_depths, 8), 0);
+}
+
+// Cells of the given colours (one per cell, both outputs) at NDC depth 0,
+// window depth 0.5, drawn over a cleared colour and D32F depth of 1.0 with
+// depth test LESS and writes on, under `pd`'s alpha test or chroma key.
+struct TestedDraw {
+  std::vector<std::byte> color, depth;
+  FrameStats stats;
+};
+
+TestedDraw draw_tested(const std::vector<Color>& colors, PipelineDesc pd) {
+  Cells cells;
+  cells.src = colors;
+  cells.src1 = colors;
+  for (uint32_t i = 0; i < kCells; ++i) {
+    const float x0 = float((i % 4) * kCell), y0 = float((i / 4) * kCell);
+    const float corners[4][2] = {{x0, y0}, {x0 + kCell, y0}, {x0 + kCell, y0 + kCell}, {x0, y0 + kCell}};
+    for (int k : {0, 1, 2, 0, 2, 3}) {
+      cells.vertices.insert(cells.vertices.end(), {corners[k][0], corners[k][1], 0.0f, 1.0f});
+      cells.vertices.insert(cells.vertices.end(), colors[i].begin(), colors[i].end());
+      cells.vertices.insert(cells.vertices.end(), colors[i].begin(), colors[i].end());
+    }
+  }
+  TestedDraw out;
+  auto dev = Device::create({.threads = 2});
+  EXPECT_TRUE(dev.ok());
+  if (!dev) return out;
+  const Texture color = must(dev->create_texture({.width = kSize, .height = kSize}));
+  const Texture depth = must(dev->create_texture({.width = kSize, .height = kSize, .format = Format::kD32_FLOAT}));
+  pd.depth = {.test = true, .write = true, .compare = Compare::kLess};
+  auto pipe = dev->create_pipeline(DualColor_program(), pd);
+  EXPECT_TRUE(pipe.ok()) << pipe.error().message;
+  if (!pipe) return out;
+  auto vb = must(dev->create_buffer({.data = std::as_bytes(std::span(cells.vertices))}));
+  PassDesc pass;
+  pass.color[0] = {.texture = color, .clear = true, .clear_color = {0.0f, 0.0f, 0.0f, 0.0f}};
+  pass.depth = {.texture = depth, .clear = true, .clear_depth = 1.0f};
+  EXPECT_TRUE(dev->begin_pass(pass).ok());
+  TestUniforms u;
+  u.mvp = window_to_clip(kSize, kSize);
+  DrawDesc dd;
+  dd.vertex_buffers[0] = {vb, 0};
+  dd.count = uint32_t(cells.vertices.size() / kFloatsPerVertex);
+  dd.uniforms = as_bytes(u);
+  EXPECT_TRUE(dev->draw(*pipe, dd).ok());
+  EXPECT_TRUE(dev->end_pass().ok());
+  out.color.resize(size_t(kSize) * kSize * 4);
+  out.depth.resize(size_t(kSize) * kSize * 4);
+  EXPECT_TRUE(dev->read_texture(color, out.color).ok());
+  EXPECT_TRUE(dev->read_texture(depth, out.depth).ok());
+  out.stats = dev->stats();
+  return out;
+}
+
+// Checks every pixel: a kept cell has its colour and depth 0.5, a dropped
+// one the clear values; returns how many pixels were dropped.
+uint64_t check_kept(const TestedDraw& r, const std::vector<Color>& colors, const std::vector<bool>& kept,
+                    const std::string& what) {
+  uint64_t dropped = 0;
+  for (uint32_t y = 0; y < kSize; ++y) {
+    for (uint32_t x = 0; x < kSize; ++x) {
+      const uint32_t cell = cell_of(x, y);
+      const size_t i = size_t(y) * kSize + x;
+      uint32_t want = 0;
+      float want_depth = 1.0f;
+      if (kept[cell]) {
+        for (int c = 0; c < 4; ++c) want |= uint32_t(float_to_unorm8(colors[cell][size_t(c)])) << (8 * c);
+        want_depth = 0.5f;
+      } else {
+        ++dropped;
+      }
+      float depth;
+      std::memcpy(&depth, r.depth.data() + 4 * i, 4);
+      EXPECT_EQ(rgba8_at(r.color, kSize, x, y), want) << what << " pixel " << x << "," << y;
+      EXPECT_EQ(depth, want_depth) << what << " pixel " << x << "," << y << ": a dropped fragment wrote depth";
+    }
+  }
+  return dropped;
+}
+
+TEST(AlphaTest, EveryCompareAgainstTheReference) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float alphas[kCells] = {0.0f, 0.25f, 0.5f,  0.75f, 1.0f,   nan,   -0.5f, 1.5f,
+                                0.5f, 0.49f, 0.51f, 0.5f,  0.125f, 0.99f, 0.5f,  0.0f};
+  std::vector<Color> colors;
+  for (uint32_t i = 0; i < kCells; ++i) colors.push_back({0.1f * float(i % 10), 0.5f, 1.0f, alphas[i]});
+  const float ref = 0.5f;
+  for (uint32_t c = 0; c <= uint32_t(Compare::kAlways); ++c) {
+    const Compare cmp = Compare(c);
+    PipelineDesc pd;
+    pd.alpha_test = {.enable = true, .compare = cmp, .reference = ref};
+    const TestedDraw r = draw_tested(colors, pd);
+    std::vector<bool> kept(kCells);
+    for (uint32_t i = 0; i < kCells; ++i) {
+      const float a = alphas[i];
+      bool pass = false;
+      switch (cmp) {
+        case Compare::kNever: pass = false; break;
+        case Compare::kLess: pass = a < ref; break;
+        case Compare::kEqual: pass = a == ref; break;
+        case Compare::kLessEqual: pass = a <= ref; break;
+        case Compare::kGreater: pass = a > ref; break;
+        case Compare::kNotEqual: pass = a < ref || a > ref; break;  // NaN fails
+        case Compare::kGreaterEqual: pass = a >= ref; break;
+        case Compare::kAlways: pass = true; break;
+      }
+      kept[i] = pass;
+    }
+    const uint64_t dropped = check_kept(r, colors, kept, "compare " + std::to_string(c));
+    EXPECT_EQ(r.stats.fragments_alpha_rejected, dropped) << "compare " << c;
+    EXPECT_EQ(r.stats.pixels_written, uint64_t(kSize) * kSize - dropped) << "compare " << c;
+  }
+}
+
+TEST(ChromaKey, ColoursThatRoundToTheKeyAreDropped) {
+  // Key magenta. 0.001 rounds to byte 0, 0.003 to 1; alpha is never compared.
+  const std::array<uint8_t, 3> key{255, 0, 255};
+  std::vector<Color> colors(kCells);
+  Rng rng(99);
+  for (auto& c : colors) c = {float(rng.uniform(0, 1)), float(rng.uniform(0, 1)), float(rng.uniform(0, 1)), 1.0f};
+  colors[0] = {1.0f, 0.0f, 1.0f, 1.0f};
+  colors[3] = {1.0f, 0.001f, 1.0f, 0.2f};
+  colors[5] = {1.0f, 0.003f, 1.0f, 1.0f};
+  colors[6] = {1.5f, -1.0f, 2.0f, 0.0f};  // clamps onto the key
+  colors[9] = {254.6f / 255.0f, 0.0f, 1.0f, 1.0f};
+  colors[12] = {254.4f / 255.0f, 0.0f, 1.0f, 1.0f};
+  PipelineDesc pd;
+  pd.chroma_key = {.enable = true, .key = key};
+  const TestedDraw r = draw_tested(colors, pd);
+  std::vector<bool> kept(kCells);
+  for (uint32_t i = 0; i < kCells; ++i)
+    kept[i] = !(float_to_unorm8(colors[i][0]) == key[0] && float_to_unorm8(colors[i][1]) == key[1] &&
+                float_to_unorm8(colors[i][2]) == key[2]);
+  for (uint32_t i : {0u, 3u, 6u, 9u}) EXPECT_FALSE(kept[i]) << "cell " << i << " should match the key";
+  for (uint32_t i : {5u, 12u}) EXPECT_TRUE(kept[i]) << "cell " << i << " should not match the key";
+  const uint64_t dropped = check_kept(r, colors, kept, "chroma key");
+  EXPECT_EQ(r.stats.fragments_chroma_rejected, dropped);
+  EXPECT_EQ(r.stats.fragments_alpha_rejected, 0u);
+}
+
+TEST(AlphaTest, BadStateIsRefused) {
+  auto dev = Device::create({.threads = 1});
+  ASSERT_TRUE(dev.ok());
+  PipelineDesc pd;
+  pd.alpha_test = {.enable = true, .compare = Compare(8), .reference = 0.5f};
+  EXPECT_FALSE(dev->create_pipeline(ClipColor_program(), pd).ok());
+  pd.alpha_test = {.enable = true, .compare = Compare::kLess,
+                   .reference = std::numeric_limits<float>::quiet_NaN()};
+  auto p = dev->create_pipeline(ClipColor_program(), pd);
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.error().message.find("NaN"), std::string::npos) << p.error().message;
 }
 
 }  // namespace
