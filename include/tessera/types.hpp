@@ -149,10 +149,24 @@ struct Scissor {
   uint32_t width = 0, height = 0;  // 0: no scissor
 };
 
+// Polygon offset, as Vulkan defines it: each triangle's window depth moves
+// by o = slope * m + constant * r, m = max(|dz/dx|, |dz/dy|) over the
+// triangle's plane, r the depth format's resolution (2^-24 for D24; for
+// D32F 2^(e - 23), e the exponent of the triangle's largest depth), then
+// o = min(o, clamp) for clamp > 0 or max(o, clamp) for clamp < 0. For
+// shadow maps (push receivers back) and overlays (pull lines forward).
+struct DepthBias {
+  bool enable = false;
+  float constant = 0.0f;
+  float slope = 0.0f;
+  float clamp = 0.0f;  // 0: no clamp
+};
+
 struct DepthState {
   bool test = false;
   bool write = true;  // only with test on, as in Vulkan
   Compare compare = Compare::kLess;
+  DepthBias bias{};
 };
 
 // Blending (OpenGL's and Vulkan's): per colour channel,

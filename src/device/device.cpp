@@ -168,6 +168,9 @@ Result<Pipeline> Device::create_pipeline(const Program& program, const PipelineD
       uint8_t(d.polygon_mode) > uint8_t(PolygonMode::kPoint) || uint8_t(d.cull) > uint8_t(Cull::kBack) ||
       uint8_t(d.depth.compare) > uint8_t(Compare::kAlways))
     return invalid(ErrorCode::kInvalidArgument, "pipeline state holds an unknown enum value");
+  if (d.depth.bias.enable && !(std::isfinite(d.depth.bias.constant) && std::isfinite(d.depth.bias.slope) &&
+                              std::isfinite(d.depth.bias.clamp)))
+    return invalid(ErrorCode::kInvalidArgument, "depth bias factors must be finite");
   if (uint8_t(d.alpha_test.compare) > uint8_t(Compare::kAlways))
     return invalid(ErrorCode::kInvalidArgument, "alpha test compare holds an unknown value");
   if (d.alpha_test.enable && std::isnan(d.alpha_test.reference))
@@ -377,6 +380,9 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   fs.logic_op_enable = pipe->desc.logic_op_enable && pass.color_layout != detail::ColorLayout::kRGBA32F;
   fs.logic_op = pipe->desc.logic_op;
   fs.alpha_test = pipe->desc.alpha_test;
+  rec.depth_bias = pass.depth != nullptr && ds.bias.enable &&
+                   (ds.bias.constant != 0.0f || ds.bias.slope != 0.0f);
+  rec.float_depth = pass.depth_layout == detail::DepthLayout::kD32F;
   fs.chroma_key = pipe->desc.chroma_key;
   if (fs.depth_test) {
     if (ds.compare == Compare::kLess || ds.compare == Compare::kLessEqual) rec.hiz_test = detail::HizView::Test::kLess;

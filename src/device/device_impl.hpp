@@ -114,6 +114,8 @@ struct DrawRecord {
   FragmentState fragment_state;
   SetupParams setup;
   HizView::Test hiz_test = HizView::Test::kNone;
+  bool depth_bias = false;                  // apply pipe->desc.depth.bias to each set-up triangle
+  bool float_depth = false;                 // the depth buffer is D32F
 };
 
 struct PassState {

@@ -229,6 +229,8 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
   auto emit = [&](const WinVertex v[3], bool cull, const float* provoking) {
     TriangleSetup* tri = out.next_triangle();
     if (setup_triangle(v, rec.setup, cull, provoking, tri) == SetupResult::kEmitted) {
+      // Bias moves polygons (in any polygon mode), not line or point primitives.
+      if (rec.depth_bias && triangles) apply_depth_bias(tri, pd.depth.bias, rec.float_depth);
       out.commit_triangle();
       emitted = true;
     }
@@ -287,6 +289,9 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
       if (kept != i) std::memcpy(base + kept * record, base + i * record, record);
       ++kept;
     }
+    if (rec.depth_bias)
+      for (uint32_t i = 0; i < kept; ++i)
+        apply_depth_bias(reinterpret_cast<TriangleSetup*>(base + i * record), pd.depth.bias, rec.float_depth);
     for (uint32_t i = 0; i < kept; ++i) out.commit_triangle();
     group.count = 0;
   };

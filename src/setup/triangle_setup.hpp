@@ -50,6 +50,12 @@ struct SetupParams {
 
 enum class SetupResult : uint8_t { kEmitted, kCulledFace, kCulledZeroArea, kCulledScissor };
 
+// The offset types.hpp's DepthBias gives a set-up triangle, in double from
+// its plane: added to its depth at vertex 0, so every sample moves by it.
+// `float_depth`: the depth buffer is D32F (else D24).
+double depth_bias_offset(const TriangleSetup& tri, const DepthBias& bias, bool float_depth);
+void apply_depth_bias(TriangleSetup* tri, const DepthBias& bias, bool float_depth);
+
 // Divide by w and apply the viewport: posClip must have w > 0 (clipping
 // guarantees it) and land inside the guard band.
 WinVertex to_window(const float* pos_clip, const ViewportTransform& vt, const float* varyings);
