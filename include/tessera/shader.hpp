@@ -1214,6 +1214,12 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
   // Tests after shading that can drop a fragment: depth is written after them.
   const bool alpha_on = st.alpha_test.enable, chroma_on = st.chroma_key.enable;
   const bool late_write = kLateWrite || alpha_on || chroma_on;
+  // Stencil (D24S8 only) is tested with depth: early, with its writes, when
+  // nothing after shading can drop the fragment; else both after shading,
+  // where a dropped fragment changes no stencil either.
+  const bool stencil_on = DL == DepthLayout::kD24S8 && st.stencil.enable;
+  const bool early_tests = !kLateDepth && !(stencil_on && late_write);
+  const StencilFace& face = (tri.flags & kTriangleFrontFacing) ? st.stencil.front : st.stencil.back;
 
   const bool depth_write = depth_on && st.depth_write;
   const auto m_less = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, st.depth_less ? -1 : 0)));
@@ -1222,7 +1228,7 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
   const Mask<Lanes> front{hn::RebindMask(
       d, hn::MaskFromVec(hn::Set(di, (tri.flags & kTriangleFrontFacing) ? -1 : 0)))};
 
-  uint64_t shaded = 0, rejected = 0, written = 0, alpha_rejected = 0, chroma_rejected = 0;
+  uint64_t shaded = 0, rejected = 0, written = 0, alpha_rejected = 0, chroma_rejected = 0, stencil_rejected = 0;
   int32_t region_x = INT32_MIN, region_y = INT32_MIN;  // plane path: region c0 holds
   for (uint32_t bi = 0; bi < job.block_count; ++bi) {
     const Block blk = job.blocks[bi];
@@ -1299,8 +1305,60 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
           hn::StoreU(hn::IfThenElse(hn::RebindMask(di, m), zq, hn::LoadU(di, p)), di, p);
         }
       };
+      // Stencil and depth tests of zf on lanes m, with their writes: the
+      // lanes that pass both.
+      auto stencil_depth = [&](Float<Lanes> zf, hn::Mask<Lanes> m) {
+        HWY_ALIGN int32_t sv[N];
+        uint8_t* sp = tile.stencil + index;
+        for (size_t i = 0; i < N; ++i) sv[i] = sp[i];
+        const auto s = hn::Load(di, sv);
+        const auto cmask = hn::Set(di, int32_t(face.compare_mask));
+        const auto ref = hn::Set(di, int32_t(face.reference & face.compare_mask));
+        const auto stored = hn::And(s, cmask);
+        const uint8_t sc = uint8_t(face.compare);  // Vulkan's order: bits less, equal, greater
+        auto s_pass = hn::Lt(ref, ref);
+        if (sc & 1) s_pass = hn::Or(s_pass, hn::Lt(ref, stored));
+        if (sc & 2) s_pass = hn::Or(s_pass, hn::Eq(ref, stored));
+        if (sc & 4) s_pass = hn::Or(s_pass, hn::Gt(ref, stored));
+        const auto mi = hn::RebindMask(di, m);
+        auto d_pass = hn::Eq(ref, ref);
+        if (depth_on) d_pass = hn::RebindMask(di, depth_pass(zf));
+        const auto s_fail = hn::AndNot(s_pass, mi);
+        const auto s_ok = hn::And(mi, s_pass);
+        const auto d_fail = hn::AndNot(d_pass, s_ok);
+        const auto pass = hn::And(s_ok, d_pass);
+        stencil_rejected += hn::CountTrue(di, s_fail);
+        rejected += hn::CountTrue(di, d_fail);
+        auto apply = [&](StencilOp op) {
+          switch (op) {
+            case StencilOp::kKeep: return s;
+            case StencilOp::kZero: return hn::Zero(di);
+            case StencilOp::kReplace: return hn::Set(di, int32_t(face.reference));
+            case StencilOp::kIncrementClamp: return hn::Min(hn::Add(s, hn::Set(di, 1)), hn::Set(di, 255));
+            case StencilOp::kDecrementClamp: return hn::Max(hn::Sub(s, hn::Set(di, 1)), hn::Zero(di));
+            case StencilOp::kInvert: return hn::Xor(s, hn::Set(di, 255));
+            case StencilOp::kIncrementWrap: return hn::And(hn::Add(s, hn::Set(di, 1)), hn::Set(di, 255));
+            case StencilOp::kDecrementWrap: return hn::And(hn::Sub(s, hn::Set(di, 1)), hn::Set(di, 255));
+          }
+          return s;
+        };
+        auto nv = hn::IfThenElse(s_fail, apply(face.fail_op),
+                                 hn::IfThenElse(d_fail, apply(face.depth_fail_op), apply(face.pass_op)));
+        const auto wmask = hn::Set(di, int32_t(face.write_mask));
+        nv = hn::IfThenElse(mi, hn::Or(hn::And(nv, wmask), hn::AndNot(wmask, s)), s);
+        hn::Store(nv, di, sv);
+        for (size_t i = 0; i < N; ++i) sp[i] = uint8_t(sv[i]);
+        if (depth_write) {
+          write_depth(zf, hn::RebindMask(d, pass));
+          wrote_depth = true;
+        }
+        return hn::RebindMask(d, pass);
+      };
       if constexpr (DL != DepthLayout::kNone) {
-        if (depth_on && !kLateDepth) {
+        if (stencil_on && early_tests) {
+          live = stencil_depth(z, live);
+          if (hn::AllFalse(d, live)) continue;
+        } else if (!stencil_on && depth_on && !kLateDepth) {
           auto pass = depth_pass(z);
           auto failed = hn::AndNot(pass, live);
           rejected += hn::CountTrue(d, failed);
@@ -1373,7 +1431,14 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
         live = hn::AndNot(dropped, live);
       }
       if constexpr (DL != DepthLayout::kNone) {
-        if (depth_on && late_write) {
+        if (stencil_on && !early_tests) {
+          Float<Lanes> zf = z;
+          if constexpr (kLateDepth) {
+            zf = hn::IfThenZeroElse(hn::IsNaN(out.depth.v), out.depth.v);
+            zf = hn::Min(hn::Max(zf.v, hn::Zero(d)), hn::Set(d, 1.0f));
+          }
+          live = stencil_depth(zf, live);
+        } else if (!stencil_on && depth_on && late_write) {
           Float<Lanes> zf = z;
           if constexpr (kLateDepth) {
             zf = hn::IfThenZeroElse(hn::IsNaN(out.depth.v), out.depth.v);
@@ -1438,6 +1503,7 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
   job.stats->fragments_depth_rejected += rejected;
   job.stats->fragments_alpha_rejected += alpha_rejected;
   job.stats->fragments_chroma_rejected += chroma_rejected;
+  job.stats->fragments_stencil_rejected += stencil_rejected;
   job.stats->pixels_written += written;
 }
 

@@ -162,6 +162,40 @@ struct DepthBias {
   float clamp = 0.0f;  // 0: no clamp
 };
 
+// The stencil test (Vulkan's): passes when (reference & compare_mask) OP
+// (stored & compare_mask); then the stored value becomes op(value) under
+// write_mask, with fail_op where the stencil test failed, depth_fail_op
+// where it passed and the depth test failed, pass_op where both passed.
+// Triangles take the state of their facing; needs a D24_UNORM_S8_UINT
+// depth buffer.
+enum class StencilOp : uint8_t {
+  kKeep,
+  kZero,
+  kReplace,         // the reference
+  kIncrementClamp,  // up to 255
+  kDecrementClamp,  // down to 0
+  kInvert,
+  kIncrementWrap,
+  kDecrementWrap,
+};
+inline constexpr uint32_t kStencilOpCount = 8;
+
+struct StencilFace {
+  StencilOp fail_op = StencilOp::kKeep;
+  StencilOp pass_op = StencilOp::kKeep;
+  StencilOp depth_fail_op = StencilOp::kKeep;
+  Compare compare = Compare::kAlways;
+  uint8_t compare_mask = 0xFF;
+  uint8_t write_mask = 0xFF;
+  uint8_t reference = 0;
+};
+
+struct StencilState {
+  bool enable = false;
+  StencilFace front{};
+  StencilFace back{};
+};
+
 struct DepthState {
   bool test = false;
   bool write = true;  // only with test on, as in Vulkan
@@ -289,6 +323,7 @@ struct PipelineDesc {
   LogicOp logic_op = LogicOp::kCopy;
   AlphaTest alpha_test{};
   ChromaKey chroma_key{};
+  StencilState stencil{};
 };
 
 struct ColorAttachment {
@@ -346,6 +381,7 @@ struct FrameStats {
   uint64_t fragments_depth_rejected = 0;  // rejected before shading (per pixel or per block)
   uint64_t fragments_alpha_rejected = 0;  // by the alpha test
   uint64_t fragments_chroma_rejected = 0; // by the chroma key
+  uint64_t fragments_stencil_rejected = 0;  // by the stencil test
   uint64_t pixels_written = 0;
   uint64_t texels_fetched = 0;
   double front_end_ms = 0;

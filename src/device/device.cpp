@@ -171,6 +171,11 @@ Result<Pipeline> Device::create_pipeline(const Program& program, const PipelineD
   if (d.depth.bias.enable && !(std::isfinite(d.depth.bias.constant) && std::isfinite(d.depth.bias.slope) &&
                               std::isfinite(d.depth.bias.clamp)))
     return invalid(ErrorCode::kInvalidArgument, "depth bias factors must be finite");
+  for (const StencilFace* f : {&d.stencil.front, &d.stencil.back}) {
+    if (uint8_t(f->fail_op) >= kStencilOpCount || uint8_t(f->pass_op) >= kStencilOpCount ||
+        uint8_t(f->depth_fail_op) >= kStencilOpCount || uint8_t(f->compare) > uint8_t(Compare::kAlways))
+      return invalid(ErrorCode::kInvalidArgument, "stencil state holds an unknown op or compare");
+  }
   if (uint8_t(d.alpha_test.compare) > uint8_t(Compare::kAlways))
     return invalid(ErrorCode::kInvalidArgument, "alpha test compare holds an unknown value");
   if (d.alpha_test.enable && std::isnan(d.alpha_test.reference))
@@ -310,6 +315,10 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
     return invalid(ErrorCode::kInvalidArgument, "draw: the pipeline blends with SRC1 factors (dual-source), "
                                                 "which allows one colour target; the pass has " +
                                                     std::to_string(pass.desc.color_count));
+  if (pipe->desc.stencil.enable && pass.depth_layout != detail::DepthLayout::kD24S8)
+    return invalid(ErrorCode::kInvalidArgument,
+                   "draw: the pipeline tests stencil but the pass has no stencil buffer (use a "
+                   "D24_UNORM_S8_UINT depth attachment)");
   if (desc.count == 0 || desc.instance_count == 0) return {};
 
   detail::DrawRecord rec;
@@ -384,12 +393,18 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
                    (ds.bias.constant != 0.0f || ds.bias.slope != 0.0f);
   rec.float_depth = pass.depth_layout == detail::DepthLayout::kD32F;
   fs.chroma_key = pipe->desc.chroma_key;
+  fs.stencil = pipe->desc.stencil;
   if (fs.depth_test) {
     if (ds.compare == Compare::kLess || ds.compare == Compare::kLessEqual) rec.hiz_test = detail::HizView::Test::kLess;
     if (ds.compare == Compare::kGreater || ds.compare == Compare::kGreaterEqual)
       rec.hiz_test = detail::HizView::Test::kGreater;
     // A shader that writes depth decides after shading: no early rejection.
     if (info.writes_depth) rec.hiz_test = detail::HizView::Test::kNone;
+    // Nor may a block skip the stencil ops of fragments that fail.
+    const StencilState& ss = pipe->desc.stencil;
+    if (ss.enable && (ss.front.fail_op != StencilOp::kKeep || ss.front.depth_fail_op != StencilOp::kKeep ||
+                      ss.back.fail_op != StencilOp::kKeep || ss.back.depth_fail_op != StencilOp::kKeep))
+      rec.hiz_test = detail::HizView::Test::kNone;
   }
   rec.setup.viewport = pass.viewport;
   rec.setup.scissor = pass.scissor;

@@ -103,6 +103,7 @@ Status DeviceImpl::execute_pass() {
     totals.fragments_depth_rejected += s.fragments_depth_rejected;
     totals.fragments_alpha_rejected += s.fragments_alpha_rejected;
     totals.fragments_chroma_rejected += s.fragments_chroma_rejected;
+    totals.fragments_stencil_rejected += s.fragments_stencil_rejected;
     totals.pixels_written += s.pixels_written;
     totals.texels_fetched += s.texels_fetched;
   }

@@ -156,6 +156,7 @@ struct FragmentState {
   LogicOp logic_op = LogicOp::kCopy;
   AlphaTest alpha_test{};
   ChromaKey chroma_key{};
+  StencilState stencil{};  // enable only with a D24S8 buffer
 };
 
 // One per worker, on its own cache line: workers update theirs constantly.
@@ -168,6 +169,7 @@ struct alignas(64) WorkerStats {
   uint64_t fragments_depth_rejected = 0;
   uint64_t fragments_alpha_rejected = 0;
   uint64_t fragments_chroma_rejected = 0;
+  uint64_t fragments_stencil_rejected = 0;
   uint64_t pixels_written = 0;
   uint64_t texels_fetched = 0;
 };
