@@ -1213,6 +1213,7 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
   const bool depth_on = DL != DepthLayout::kNone && st.depth_test;
   // Tests after shading that can drop a fragment: depth is written after them.
   const bool alpha_on = st.alpha_test.enable, chroma_on = st.chroma_key.enable;
+  const bool fog_on = st.fog.mode != FogMode::kOff;
   const bool late_write = kLateWrite || alpha_on || chroma_on;
   // Stencil (D24S8 only) is tested with depth: early, with its writes, when
   // nothing after shading can drop the fragment; else both after shading,
@@ -1429,6 +1430,29 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
         const auto dropped = hn::And(keyed, live);
         chroma_rejected += hn::CountTrue(d, dropped);
         live = hn::AndNot(dropped, live);
+      }
+      // Fog on every colour output (types.hpp's formulas).
+      if (fog_on) {
+        const Fog& fog = st.fog;
+        Float<Lanes> f;
+        if (fog.mode == FogMode::kTable) {
+          const auto pos = hn::Mul(z.v, hn::Set(d, 63.0f));
+          const auto i = hn::Min(hn::ConvertTo(di, hn::Floor(pos)), hn::Set(di, 62));
+          const auto t = hn::Sub(pos, hn::ConvertTo(d, i));
+          const auto a = hn::GatherIndex(d, fog.table.data(), i);
+          const auto b = hn::GatherIndex(d, fog.table.data(), hn::Add(i, hn::Set(di, 1)));
+          f = Float<Lanes>(hn::Add(a, hn::Mul(hn::Sub(b, a), t)));
+        } else if (fog.mode == FogMode::kLinear) {
+          f = (Float<Lanes>(fog.end) - w) * Float<Lanes>(1.0f / (fog.end - fog.start));
+        } else {
+          Float<Lanes> x = Float<Lanes>(fog.density) * w;
+          if (fog.mode == FogMode::kExp2) x = x * x;
+          f = tessera::HWY_NAMESPACE::exp(-x);
+        }
+        f = hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(f.v), f.v), hn::Zero(d)), hn::Set(d, 1.0f));
+        const Float<Lanes> g = Float<Lanes>(1.0f) - f;
+        for (uint32_t t = 0; t < features.color_outputs; ++t)
+          for (int c = 0; c < 3; ++c) out.color[t][c] = f * out.color[t][c] + g * Float<Lanes>(fog.color[size_t(c)]);
       }
       if constexpr (DL != DepthLayout::kNone) {
         if (stencil_on && !early_tests) {

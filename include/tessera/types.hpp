@@ -301,6 +301,26 @@ struct ChromaKey {
   std::array<uint8_t, 3> key{0, 0, 0};
 };
 
+// Fog, mixed into every colour output after the shader (and after the alpha
+// test and chroma key, before blending): rgb = f * rgb + (1 - f) * color,
+// alpha kept, with the fog factor f clamped to [0, 1] from the fragment's
+// distance c = w_clip (the eye-space depth under a perspective projection,
+// perspective-correct per pixel):
+//   kLinear: f = (end - c) / (end - start)
+//   kExp:    f = exp(-density * c)
+//   kExp2:   f = exp(-(density * c)^2)
+//   kTable:  as the 3dfx Voodoo: 64 factors indexed by window depth z,
+//            f = table[i] + (table[i + 1] - table[i]) * t, z * 63 = i + t
+enum class FogMode : uint8_t { kOff, kLinear, kExp, kExp2, kTable };
+
+struct Fog {
+  FogMode mode = FogMode::kOff;
+  std::array<float, 3> color{0, 0, 0};
+  float start = 0.0f, end = 1.0f;  // kLinear; start != end
+  float density = 1.0f;            // kExp, kExp2
+  std::array<float, 64> table{};   // kTable: the factor at z = i / 63
+};
+
 struct PipelineDesc {
   Topology topology = Topology::kTriangleList;
   PolygonMode polygon_mode = PolygonMode::kFill;
@@ -324,6 +344,7 @@ struct PipelineDesc {
   AlphaTest alpha_test{};
   ChromaKey chroma_key{};
   StencilState stencil{};
+  Fog fog{};
 };
 
 struct ColorAttachment {

@@ -176,6 +176,16 @@ Result<Pipeline> Device::create_pipeline(const Program& program, const PipelineD
         uint8_t(f->depth_fail_op) >= kStencilOpCount || uint8_t(f->compare) > uint8_t(Compare::kAlways))
       return invalid(ErrorCode::kInvalidArgument, "stencil state holds an unknown op or compare");
   }
+  if (uint8_t(d.fog.mode) > uint8_t(FogMode::kTable))
+    return invalid(ErrorCode::kInvalidArgument, "fog mode holds an unknown value");
+  if (d.fog.mode == FogMode::kLinear && !(std::isfinite(d.fog.start) && std::isfinite(d.fog.end) &&
+                                          d.fog.start != d.fog.end))
+    return invalid(ErrorCode::kInvalidArgument, "linear fog needs finite start and end that differ");
+  if ((d.fog.mode == FogMode::kExp || d.fog.mode == FogMode::kExp2) && !std::isfinite(d.fog.density))
+    return invalid(ErrorCode::kInvalidArgument, "fog density must be finite");
+  if (d.fog.mode == FogMode::kTable)
+    for (float f : d.fog.table)
+      if (!std::isfinite(f)) return invalid(ErrorCode::kInvalidArgument, "fog table entries must be finite");
   if (uint8_t(d.alpha_test.compare) > uint8_t(Compare::kAlways))
     return invalid(ErrorCode::kInvalidArgument, "alpha test compare holds an unknown value");
   if (d.alpha_test.enable && std::isnan(d.alpha_test.reference))
@@ -394,6 +404,7 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   rec.float_depth = pass.depth_layout == detail::DepthLayout::kD32F;
   fs.chroma_key = pipe->desc.chroma_key;
   fs.stencil = pipe->desc.stencil;
+  fs.fog = pipe->desc.fog;
   if (fs.depth_test) {
     if (ds.compare == Compare::kLess || ds.compare == Compare::kLessEqual) rec.hiz_test = detail::HizView::Test::kLess;
     if (ds.compare == Compare::kGreater || ds.compare == Compare::kGreaterEqual)

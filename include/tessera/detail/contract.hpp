@@ -157,6 +157,7 @@ struct FragmentState {
   AlphaTest alpha_test{};
   ChromaKey chroma_key{};
   StencilState stencil{};  // enable only with a D24S8 buffer
+  Fog fog{};
 };
 
 // One per worker, on its own cache line: workers update theirs constantly.
