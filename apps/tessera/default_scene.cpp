@@ -1,7 +1,9 @@
 // The default scene: meshes generated here, one draw per object, rendered
-// with the Lit shader into RGBA8 with a D32F depth buffer.
+// with the Lit shader into RGBA8 with a D32F depth buffer; opaque objects
+// first, then the transparent one, alpha-blended without depth writes.
 #include "default_scene.hpp"
 
+#include <array>
 #include <cstring>
 #include <vector>
 
@@ -103,6 +105,7 @@ struct Object {
   Mat4f model;
   Vec4f params;
   bool index16 = false;
+  float opacity = 1.0f;  // below 1: blended over the opaque objects, after them
 };
 
 }  // namespace
@@ -113,10 +116,12 @@ struct DefaultScene::State {
     IndexType type;
     uint32_t count;
     LitUniforms u;
+    bool transparent;
   };
   Device* device = nullptr;
   Texture color{}, depth{};
-  Pipeline pipe{};
+  Pipeline pipe{}, glass{};
+  std::array<float, 4> sky{};
   std::vector<Draw> draws;
 
   ~State() {
@@ -126,6 +131,7 @@ struct DefaultScene::State {
       (void)device->destroy(d.ib);
     }
     (void)device->destroy(pipe);
+    (void)device->destroy(glass);
     (void)device->destroy(color);
     (void)device->destroy(depth);
   }
@@ -147,10 +153,23 @@ Result<DefaultScene> DefaultScene::create(Device& device, const DefaultSceneOpti
                                       .format = Format::kD32_FLOAT});
   if (!depth) return depth.error();
   st->depth = *depth;
-  auto pipe = device.create_pipeline(Lit_program(), {.cull = Cull::kBack,
-                                                     .depth = {.test = true, .compare = Compare::kLess}});
+  // Linear fog into the sky colour from 4 to 15 units from the eye.
+  const std::array<float, 4> sky{0.45f, 0.6f, 0.8f, 1.0f};
+  const Fog fog{.mode = FogMode::kLinear, .color = {sky[0], sky[1], sky[2]}, .start = 4.0f, .end = 15.0f};
+  PipelineDesc opaque{.cull = Cull::kBack, .depth = {.test = true, .compare = Compare::kLess}};
+  opaque.fog = fog;
+  auto pipe = device.create_pipeline(Lit_program(), opaque);
   if (!pipe) return pipe.error();
   st->pipe = *pipe;
+  // Transparent objects: blended over what is behind them, tested against
+  // the opaque depth but not writing it.
+  PipelineDesc glass = opaque;
+  glass.depth.write = false;
+  glass.blend[0] = kBlendAlpha;
+  auto glass_pipe = device.create_pipeline(Lit_program(), glass);
+  if (!glass_pipe) return glass_pipe.error();
+  st->glass = *glass_pipe;
+  st->sky = sky;
 
   std::vector<Object> objects;
   objects.push_back({make_floor(6.0f, 12, {0.85f, 0.82f, 0.75f}), Mat4f::identity(), {1.0f, 0.1f, 16, 0}});
@@ -164,6 +183,9 @@ Result<DefaultScene> DefaultScene::create(Device& device, const DefaultSceneOpti
                      {0, 0.8f, 48, 0}});
   objects.push_back({make_sphere(0.35f, 32, 16, {0.3f, 0.8f, 0.4f}), translate({-0.3f, 0.35f, 1.6f}),
                      {0, 0.5f, 32, 0}});
+  // A glass ball in front of the cube and the green ball, drawn last.
+  objects.push_back({make_sphere(0.7f, 64, 32, {0.65f, 0.9f, 1.0f}), translate({-1.0f, 0.75f, 2.0f}),
+                     {0, 0.9f, 96, 0}, false, 0.4f});
 
   const float aspect = float(options.width) / float(options.height);
   const Vec3f eye{0.0f, 3.0f, 6.5f};
@@ -189,10 +211,10 @@ Result<DefaultScene> DefaultScene::create(Device& device, const DefaultSceneOpti
     u.model = o.model;
     u.light_dir = {light.x, light.y, light.z, 0};
     u.eye = {eye.x, eye.y, eye.z, 1};
-    u.base_color = {1, 1, 1, 1};
+    u.base_color = {1, 1, 1, o.opacity};
     u.params = o.params;
     st->draws.push_back({*vb, *ib, o.index16 ? IndexType::kUint16 : IndexType::kUint32,
-                         uint32_t(o.mesh.indices.size()), u});
+                         uint32_t(o.mesh.indices.size()), u, o.opacity < 1.0f});
   }
   return DefaultScene(std::move(st));
 }
@@ -200,7 +222,7 @@ Result<DefaultScene> DefaultScene::create(Device& device, const DefaultSceneOpti
 Status DefaultScene::render() {
   Device& device = *state_->device;
   PassDesc pass;
-  pass.color[0] = {.texture = state_->color, .clear = true, .clear_color = {0.45f, 0.6f, 0.8f, 1.0f}};
+  pass.color[0] = {.texture = state_->color, .clear = true, .clear_color = state_->sky};
   pass.depth = {.texture = state_->depth, .clear = true, .clear_depth = 1.0f};
   if (Status s = device.begin_pass(pass); !s) return s;
   for (const State::Draw& d : state_->draws) {
@@ -210,7 +232,7 @@ Status DefaultScene::render() {
     dd.index_type = d.type;
     dd.count = d.count;
     dd.uniforms = as_bytes(d.u);
-    if (Status s = device.draw(state_->pipe, dd); !s) {
+    if (Status s = device.draw(d.transparent ? state_->glass : state_->pipe, dd); !s) {
       (void)device.end_pass();
       return s;
     }

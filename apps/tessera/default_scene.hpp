@@ -1,6 +1,7 @@
 // The built-in default scene of `tessera render`: procedural geometry (a
-// checkered floor, a cube, spheres and a torus) lit per pixel, seen in
-// perspective with depth. Needs no files; tests render it too.
+// checkered floor, a cube, spheres and a torus, and a glass ball blended
+// over them) lit per pixel, seen in perspective with depth, in linear fog.
+// Needs no files; tests render it too.
 #pragma once
 
 #include <cstdint>

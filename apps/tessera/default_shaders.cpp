@@ -52,7 +52,7 @@ struct Lit {
     }
     Vec3<D> rgb = albedo * (diffuse * 0.85f + 0.15f) + Vec3<D>(spec);
     FragmentOut<D> out;
-    out.color[0] = Vec4<D>(saturate(rgb), 1.0f);
+    out.color[0] = Vec4<D>(saturate(rgb), Float<D>(u.base_color.w));  // alpha: the object's opacity
     return out;
   }
 };
