@@ -51,6 +51,10 @@ class Device {
   // Replaces a texture's contents, in read_texture's layout (not while a
   // pass is open; D32F values must lie in [0, 1]).
   Status write_texture(Texture texture, std::span<const std::byte> data);
+  // The accumulation buffer (types.hpp's AccumOp): `accum` is RGBA32F, the
+  // same size as the colour texture `color`; `value` must be finite. Not
+  // while a pass is open.
+  Status accumulate(AccumOp op, Texture accum, Texture color, float value);
   // A colour texture as an image (RGBA8: 4 channels, R8: 1).
   Result<Image> read_image(Texture texture) const;
 

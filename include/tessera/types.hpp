@@ -392,6 +392,18 @@ std::span<const std::byte> as_bytes(const T& value) {
   return std::as_bytes(std::span<const T, 1>(&value, 1));
 }
 
+// OpenGL's accumulation buffer operations (Device::accumulate), on an
+// RGBA32F accumulation texture A and a colour texture C of the same size,
+// per pixel and channel, with C read as the shader would see it (UNORM
+// bytes / 255; R8 as (r, 0, 0, 1)):
+//   kAccumulate: A += value * C       kLoad:     A = value * C
+//   kAdd:        A += value           kMultiply: A *= value
+//   kReturn:     C = value * A, stored as a draw stores it (clamped and
+//                rounded on UNORM targets)
+// Multi-pass effects are built on it as early games built them: render N
+// jittered frames, accumulate each with value 1 / N, return.
+enum class AccumOp : uint8_t { kAccumulate, kLoad, kAdd, kMultiply, kReturn };
+
 // Per-frame pipeline statistics, summed over the workers.
 struct FrameStats {
   uint64_t primitives_in = 0;

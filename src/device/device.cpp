@@ -489,6 +489,68 @@ Status Device::write_texture(Texture texture, std::span<const std::byte> data) {
   return {};
 }
 
+Status Device::accumulate(AccumOp op, Texture accum, Texture color, float value) {
+  if (impl_->pass) return invalid(ErrorCode::kInvalidState, "accumulate: a pass is open");
+  if (uint8_t(op) > uint8_t(AccumOp::kReturn))
+    return invalid(ErrorCode::kInvalidArgument, "accumulate: unknown operation");
+  if (!std::isfinite(value)) return invalid(ErrorCode::kInvalidArgument, "accumulate: value must be finite");
+  auto* a = impl_->textures.get(accum);
+  auto* c = impl_->textures.get(color);
+  if (a == nullptr || c == nullptr) return invalid(ErrorCode::kInvalidHandle, "accumulate: stale or unknown texture");
+  if (a->desc.format != Format::kRGBA32_FLOAT)
+    return invalid(ErrorCode::kInvalidArgument, std::string("accumulate: the accumulation texture is ") +
+                                                    to_string(a->desc.format) + "; it must be RGBA32_FLOAT");
+  if (!is_color_format(c->desc.format))
+    return invalid(ErrorCode::kInvalidArgument,
+                   std::string("accumulate: ") + to_string(c->desc.format) + " is not a colour format");
+  if (a->desc.width != c->desc.width || a->desc.height != c->desc.height)
+    return invalid(ErrorCode::kInvalidSize, "accumulate: the textures differ in size (" +
+                                                size_text(a->desc.width, a->desc.height) + " and " +
+                                                size_text(c->desc.width, c->desc.height) + ")");
+  const size_t pixels = size_t(a->desc.width) * a->desc.height;
+  float* acc = reinterpret_cast<float*>(a->plane.data());
+  uint8_t* bytes = c->plane.data();
+  const Format f = c->desc.format;
+  for (size_t i = 0; i < pixels; ++i) {
+    float* A = acc + 4 * i;
+    float C[4] = {0, 0, 0, 1};
+    if (f == Format::kRGBA8_UNORM) {
+      for (int k = 0; k < 4; ++k) C[k] = detail::unorm8_to_float(bytes[4 * i + size_t(k)]);
+    } else if (f == Format::kR8_UNORM) {
+      C[0] = detail::unorm8_to_float(bytes[i]);
+    } else {
+      std::memcpy(C, bytes + 16 * i, 16);
+    }
+    switch (op) {
+      case AccumOp::kAccumulate:
+        for (int k = 0; k < 4; ++k) A[k] += value * C[k];
+        break;
+      case AccumOp::kLoad:
+        for (int k = 0; k < 4; ++k) A[k] = value * C[k];
+        break;
+      case AccumOp::kAdd:
+        for (int k = 0; k < 4; ++k) A[k] += value;
+        break;
+      case AccumOp::kMultiply:
+        for (int k = 0; k < 4; ++k) A[k] *= value;
+        break;
+      case AccumOp::kReturn: {
+        float r[4];
+        for (int k = 0; k < 4; ++k) r[k] = value * A[k];
+        if (f == Format::kRGBA8_UNORM) {
+          for (int k = 0; k < 4; ++k) bytes[4 * i + size_t(k)] = detail::float_to_unorm8(r[k]);
+        } else if (f == Format::kR8_UNORM) {
+          bytes[i] = detail::float_to_unorm8(r[0]);
+        } else {
+          std::memcpy(bytes + 16 * i, r, 16);
+        }
+        break;
+      }
+    }
+  }
+  return {};
+}
+
 Result<Image> Device::read_image(Texture texture) const {
   const auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_image: stale or unknown texture");
