@@ -366,6 +366,9 @@ struct PassDesc {
   DepthAttachment depth{};  // texture not valid: no depth buffer
   Viewport viewport{};
   Scissor scissor{};
+  // The rectangle the attachments' clears apply to (width 0: all of them);
+  // outside it the targets keep what they held.
+  Scissor clear_rect{};
 };
 
 struct VertexBufferView {

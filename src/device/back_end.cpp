@@ -20,31 +20,44 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
   bool has_work = false;
   for (size_t b = 0; b < batch_count && !has_work; ++b)
     has_work = bins_[b].tile_start[tile + 1] > bins_[b].tile_start[tile];
+  const int32_t x0 = int32_t((tile % grid.tiles_x) * grid.tile_size);
+  const int32_t y0 = int32_t((tile / grid.tiles_x) * grid.tile_size);
+  // The part of the clear rectangle in this tile (within the target), in
+  // pixels from the tile's origin; whole when it covers all the tile holds.
+  const int32_t size = int32_t(grid.tile_size);
+  const int32_t in_x1 = std::min(x0 + size, int32_t(p.width)), in_y1 = std::min(y0 + size, int32_t(p.height));
+  const int32_t cx0 = std::max(p.clear_rect.x0, x0), cy0 = std::max(p.clear_rect.y0, y0);
+  const int32_t cx1 = std::min(p.clear_rect.x1, in_x1), cy1 = std::min(p.clear_rect.y1, in_y1);
+  const bool clear_any = cx0 < cx1 && cy0 < cy1;
+  const bool clear_all = clear_any && cx0 == x0 && cy0 == y0 && cx1 == in_x1 && cy1 == in_y1;
   bool clears = false;
-  if (first_chunk) {
+  if (first_chunk && clear_any) {
     for (uint32_t i = 0; i < p.desc.color_count; ++i) clears = clears || p.desc.color[i].clear;
     clears = clears || (p.depth != nullptr && p.desc.depth.clear);
   }
   if (!has_work && !clears) return;
 
   TileStore& ts = tile_stores_[worker];
-  const int32_t x0 = int32_t((tile % grid.tiles_x) * grid.tile_size);
-  const int32_t y0 = int32_t((tile / grid.tiles_x) * grid.tile_size);
   ts.begin_tile(x0, y0);
+  const auto rx0 = uint32_t(cx0 - x0), ry0 = uint32_t(cy0 - y0), rx1 = uint32_t(cx1 - x0), ry1 = uint32_t(cy1 - y0);
   for (uint32_t i = 0; i < p.desc.color_count; ++i) {
-    if (first_chunk && p.desc.color[i].clear) {
+    const bool clear = first_chunk && clear_any && p.desc.color[i].clear;
+    if (clear && clear_all) {
       ts.clear_color(i, p.desc.color[i].clear_color.data());
     } else {
       ts.load_color(i, p.color[i]->target_plane());
+      if (clear) ts.clear_color_rect(i, p.desc.color[i].clear_color.data(), rx0, ry0, rx1, ry1);
     }
   }
   if (p.depth != nullptr) {
     TargetPlane stencil = p.depth->stencil_plane();
     const TargetPlane* sp = p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr;
-    if (first_chunk && p.desc.depth.clear) {
+    const bool clear = first_chunk && clear_any && p.desc.depth.clear;
+    if (clear && clear_all) {
       ts.clear_depth(p.desc.depth.clear_depth, p.desc.depth.clear_stencil);
     } else {
       ts.load_depth(p.depth->target_plane(), sp);
+      if (clear) ts.clear_depth_rect(p.desc.depth.clear_depth, p.desc.depth.clear_stencil, rx0, ry0, rx1, ry1);
     }
   }
 

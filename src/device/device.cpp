@@ -290,6 +290,15 @@ Status Device::begin_pass(const PassDesc& desc) {
       .scale_y = -vp.height * 0.5f, .offset_y = vp.y + vp.height * 0.5f,
       .scale_z = (vp.max_depth - vp.min_depth) * 0.5f, .offset_z = (vp.max_depth + vp.min_depth) * 0.5f};
   pass.clip_base = detail::make_clip_planes(vp.x, vp.y, vp.width, vp.height, nullptr, 0);
+  detail::PixelRect cr{0, 0, int32_t(w), int32_t(h)};
+  if (desc.clear_rect.width != 0 || desc.clear_rect.height != 0) {
+    const int64_t x0 = desc.clear_rect.x, y0 = desc.clear_rect.y;
+    cr.x0 = int32_t(std::clamp<int64_t>(x0, 0, w));
+    cr.y0 = int32_t(std::clamp<int64_t>(y0, 0, h));
+    cr.x1 = int32_t(std::clamp<int64_t>(x0 + desc.clear_rect.width, cr.x0, w));
+    cr.y1 = int32_t(std::clamp<int64_t>(y0 + desc.clear_rect.height, cr.y0, h));
+  }
+  pass.clear_rect = cr;
   detail::PixelRect sc{0, 0, int32_t(w), int32_t(h)};
   if (desc.scissor.width != 0 && desc.scissor.height != 0) {
     const int64_t x0 = desc.scissor.x, y0 = desc.scissor.y;

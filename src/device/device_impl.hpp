@@ -128,6 +128,7 @@ struct PassState {
   ViewportTransform viewport;
   ClipPlanes clip_base;  // without user planes
   PixelRect scissor;
+  PixelRect clear_rect;  // within the target
   std::vector<DrawRecord> draws;
   std::vector<std::byte> uniforms;
 };

@@ -186,6 +186,44 @@ void TileStore::clear_depth(float depth, uint8_t stencil) {
   std::fill_n(hiz_min_.data(), blocks, d);
 }
 
+void TileStore::clear_color_rect(uint32_t target, const float rgba[4], uint32_t x0, uint32_t y0, uint32_t x1,
+                                 uint32_t y1) {
+  const uint32_t blocks_x = layout_.tile_size / kBlockSize;
+  const uint32_t packed = pack_rgba8(rgba);
+  for (uint32_t y = y0; y < y1; ++y) {
+    for (uint32_t x = x0; x < x1; ++x) {
+      const size_t i = tile_index(x, y, blocks_x);
+      if (layout_.color_bytes == 16) {
+        float* p = reinterpret_cast<float*>(color_[target].data()) + (i & ~size_t(15)) * 4 + (i & 15);
+        for (int ch = 0; ch < 4; ++ch) p[ch * 16] = rgba[ch];
+      } else if (layout_.color_bytes == 4) {
+        color_[target][i] = packed;
+      } else {
+        reinterpret_cast<uint8_t*>(color_[target].data())[i] = uint8_t(packed & 0xFF);
+      }
+    }
+  }
+}
+
+void TileStore::clear_depth_rect(float depth, uint8_t stencil, uint32_t x0, uint32_t y0, uint32_t x1,
+                                 uint32_t y1) {
+  const uint32_t blocks_x = layout_.tile_size / kBlockSize;
+  const float d = std::clamp(depth, 0.0f, 1.0f);
+  const uint32_t q = quantize_d24(d);
+  for (uint32_t y = y0; y < y1; ++y) {
+    for (uint32_t x = x0; x < x1; ++x) {
+      const size_t i = tile_index(x, y, blocks_x);
+      if (layout_.depth == DepthLayout::kD32F) {
+        buffers_.depth32[i] = d;
+      } else if (layout_.depth == DepthLayout::kD24S8) {
+        buffers_.depth24[i] = q;
+        buffers_.stencil[i] = stencil;
+      }
+    }
+  }
+  refresh_hiz();
+}
+
 void TileStore::load_color(uint32_t target, const TargetPlane& plane) {
   if (layout_.color_bytes == 16) {
     copy_float_tile<false>(reinterpret_cast<float*>(color_[target].data()), plane, buffers_.x0,

@@ -40,6 +40,9 @@ class alignas(kCacheLine) TileStore {
   void begin_tile(int32_t x0, int32_t y0);
   void clear_color(uint32_t target, const float rgba[4]);
   void clear_depth(float depth, uint8_t stencil);
+  // The same inside [x0, x1) x [y0, y1), in pixels from the tile's origin.
+  void clear_color_rect(uint32_t target, const float rgba[4], uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1);
+  void clear_depth_rect(float depth, uint8_t stencil, uint32_t x0, uint32_t y0, uint32_t x1, uint32_t y1);
   // Copy between the tile and the targets' rows, clipped to the target.
   void load_color(uint32_t target, const TargetPlane& plane);
   // `stream`: the tile is final for the pass, so the store may bypass the
