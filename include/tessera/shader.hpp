@@ -1276,6 +1276,11 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
       // Window depth, clamped to [0, 1] as the depth range requires.
       Float<Lanes> z = value(0);
       z = hn::Min(hn::Max(z.v, hn::Zero(d)), hn::Set(d, 1.0f));
+      if (st.depth_clamp) {
+        // Unclipped depth can be anything, NaN included (inf - inf).
+        z = hn::IfThenElse(hn::IsNaN(value(0).v), hn::Set(d, st.z_max),
+                           hn::Min(hn::Max(value(0).v, hn::Set(d, st.z_min)), hn::Set(d, st.z_max)));
+      }
 
       auto live = covered;
       hn::Vec<decltype(di)> zq;  // D24: the quantised depth

@@ -201,6 +201,10 @@ struct DepthState {
   bool write = true;  // only with test on, as in Vulkan
   Compare compare = Compare::kLess;
   DepthBias bias{};
+  // Depth clamp (Vulkan's depthClampEnable): primitives are not clipped at
+  // the near and far planes; their depth is clamped to the viewport's depth
+  // range instead (w > 0 and the other planes still clip).
+  bool clamp = false;
 };
 
 // Blending (OpenGL's and Vulkan's): per colour channel,

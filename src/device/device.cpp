@@ -290,6 +290,8 @@ Status Device::begin_pass(const PassDesc& desc) {
       .scale_y = -vp.height * 0.5f, .offset_y = vp.y + vp.height * 0.5f,
       .scale_z = (vp.max_depth - vp.min_depth) * 0.5f, .offset_z = (vp.max_depth + vp.min_depth) * 0.5f};
   pass.clip_base = detail::make_clip_planes(vp.x, vp.y, vp.width, vp.height, nullptr, 0);
+  pass.depth_range[0] = vp.min_depth;
+  pass.depth_range[1] = vp.max_depth;
   detail::PixelRect cr{0, 0, int32_t(w), int32_t(h)};
   if (desc.clear_rect.width != 0 || desc.clear_rect.height != 0) {
     const int64_t x0 = desc.clear_rect.x, y0 = desc.clear_rect.y;
@@ -414,6 +416,11 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   fs.chroma_key = pipe->desc.chroma_key;
   fs.stencil = pipe->desc.stencil;
   fs.fog = pipe->desc.fog;
+  if (ds.clamp) {
+    fs.depth_clamp = true;
+    fs.z_min = std::min(pass.depth_range[0], pass.depth_range[1]);
+    fs.z_max = std::max(pass.depth_range[0], pass.depth_range[1]);
+  }
   if (fs.depth_test) {
     if (ds.compare == Compare::kLess || ds.compare == Compare::kLessEqual) rec.hiz_test = detail::HizView::Test::kLess;
     if (ds.compare == Compare::kGreater || ds.compare == Compare::kGreaterEqual)
@@ -425,6 +432,8 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
     if (ss.enable && (ss.front.fail_op != StencilOp::kKeep || ss.front.depth_fail_op != StencilOp::kKeep ||
                       ss.back.fail_op != StencilOp::kKeep || ss.back.depth_fail_op != StencilOp::kKeep))
       rec.hiz_test = detail::HizView::Test::kNone;
+    // Clamped depth is not the vertices' range: no hierarchical rejection.
+    if (ds.clamp) rec.hiz_test = detail::HizView::Test::kNone;
   }
   rec.setup.viewport = pass.viewport;
   rec.setup.scissor = pass.scissor;

@@ -129,6 +129,7 @@ struct PassState {
   ClipPlanes clip_base;  // without user planes
   PixelRect scissor;
   PixelRect clear_rect;  // within the target
+  float depth_range[2] = {0, 1};  // the viewport's min and max depth
   std::vector<DrawRecord> draws;
   std::vector<std::byte> uniforms;
 };

@@ -155,6 +155,12 @@ Status DeviceImpl::shade_vertices(PassState& p) {
       rec.planes.planes[kClipFirstUser + i] = ClipPlane{u[0], u[1], u[2], u[3]};
     }
     rec.planes.count = kClipFirstUser + int(pd.clip_plane_count);
+    if (pd.depth.clamp) {
+      // No near or far clipping: both planes become w >= 0, which the w
+      // plane already implies.
+      rec.planes.planes[kClipNear] = ClipPlane{0, 0, 0, 1};
+      rec.planes.planes[kClipFar] = ClipPlane{0, 0, 0, 1};
+    }
     for (uint32_t i = 0; i < rec.instance_count; ++i)
       for (uint32_t v = 0; v < rec.vertex_span; v += kVertexBatch)
         jobs.push_back({d, i, v, std::min(kVertexBatch, rec.vertex_span - v)});

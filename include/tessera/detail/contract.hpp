@@ -158,6 +158,10 @@ struct FragmentState {
   ChromaKey chroma_key{};
   StencilState stencil{};  // enable only with a D24S8 buffer
   Fog fog{};
+  // Depth clamp: window depth is clamped to [z_min, z_max] (NaN to z_max);
+  // otherwise to [0, 1].
+  bool depth_clamp = false;
+  float z_min = 0.0f, z_max = 1.0f;
 };
 
 // One per worker, on its own cache line: workers update theirs constantly.
