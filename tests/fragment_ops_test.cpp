@@ -352,6 +352,7 @@ TEST(Blend, EachTargetHasItsOwnState) {
   dd.uniforms = as_bytes(u);
   ASSERT_TRUE(dev->draw(*pipe, dd).ok());
   ASSERT_TRUE(dev->end_pass().ok());
+  EXPECT_EQ(dev->stats().fragments_blended, uint64_t(kSize) * kSize);  // target 0 blends every pixel
   for (int k = 0; k < 2; ++k) {
     std::vector<std::byte> got(before[k].size());
     ASSERT_TRUE(dev->read_texture(t[k], got).ok());
@@ -563,6 +564,8 @@ TEST(AlphaTest, EveryCompareAgainstTheReference) {
     }
     const uint64_t dropped = check_kept(r, colors, kept, "compare " + std::to_string(c));
     EXPECT_EQ(r.stats.fragments_alpha_rejected, dropped) << "compare " << c;
+    EXPECT_EQ(r.stats.fragments_tested, uint64_t(kSize) * kSize) << "compare " << c;
+    EXPECT_EQ(r.stats.fragments_blended, 0u);
     EXPECT_EQ(r.stats.pixels_written, uint64_t(kSize) * kSize - dropped) << "compare " << c;
   }
 }

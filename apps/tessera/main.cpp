@@ -328,14 +328,15 @@ int cmd_render(int argc, char** argv) {
   if (stats) {
     const tessera::FrameStats st = device->stats();
     std::printf("primitives in %llu, culled %llu, clipped %llu; vertices shaded %llu\n"
-                "fragments shaded %llu, depth-rejected %llu, alpha-rejected %llu, chroma-keyed %llu;"
-                " pixels written %llu\n"
+                "fragments tested %llu, shaded %llu, depth-rejected %llu, stencil-rejected %llu, alpha-rejected %llu,"
+                " chroma-keyed %llu; blended %llu, pixels written %llu\n"
                 "front end %.2f ms, back end %.2f ms, %u flush(es), tile %u\n",
                 (unsigned long long)st.primitives_in, (unsigned long long)st.primitives_culled,
                 (unsigned long long)st.primitives_clipped, (unsigned long long)st.vertices_shaded,
-                (unsigned long long)st.fragments_shaded, (unsigned long long)st.fragments_depth_rejected,
+                (unsigned long long)st.fragments_tested, (unsigned long long)st.fragments_shaded,
+                (unsigned long long)st.fragments_depth_rejected, (unsigned long long)st.fragments_stencil_rejected,
                 (unsigned long long)st.fragments_alpha_rejected, (unsigned long long)st.fragments_chroma_rejected,
-                (unsigned long long)st.pixels_written, st.front_end_ms, st.back_end_ms, st.flushes,
+                (unsigned long long)st.fragments_blended, (unsigned long long)st.pixels_written, st.front_end_ms, st.back_end_ms, st.flushes,
                 device->last_tile_size());
   }
   return 0;

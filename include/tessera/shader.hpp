@@ -1230,6 +1230,7 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
       d, hn::MaskFromVec(hn::Set(di, (tri.flags & kTriangleFrontFacing) ? -1 : 0)))};
 
   uint64_t shaded = 0, rejected = 0, written = 0, alpha_rejected = 0, chroma_rejected = 0, stencil_rejected = 0;
+  uint64_t tested = 0, blended = 0;
   int32_t region_x = INT32_MIN, region_y = INT32_MIN;  // plane path: region c0 holds
   for (uint32_t bi = 0; bi < job.block_count; ++bi) {
     const Block blk = job.blocks[bi];
@@ -1283,6 +1284,7 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
       }
 
       auto live = covered;
+      tested += hn::CountTrue(d, covered);
       hn::Vec<decltype(di)> zq;  // D24: the quantised depth
       auto depth_pass = [&](Float<Lanes> zf) {
         if constexpr (DL == DepthLayout::kD32F) {
@@ -1496,6 +1498,7 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
         }
       }
       written += hn::CountTrue(d, live);
+      if (blends && st.blend[0].enable) blended += hn::CountTrue(d, live);
     }
     // Hierarchical depth: refresh the block's bounds where depth was written.
     if (wrote_depth && tile.hiz_max != nullptr) {
@@ -1533,6 +1536,8 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
   job.stats->fragments_alpha_rejected += alpha_rejected;
   job.stats->fragments_chroma_rejected += chroma_rejected;
   job.stats->fragments_stencil_rejected += stencil_rejected;
+  job.stats->fragments_tested += tested;
+  job.stats->fragments_blended += blended;
   job.stats->pixels_written += written;
 }
 

@@ -422,6 +422,8 @@ struct FrameStats {
   uint64_t fragments_alpha_rejected = 0;  // by the alpha test
   uint64_t fragments_chroma_rejected = 0; // by the chroma key
   uint64_t fragments_stencil_rejected = 0;  // by the stencil test
+  uint64_t fragments_tested = 0;   // covered samples that reached the per-fragment tests
+  uint64_t fragments_blended = 0;  // written through blending (colour target 0's state)
   uint64_t pixels_written = 0;
   uint64_t texels_fetched = 0;
   double front_end_ms = 0;

@@ -104,6 +104,8 @@ Status DeviceImpl::execute_pass() {
     totals.fragments_alpha_rejected += s.fragments_alpha_rejected;
     totals.fragments_chroma_rejected += s.fragments_chroma_rejected;
     totals.fragments_stencil_rejected += s.fragments_stencil_rejected;
+    totals.fragments_tested += s.fragments_tested;
+    totals.fragments_blended += s.fragments_blended;
     totals.pixels_written += s.pixels_written;
     totals.texels_fetched += s.texels_fetched;
   }

@@ -175,6 +175,8 @@ struct alignas(64) WorkerStats {
   uint64_t fragments_alpha_rejected = 0;
   uint64_t fragments_chroma_rejected = 0;
   uint64_t fragments_stencil_rejected = 0;
+  uint64_t fragments_tested = 0;
+  uint64_t fragments_blended = 0;
   uint64_t pixels_written = 0;
   uint64_t texels_fetched = 0;
 };
