@@ -1154,7 +1154,12 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
 // do not depend on the tile size, so neither do the bits.
 // Flattened: every call the shader and the shading language make is
 // inlined, however large the kernel grows (blend_color stays a call).
-template <class S, ColorLayout CL, DepthLayout DL>
+//
+// kFixedFunction: the kernel reads the fixed-function state after shading
+// (blending, logic ops, write masks, alpha test, chroma key, stencil, fog,
+// depth clamp); without it that state must be off (the device picks the
+// kernel per draw), so the common path carries none of its code.
+template <class S, ColorLayout CL, DepthLayout DL, bool kFixedFunction>
 HWY_FLATTEN void run_fragment(const FragmentJob& job) {
   using T = ShaderTypes<S>;
   using tessera::HWY_NAMESPACE::FragmentIn;
@@ -1207,18 +1212,25 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
   const int32_t unbias0 = (tri.flags & (kTriangleTopLeftEdge0 << 0)) ? 0 : 1;
   const int32_t unbias2 = (tri.flags & (kTriangleTopLeftEdge0 << 2)) ? 0 : 1;
   bool blends = false;  // any target blending or masking channels
-  for (uint32_t t = 0; t < st.color_count; ++t)
-    blends = blends || st.blend[t].enable || st.blend[t].write_mask != kWriteAll;
-  blends = blends || st.logic_op_enable;
+  if constexpr (kFixedFunction) {
+    for (uint32_t t = 0; t < st.color_count; ++t)
+      blends = blends || st.blend[t].enable || st.blend[t].write_mask != kWriteAll;
+    blends = blends || st.logic_op_enable;
+  }
   const bool depth_on = DL != DepthLayout::kNone && st.depth_test;
   // Tests after shading that can drop a fragment: depth is written after them.
-  const bool alpha_on = st.alpha_test.enable, chroma_on = st.chroma_key.enable;
-  const bool fog_on = st.fog.mode != FogMode::kOff;
+  const bool alpha_on = kFixedFunction && st.alpha_test.enable;
+  const bool chroma_on = kFixedFunction && st.chroma_key.enable;
+  const bool fog_on = kFixedFunction && st.fog.mode != FogMode::kOff;
+  // Read once: the tile stores below may alias *job.state as far as the
+  // compiler knows, so fields read in the loop would be reloaded.
+  const bool depth_clamp = kFixedFunction && st.depth_clamp, blend0 = kFixedFunction && st.blend[0].enable;
+  const float z_min = st.z_min, z_max = st.z_max;
   const bool late_write = kLateWrite || alpha_on || chroma_on;
   // Stencil (D24S8 only) is tested with depth: early, with its writes, when
   // nothing after shading can drop the fragment; else both after shading,
   // where a dropped fragment changes no stencil either.
-  const bool stencil_on = DL == DepthLayout::kD24S8 && st.stencil.enable;
+  const bool stencil_on = kFixedFunction && DL == DepthLayout::kD24S8 && st.stencil.enable;
   const bool early_tests = !kLateDepth && !(stencil_on && late_write);
   const StencilFace& face = (tri.flags & kTriangleFrontFacing) ? st.stencil.front : st.stencil.back;
 
@@ -1277,10 +1289,10 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
       // Window depth, clamped to [0, 1] as the depth range requires.
       Float<Lanes> z = value(0);
       z = hn::Min(hn::Max(z.v, hn::Zero(d)), hn::Set(d, 1.0f));
-      if (st.depth_clamp) {
+      if (depth_clamp) {
         // Unclipped depth can be anything, NaN included (inf - inf).
-        z = hn::IfThenElse(hn::IsNaN(value(0).v), hn::Set(d, st.z_max),
-                           hn::Min(hn::Max(value(0).v, hn::Set(d, st.z_min)), hn::Set(d, st.z_max)));
+        z = hn::IfThenElse(hn::IsNaN(value(0).v), hn::Set(d, z_max),
+                           hn::Min(hn::Max(value(0).v, hn::Set(d, z_min)), hn::Set(d, z_max)));
       }
 
       auto live = covered;
@@ -1498,7 +1510,7 @@ HWY_FLATTEN void run_fragment(const FragmentJob& job) {
         }
       }
       written += hn::CountTrue(d, live);
-      if (blends && st.blend[0].enable) blended += hn::CountTrue(d, live);
+      if (blend0) blended += hn::CountTrue(d, live);
     }
     // Hierarchical depth: refresh the block's bounds where depth was written.
     if (wrote_depth && tile.hiz_max != nullptr) {
@@ -1550,15 +1562,24 @@ TargetKernels make_kernels(int64_t target) {
                  C2 = size_t(ColorLayout::kRGBA32F);
   constexpr auto Z0 = size_t(DepthLayout::kNone), Z1 = size_t(DepthLayout::kD32F),
                  Z2 = size_t(DepthLayout::kD24S8);
-  k.fragment[C0][Z0] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kNone>;
-  k.fragment[C0][Z1] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD32F>;
-  k.fragment[C0][Z2] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD24S8>;
-  k.fragment[C1][Z0] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kNone>;
-  k.fragment[C1][Z1] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD32F>;
-  k.fragment[C1][Z2] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD24S8>;
-  k.fragment[C2][Z0] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kNone>;
-  k.fragment[C2][Z1] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD32F>;
-  k.fragment[C2][Z2] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD24S8>;
+  k.fragment[C0][Z0] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kNone, false>;
+  k.fragment[C0][Z1] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD32F, false>;
+  k.fragment[C0][Z2] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD24S8, false>;
+  k.fragment[C1][Z0] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kNone, false>;
+  k.fragment[C1][Z1] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD32F, false>;
+  k.fragment[C1][Z2] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD24S8, false>;
+  k.fragment[C2][Z0] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kNone, false>;
+  k.fragment[C2][Z1] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD32F, false>;
+  k.fragment[C2][Z2] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD24S8, false>;
+  k.fragment_ff[C0][Z0] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kNone, true>;
+  k.fragment_ff[C0][Z1] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD32F, true>;
+  k.fragment_ff[C0][Z2] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD24S8, true>;
+  k.fragment_ff[C1][Z0] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kNone, true>;
+  k.fragment_ff[C1][Z1] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD32F, true>;
+  k.fragment_ff[C1][Z2] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD24S8, true>;
+  k.fragment_ff[C2][Z0] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kNone, true>;
+  k.fragment_ff[C2][Z1] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD32F, true>;
+  k.fragment_ff[C2][Z2] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD24S8, true>;
   return k;
 }
 

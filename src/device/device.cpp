@@ -394,7 +394,6 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
     std::memcpy(pass.uniforms.data() + rec.uniform_offset, desc.uniforms.data(), desc.uniforms.size());
 
   // Kernel and fragment state for this pass's formats.
-  rec.fragment = pipe->kernels->fragment[size_t(pass.color_layout)][size_t(pass.depth_layout)];
   const DepthState& ds = pipe->desc.depth;
   auto& fs = rec.fragment_state;
   fs.color_count = std::min(pass.desc.color_count, info.color_outputs);
@@ -421,6 +420,12 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
     fs.z_min = std::min(pass.depth_range[0], pass.depth_range[1]);
     fs.z_max = std::max(pass.depth_range[0], pass.depth_range[1]);
   }
+  // The kernel that reads the fixed-function state only for draws that use it.
+  bool fixed_function = fs.depth_clamp || fs.logic_op_enable || fs.alpha_test.enable || fs.chroma_key.enable ||
+                        fs.stencil.enable || fs.fog.mode != FogMode::kOff;
+  for (const BlendState& b : fs.blend) fixed_function = fixed_function || b.enable || b.write_mask != kWriteAll;
+  rec.fragment = (fixed_function ? pipe->kernels->fragment_ff
+                                 : pipe->kernels->fragment)[size_t(pass.color_layout)][size_t(pass.depth_layout)];
   if (fs.depth_test) {
     if (ds.compare == Compare::kLess || ds.compare == Compare::kLessEqual) rec.hiz_test = detail::HizView::Test::kLess;
     if (ds.compare == Compare::kGreater || ds.compare == Compare::kGreaterEqual)

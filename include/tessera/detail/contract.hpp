@@ -199,6 +199,10 @@ struct TargetKernels {
   int64_t target = 0;  // Highway target bit
   VertexKernel vertex = nullptr;
   FragmentKernel fragment[size_t(ColorLayout::kCount)][size_t(DepthLayout::kCount)] = {};
+  // The same with the fixed-function state after shading read (blending,
+  // logic ops, write masks, alpha test, chroma key, stencil, fog, depth
+  // clamp): for draws that use any of it.
+  FragmentKernel fragment_ff[size_t(ColorLayout::kCount)][size_t(DepthLayout::kCount)] = {};
 };
 
 }  // namespace tessera::detail
