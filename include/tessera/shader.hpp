@@ -33,6 +33,12 @@
 #include "tessera/math.hpp"
 #include "tessera/program.hpp"
 
+#if defined(__SANITIZE_ADDRESS__) || !(defined(__GNUC__) || defined(__clang__))
+#define TESSERA_KERNEL_FLATTEN
+#else
+#define TESSERA_KERNEL_FLATTEN __attribute__((flatten))
+#endif
+
 namespace tessera {
 
 // What a fragment shader does besides writing colours; a shader declares
@@ -1154,13 +1160,15 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
 // do not depend on the tile size, so neither do the bits.
 // Flattened: every call the shader and the shading language make is
 // inlined, however large the kernel grows (blend_color stays a call).
+// Sanitizer builds skip it: it is for speed, and instrumented, it
+// multiplies their compile time.
 //
 // kFixedFunction: the kernel reads the fixed-function state after shading
 // (blending, logic ops, write masks, alpha test, chroma key, stencil, fog,
 // depth clamp); without it that state must be off (the device picks the
 // kernel per draw), so the common path carries none of its code.
 template <class S, ColorLayout CL, DepthLayout DL, bool kFixedFunction>
-HWY_FLATTEN void run_fragment(const FragmentJob& job) {
+TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
   using T = ShaderTypes<S>;
   using tessera::HWY_NAMESPACE::FragmentIn;
   using tessera::HWY_NAMESPACE::Vec4;
