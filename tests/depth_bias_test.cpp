@@ -19,14 +19,7 @@ namespace {
 
 constexpr uint32_t kSize = 32;
 
-// A full-screen quad in clip space whose NDC depth is z_left at x = -1 and
-// z_right at x = +1 (w = 1, so window depth is linear in x).
-std::vector<float> quad(float z_left, float z_right) {
-  const float c[4][3] = {{-1, -1, z_left}, {1, -1, z_right}, {1, 1, z_right}, {-1, 1, z_left}};
-  std::vector<float> v;
-  for (int k : {0, 1, 2, 0, 2, 3}) v.insert(v.end(), {c[k][0], c[k][1], c[k][2], 1.0f, 1, 1, 1, 1});
-  return v;
-}
+std::vector<float> quad(float z_left, float z_right) { return depth_ramp_quad(z_left, z_right); }
 
 // Window depth of every pixel, as floats (D24 values divided by 2^24 - 1).
 std::vector<double> render_depth(Format depth, const std::vector<float>& vertices, const DepthBias& bias,

@@ -18,13 +18,7 @@ namespace {
 
 constexpr uint32_t kSize = 32;
 
-// A full-screen quad, w = 1, NDC depth z_left at x = -1 to z_right at x = 1.
-std::vector<float> quad(float z_left, float z_right) {
-  const float c[4][3] = {{-1, -1, z_left}, {1, -1, z_right}, {1, 1, z_right}, {-1, 1, z_left}};
-  std::vector<float> v;
-  for (int k : {0, 1, 2, 0, 2, 3}) v.insert(v.end(), {c[k][0], c[k][1], c[k][2], 1.0f, 1, 1, 1, 1});
-  return v;
-}
+std::vector<float> quad(float z_left, float z_right) { return depth_ramp_quad(z_left, z_right); }
 
 struct Out {
   std::vector<float> depth;

@@ -16,6 +16,13 @@ Mat4f window_to_clip(uint32_t width, uint32_t height) {
   return m;
 }
 
+std::vector<float> depth_ramp_quad(float z_left, float z_right) {
+  const float c[4][3] = {{-1, -1, z_left}, {1, -1, z_right}, {1, 1, z_right}, {-1, 1, z_left}};
+  std::vector<float> v;
+  for (int k : {0, 1, 2, 0, 2, 3}) v.insert(v.end(), {c[k][0], c[k][1], c[k][2], 1.0f, 1, 1, 1, 1});
+  return v;
+}
+
 uint32_t rgba8_at(const std::vector<std::byte>& pixels, uint32_t width, uint32_t x, uint32_t y) {
   uint32_t v;
   std::memcpy(&v, pixels.data() + (size_t(y) * width + x) * 4, 4);

@@ -54,6 +54,11 @@ Rendered render(Device& device, const TargetSpec& target, std::span<const DrawSp
 // the top left of a width x height target) to clip space, z passed through.
 Mat4f window_to_clip(uint32_t width, uint32_t height);
 
+// Two triangles covering clip space (w = 1) for the {Vec4 pos, Vec4 color}
+// shaders, white, NDC depth z_left at x = -1 to z_right at x = 1 (window
+// depth linear in x).
+std::vector<float> depth_ramp_quad(float z_left, float z_right);
+
 // RGBA8 pixel (x, y) of a read-back colour target.
 uint32_t rgba8_at(const std::vector<std::byte>& pixels, uint32_t width, uint32_t x, uint32_t y);
 // RGBA32F pixel (x, y) channel c.
