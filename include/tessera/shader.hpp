@@ -1031,7 +1031,9 @@ HWY_INLINE V apply_logic_op(LogicOp op, V s, V d) {
 template <ColorLayout CL>
 HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAMESPACE::Vec4<Lanes>& src_in,
                               const tessera::HWY_NAMESPACE::Vec4<Lanes>& src1_in, hn::Mask<Lanes> live,
-                              const BlendState& bs, const float* constant, bool logic, LogicOp logic_op) {
+                              const BlendState& bs, const float* constant, bool logic, LogicOp logic_op,
+                              TargetEncoding encoding) {
+  (void)encoding;  // TODO(formats): applied on write
   const Lanes d;
   const hn::RebindToSigned<Lanes> di;
   using V = hn::Vec<Lanes>;
@@ -1222,7 +1224,8 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
   bool blends = false;  // any target blending or masking channels
   if constexpr (kFixedFunction) {
     for (uint32_t t = 0; t < st.color_count; ++t)
-      blends = blends || st.blend[t].enable || st.blend[t].write_mask != kWriteAll;
+      blends = blends || st.blend[t].enable || st.blend[t].write_mask != kWriteAll ||
+               st.encoding[t] != TargetEncoding::kNone;
     blends = blends || st.logic_op_enable;
   }
   const bool depth_on = DL != DepthLayout::kNone && st.depth_test;
@@ -1233,12 +1236,12 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
   // Read once: the tile stores below may alias *job.state as far as the
   // compiler knows, so fields read in the loop would be reloaded.
   const bool depth_clamp = kFixedFunction && st.depth_clamp, blend0 = kFixedFunction && st.blend[0].enable;
-  const float z_min = st.z_min, z_max = st.z_max;
+  const float z_min = st.z_min, z_max = st.z_max, depth_unorm_max = st.depth_unorm_max;
   const bool late_write = kLateWrite || alpha_on || chroma_on;
   // Stencil (D24S8 only) is tested with depth: early, with its writes, when
   // nothing after shading can drop the fragment; else both after shading,
   // where a dropped fragment changes no stencil either.
-  const bool stencil_on = kFixedFunction && DL == DepthLayout::kD24S8 && st.stencil.enable;
+  const bool stencil_on = kFixedFunction && DL != DepthLayout::kNone && tile.stencil != nullptr && st.stencil.enable;
   const bool early_tests = !kLateDepth && !(stencil_on && late_write);
   const StencilFace& face = (tri.flags & kTriangleFrontFacing) ? st.stencil.front : st.stencil.back;
 
@@ -1315,8 +1318,8 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
         } else {
           // 24-bit unsigned values compare correctly as signed 32-bit.
           // d * (2^24 - 1) rounded; the float sum can reach 2^24 at d = 1, so clamp.
-          zq = hn::Min(hn::ConvertTo(di, hn::Add(hn::Mul(zf.v, hn::Set(d, 16777215.0f)), hn::Set(d, 0.5f))),
-                       hn::Set(di, 16777215));
+          zq = hn::Min(hn::ConvertTo(di, hn::Add(hn::Mul(zf.v, hn::Set(d, depth_unorm_max)), hn::Set(d, 0.5f))),
+                       hn::Set(di, int32_t(depth_unorm_max)));
           auto stored = hn::LoadU(di, reinterpret_cast<const int32_t*>(tile.depth24) + index);
           auto lt = hn::RebindMask(d, hn::Lt(zq, stored));
           auto eq = hn::RebindMask(d, hn::Eq(zq, stored));
@@ -1514,7 +1517,8 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
         for (uint32_t t = 0; t < st.color_count && t < features.color_outputs; ++t) {
           // Dual-source blending reads the second output (one target only).
           blend_color<CL>(tile.color[t], index, out.color[t], out.color[features.color_outputs > 1 ? 1 : 0],
-                          live, st.blend[t], st.blend_constant, st.logic_op_enable, st.logic_op);
+                          live, st.blend[t], st.blend_constant, st.logic_op_enable, st.logic_op,
+                          st.encoding[t]);
         }
       }
       written += hn::CountTrue(d, live);
@@ -1544,8 +1548,8 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
           vlo = hn::Min(vlo, v);
           vhi = hn::Max(vhi, v);
         }
-        lo = float(hn::GetLane(hn::MinOfLanes(di, vlo))) / 16777215.0f;
-        hi = float(hn::GetLane(hn::MaxOfLanes(di, vhi))) / 16777215.0f;
+        lo = float(hn::GetLane(hn::MinOfLanes(di, vlo))) / depth_unorm_max;
+        hi = float(hn::GetLane(hn::MaxOfLanes(di, vhi))) / depth_unorm_max;
       }
       tile.hiz_min[block_index] = lo;
       tile.hiz_max[block_index] = hi;

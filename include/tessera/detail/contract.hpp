@@ -33,6 +33,13 @@ struct SamplePosition {
 inline constexpr SamplePosition kSamplePositions[1] = {{128, 128}};
 
 enum class ColorLayout : uint8_t { kRGBA8, kR8, kRGBA32F, kCount };
+
+// How a colour target's format differs from its tile layout's plain
+// values, applied by blend_color on every write (shader.hpp): sRGB encodes
+// linear colour (and blending decodes the stored value first), RGB565
+// rounds to 5/6/5 bits (with a 4 x 4 ordered dither), RG8 stores blue 0 and
+// alpha 1, RGBA16F rounds to half floats. kNone: stored as the layout is.
+enum class TargetEncoding : uint8_t { kNone, kSRGB, kRGB565, kRGB565Dither, kRG8, kRGBA16F };
 enum class DepthLayout : uint8_t { kNone, kD32F, kD24S8, kCount };
 
 // What a shader declares, reflected from its types at registration.
@@ -152,6 +159,7 @@ struct FragmentState {
   // Per colour target; off with every channel written stores as it is.
   BlendState blend[kMaxColorTargets] = {};
   float blend_constant[4] = {};
+  TargetEncoding encoding[kMaxColorTargets] = {};
   bool logic_op_enable = false;
   LogicOp logic_op = LogicOp::kCopy;
   AlphaTest alpha_test{};
@@ -162,6 +170,8 @@ struct FragmentState {
   // otherwise to [0, 1].
   bool depth_clamp = false;
   float z_min = 0.0f, z_max = 1.0f;
+  // UNORM depth in the 24-bit layout: 2^bits - 1 (D24 or D16).
+  float depth_unorm_max = 16777215.0f;
 };
 
 // One per worker, on its own cache line: workers update theirs constantly.
