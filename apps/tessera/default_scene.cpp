@@ -120,6 +120,7 @@ struct DefaultScene::State {
   };
   Device* device = nullptr;
   Texture color{}, depth{};
+  Texture resolved{};  // multisampled scenes: the image
   Pipeline pipe{}, glass{};
   std::array<float, 4> sky{};
   std::vector<Draw> draws;
@@ -134,6 +135,7 @@ struct DefaultScene::State {
     (void)device->destroy(glass);
     (void)device->destroy(color);
     (void)device->destroy(depth);
+    if (resolved.valid()) (void)device->destroy(resolved);
   }
 };
 
@@ -146,13 +148,19 @@ Result<DefaultScene> DefaultScene::create(Device& device, const DefaultSceneOpti
   auto st = std::make_unique<State>();
   st->device = &device;
   auto color = device.create_texture({.width = options.width, .height = options.height,
-                                      .format = Format::kRGBA8_UNORM});
+                                      .format = Format::kRGBA8_UNORM, .samples = options.samples});
   if (!color) return color.error();
   st->color = *color;
   auto depth = device.create_texture({.width = options.width, .height = options.height,
-                                      .format = Format::kD32_FLOAT});
+                                      .format = Format::kD32_FLOAT, .samples = options.samples});
   if (!depth) return depth.error();
   st->depth = *depth;
+  if (options.samples > 1) {
+    auto resolved = device.create_texture({.width = options.width, .height = options.height,
+                                           .format = Format::kRGBA8_UNORM});
+    if (!resolved) return resolved.error();
+    st->resolved = *resolved;
+  }
   // Linear fog into the sky colour from 4 to 15 units from the eye.
   const std::array<float, 4> sky{0.45f, 0.6f, 0.8f, 1.0f};
   const Fog fog{.mode = FogMode::kLinear, .color = {sky[0], sky[1], sky[2]}, .start = 4.0f, .end = 15.0f};
@@ -237,10 +245,14 @@ Status DefaultScene::render() {
       return s;
     }
   }
-  return device.end_pass();
+  if (Status s = device.end_pass(); !s) return s;
+  if (state_->resolved.valid()) return device.resolve(state_->color, state_->resolved);
+  return {};
 }
 
-Result<Image> DefaultScene::image() const { return state_->device->read_image(state_->color); }
+Result<Image> DefaultScene::image() const {
+  return state_->device->read_image(state_->resolved.valid() ? state_->resolved : state_->color);
+}
 
 Result<Image> render_default_scene(Device& device, const DefaultSceneOptions& options) {
   auto scene = DefaultScene::create(device, options);

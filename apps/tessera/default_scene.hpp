@@ -14,6 +14,8 @@ namespace tessera::app {
 struct DefaultSceneOptions {
   uint32_t width = 1920;
   uint32_t height = 1080;
+  // 1, or 2, 4 or 8 for multisampled targets resolved into the image.
+  uint32_t samples = 1;
 };
 
 // The scene's resources on a device: built once, then drawn any number of
@@ -25,7 +27,8 @@ class DefaultScene {
   DefaultScene& operator=(DefaultScene&&) noexcept;
   ~DefaultScene();
 
-  // One frame: clear, every draw, the pass run to completion.
+  // One frame: clear, every draw, the pass run to completion (and the
+  // multisampled colour resolved).
   Status render();
   Result<Image> image() const;
 

@@ -53,8 +53,8 @@ constexpr const char* kBenchUsage =
     "  -h, --help       show this help\n";
 
 constexpr const char* kRenderUsage =
-    "usage: tessera render [-o FILE] [--size WxH] [--threads N] [--simd TARGET] [--tile N]\n"
-    "                      [--frames N] [--stats]\n"
+    "usage: tessera render [-o FILE] [--size WxH] [--msaa N] [--threads N] [--simd TARGET]\n"
+    "                      [--tile N] [--frames N] [--stats]\n"
     "\n"
     "Renders the built-in default scene (a lit floor, cube, spheres and a torus\n"
     "in perspective) to a PNG file.\n"
@@ -62,6 +62,8 @@ constexpr const char* kRenderUsage =
     "options:\n"
     "  -o, --output FILE  where to write the PNG (default: tessera.png)\n"
     "  --size WxH         image size in pixels, 1..16384 each (default: 1920x1080)\n"
+    "  --msaa N           samples per pixel: 1, 2, 4 or 8, resolved into the\n"
+    "                     image (default: 1)\n"
     "  --threads N        threads doing rendering work in total, the calling\n"
     "                     thread included; 0 means one per core (default: 0)\n"
     "  --simd TARGET      best, avx512, avx2, sse4 or neon (default: best); the\n"
@@ -285,6 +287,11 @@ int cmd_render(int argc, char** argv) {
           !parse_uint(v.substr(x + 1).c_str(), 16384, &h) || w == 0 || h == 0)
         fail("--size takes WxH with each between 1 and 16384, not '" + v + "'");
       scene.width = w, scene.height = h;
+    } else if (a == "--msaa") {
+      const char* v = value();
+      if (!parse_uint(v, 8, &scene.samples) ||
+          (scene.samples != 1 && scene.samples != 2 && scene.samples != 4 && scene.samples != 8))
+        fail(std::string("--msaa takes 1, 2, 4 or 8 samples per pixel, not '") + v + "'");
     } else if (a == "--threads") {
       const char* v = value();
       if (!parse_uint(v, 256, &dev_desc.threads))
@@ -322,9 +329,9 @@ int cmd_render(int argc, char** argv) {
   auto image = prepared->image();
   if (!image) fail(image.error().message);
   if (tessera::Status s = tessera::save_png(*image, output); !s) fail(s.error().message);
-  std::printf("wrote %s (%ux%u, %u threads, %s, %.2f ms a frame%s)\n", output.c_str(), scene.width,
-              scene.height, device->thread_count(), tessera::to_string(device->simd_target()), ms,
-              frames > 1 ? ", median" : "");
+  std::printf("wrote %s (%ux%u, %u sample%s, %u threads, %s, %.2f ms a frame%s)\n", output.c_str(),
+              scene.width, scene.height, scene.samples, scene.samples > 1 ? "s" : "", device->thread_count(),
+              tessera::to_string(device->simd_target()), ms, frames > 1 ? ", median" : "");
   if (stats) {
     const tessera::FrameStats st = device->stats();
     std::printf("primitives in %llu, culled %llu, clipped %llu; vertices shaded %llu\n"

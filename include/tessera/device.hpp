@@ -46,7 +46,9 @@ class Device {
   Status end_pass();
 
   // Texture contents as stored: RGBA8 4 bytes, R8 1, D32F a float, D24S8 a
-  // uint32 (depth << 8 | stencil) per pixel, rows top to bottom.
+  // uint32 (depth << 8 | stencil) per pixel, rows top to bottom. A
+  // multisampled texture is its samples one after another, each a whole
+  // image in that layout (sample 0 first).
   Status read_texture(Texture texture, std::span<std::byte> out) const;
   // Replaces a texture's contents, in read_texture's layout (not while a
   // pass is open; D32F values must lie in [0, 1]).
@@ -55,6 +57,11 @@ class Device {
   // same size as the colour texture `color`; `value` must be finite. Not
   // while a pass is open.
   Status accumulate(AccumOp op, Texture accum, Texture color, float value);
+  // Averages each pixel's samples of the multisampled colour texture `src`
+  // into the single-sample `dst` of the same size and format (a box filter:
+  // UNORM channels as the rounded mean of their stored values, float ones
+  // as the sum in sample order times 1 / samples). Not while a pass is open.
+  Status resolve(Texture src, Texture dst);
   // A colour texture as an image (RGBA8: 4 channels, R8: 1).
   Result<Image> read_image(Texture texture) const;
 

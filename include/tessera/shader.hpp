@@ -778,11 +778,22 @@ struct NoPerspective : T {
   NoPerspective(const T& t) : T(t) {}
   static constexpr tessera::detail::Interp kInterp = tessera::detail::Interp::kNoPerspective;
 };
+// Perspective-correct, but never extrapolated past the triangle when it
+// covers only some samples of a pixel (GLSL's `centroid`).
+template <class T>
+struct Centroid : T {
+  using T::T;
+  Centroid() = default;
+  Centroid(const T& t) : T(t) {}
+  static constexpr tessera::detail::Interp kInterp = tessera::detail::Interp::kCentroid;
+};
 
 // What the fragment function sees besides its varyings.
 template <class D>
 struct FragmentIn {
-  Vec4<D> frag_coord;   // x + 0.5, y + 0.5 (pixel centre), window z, 1 / w_clip
+  // x + 0.5, y + 0.5 (pixel centre; the sample's position with sample
+  // shading), window z, 1 / w_clip, all at that point.
+  Vec4<D> frag_coord;
   Mask<D> front_facing;
 };
 
@@ -1237,7 +1248,44 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
   // compiler knows, so fields read in the loop would be reloaded.
   const bool depth_clamp = kFixedFunction && st.depth_clamp, blend0 = kFixedFunction && st.blend[0].enable;
   const float z_min = st.z_min, z_max = st.z_max, depth_unorm_max = st.depth_unorm_max;
-  const bool late_write = kLateWrite || alpha_on || chroma_on;
+  // Multisampling (fixed-function kernels only; contract.hpp's TileBuffers):
+  // with pixel-rate shading the tests and writes loop over the samples of
+  // each lane; with sample shading the whole step runs once per sample.
+  const uint32_t samples = kFixedFunction ? tile.samples : 1;
+  const bool msaa = kFixedFunction && samples > 1;
+  const bool per_sample = msaa && st.sample_shading;
+  const bool multi = msaa && !per_sample;  // several samples per shaded lane
+  const bool a2c = kFixedFunction && st.alpha_to_coverage;
+  const size_t sstride = tile.sample_stride;
+  // Each sample's offset from the pixel centre, in pixels (the plane path)
+  // and as the change of edges 0 and 2 (the exact path); and the samples in
+  // the order centroid interpolation tries them, farthest from the centre
+  // first, so that the nearest covered one is taken last.
+  float sox[kMaxSamples] = {}, soy[kMaxSamples] = {};
+  int32_t sde0[kMaxSamples] = {}, sde2[kMaxSamples] = {};
+  uint32_t centroid_order[kMaxSamples] = {};
+  if (msaa) {
+    const SamplePosition* sp = sample_positions(samples);
+    for (uint32_t s = 0; s < samples; ++s) {
+      const int32_t ox = sp[s].x - kSubpixelStep / 2, oy = sp[s].y - kSubpixelStep / 2;
+      sox[s] = float(ox) / kSubpixelStep;
+      soy[s] = float(oy) / kSubpixelStep;
+      if (bary) {
+        sde0[s] = tri.edge_a[0] * ox + tri.edge_b[0] * oy;
+        sde2[s] = tri.edge_a[2] * ox + tri.edge_b[2] * oy;
+      }
+      centroid_order[s] = s;
+    }
+    auto dist = [&](uint32_t s) { return sox[s] * sox[s] + soy[s] * soy[s]; };
+    for (uint32_t i = 1; i < samples; ++i)  // insertion sort: far first, then higher index first
+      for (uint32_t j = i; j > 0; --j) {
+        const uint32_t a = centroid_order[j - 1], b = centroid_order[j];
+        if (dist(a) > dist(b) || (dist(a) == dist(b) && a > b)) break;
+        std::swap(centroid_order[j - 1], centroid_order[j]);
+      }
+  }
+  const uint32_t passes = per_sample ? samples : 1;
+  const bool late_write = kLateWrite || alpha_on || chroma_on || a2c;
   // Stencil (D24S8 only) is tested with depth: early, with its writes, when
   // nothing after shading can drop the fragment; else both after shading,
   // where a dropped fragment changes no stencil either.
@@ -1280,38 +1328,81 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
       e2_origin = int32_t(int64_t(tri.edge_a[2]) * sx + int64_t(tri.edge_b[2]) * sy + tri.edge_c[2] + unbias2);
     }
     bool wrote_depth = false;
-    for (size_t step = 0; step < 16; step += N) {
-      const size_t index = block_index * kBlockPixels + step;
+    uint16_t smask[kMaxSamples] = {};
+    if (msaa)
+      for (uint32_t s = 0; s < samples; ++s) smask[s] = job.sample_masks[size_t(bi) * samples + s];
+    for (size_t step = 0; step < 16; step += N)
+    for (uint32_t pass = 0; pass < passes; ++pass) {
+      // Sample shading: this pass is sample `pass`, in its own plane.
+      const size_t index = block_index * kBlockPixels + step + (per_sample ? pass * sstride : 0);
+      const uint16_t pass_mask = per_sample ? smask[pass] : blk.mask;
       auto covered = hn::RebindMask(
-          d, hn::TestBit(hn::Set(di, int32_t(blk.mask)), hn::Load(di, lanes::bit + step)));
+          d, hn::TestBit(hn::Set(di, int32_t(pass_mask)), hn::Load(di, lanes::bit + step)));
       if (hn::AllFalse(d, covered)) continue;
-      const Float<Lanes> lx(hn::Load(d, lanes::x + step)), ly(hn::Load(d, lanes::y + step));
+      Float<Lanes> lx(hn::Load(d, lanes::x + step)), ly(hn::Load(d, lanes::y + step));
+      if (per_sample) lx = lx + sox[pass], ly = ly + soy[pass];
       Float<Lanes> P = lx + region_bx, Q = ly + region_by;
+      hn::Vec<decltype(di)> e0, e2;
       if (bary) {
         const auto ix = hn::Load(di, lanes::ix + step), iy = hn::Load(di, lanes::iy + step);
-        const auto e0 = hn::Add(hn::Set(di, e0_origin),
-                                hn::Add(hn::Mul(hn::Set(di, step_a0), ix), hn::Mul(hn::Set(di, step_b0), iy)));
-        const auto e2 = hn::Add(hn::Set(di, e2_origin),
-                                hn::Add(hn::Mul(hn::Set(di, step_a2), ix), hn::Mul(hn::Set(di, step_b2), iy)));
+        e0 = hn::Add(hn::Set(di, e0_origin), hn::Add(hn::Mul(hn::Set(di, step_a0), ix), hn::Mul(hn::Set(di, step_b0), iy)));
+        e2 = hn::Add(hn::Set(di, e2_origin), hn::Add(hn::Mul(hn::Set(di, step_a2), ix), hn::Mul(hn::Set(di, step_b2), iy)));
+        if (per_sample) e0 = hn::Add(e0, hn::Set(di, sde0[pass])), e2 = hn::Add(e2, hn::Set(di, sde2[pass]));
         P = Float<Lanes>(hn::ConvertTo(d, e2)) * tri.inv_area2;  // vertex 1
         Q = Float<Lanes>(hn::ConvertTo(d, e0)) * tri.inv_area2;  // vertex 2
       }
-      auto value = [&](uint32_t k) { return Float<Lanes>(c0[k]) + Float<Lanes>(c1[k]) * P + Float<Lanes>(c2[k]) * Q; };
+      // Where sample s of a lane lies (pixel-rate multisampling).
+      auto sample_pq = [&](uint32_t s, Float<Lanes>& Ps, Float<Lanes>& Qs) {
+        if (bary) {
+          Ps = Float<Lanes>(hn::ConvertTo(d, hn::Add(e2, hn::Set(di, sde2[s])))) * tri.inv_area2;
+          Qs = Float<Lanes>(hn::ConvertTo(d, hn::Add(e0, hn::Set(di, sde0[s])))) * tri.inv_area2;
+        } else {
+          Ps = P + sox[s];
+          Qs = Q + soy[s];
+        }
+      };
+      auto value_at = [&](uint32_t k, Float<Lanes> p, Float<Lanes> q) {
+        return Float<Lanes>(c0[k]) + Float<Lanes>(c1[k]) * p + Float<Lanes>(c2[k]) * q;
+      };
+      auto value = [&](uint32_t k) { return value_at(k, P, Q); };
       // Window depth, clamped to [0, 1] as the depth range requires.
-      Float<Lanes> z = value(0);
-      z = hn::Min(hn::Max(z.v, hn::Zero(d)), hn::Set(d, 1.0f));
-      if (depth_clamp) {
-        // Unclipped depth can be anything, NaN included (inf - inf).
-        z = hn::IfThenElse(hn::IsNaN(value(0).v), hn::Set(d, z_max),
-                           hn::Min(hn::Max(value(0).v, hn::Set(d, z_min)), hn::Set(d, z_max)));
-      }
+      auto depth_at = [&](Float<Lanes> p, Float<Lanes> q) {
+        const Float<Lanes> raw = value_at(0, p, q);
+        if (depth_clamp) {
+          // Unclipped depth can be anything, NaN included (inf - inf).
+          return Float<Lanes>(hn::IfThenElse(hn::IsNaN(raw.v), hn::Set(d, z_max),
+                                             hn::Min(hn::Max(raw.v, hn::Set(d, z_min)), hn::Set(d, z_max))));
+        }
+        return Float<Lanes>(hn::Min(hn::Max(raw.v, hn::Zero(d)), hn::Set(d, 1.0f)));
+      };
+      const Float<Lanes> z = depth_at(P, Q);
+      auto sample_depth = [&](uint32_t s) {
+        Float<Lanes> Ps, Qs;
+        sample_pq(s, Ps, Qs);
+        return depth_at(Ps, Qs);
+      };
 
       auto live = covered;
-      tested += hn::CountTrue(d, covered);
+      // Pixel-rate multisampling: the lanes live in each sample, and their union in `live`.
+      hn::Mask<Lanes> slive[kMaxSamples];
+      auto union_of_samples = [&] {
+        auto u = hn::FirstN(d, 0);
+        for (uint32_t s = 0; s < samples; ++s) u = hn::Or(u, slive[s]);
+        return u;
+      };
+      if (multi) {
+        for (uint32_t s = 0; s < samples; ++s) {
+          slive[s] = hn::RebindMask(d, hn::TestBit(hn::Set(di, int32_t(smask[s])), hn::Load(di, lanes::bit + step)));
+          tested += hn::CountTrue(d, slive[s]);
+        }
+      } else {
+        tested += hn::CountTrue(d, covered);
+      }
       hn::Vec<decltype(di)> zq;  // D24: the quantised depth
-      auto depth_pass = [&](Float<Lanes> zf) {
+      // Depth test of zf against the stored depth at `at`.
+      auto depth_pass = [&](Float<Lanes> zf, size_t at) {
         if constexpr (DL == DepthLayout::kD32F) {
-          auto stored = hn::LoadU(d, tile.depth32 + index);
+          auto stored = hn::LoadU(d, tile.depth32 + at);
           return hn::Or(hn::Or(hn::And(hn::Lt(zf.v, stored), m_less),
                                hn::And(hn::Eq(zf.v, stored), m_equal)),
                         hn::And(hn::Gt(zf.v, stored), m_greater));
@@ -1320,27 +1411,28 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
           // d * (2^24 - 1) rounded; the float sum can reach 2^24 at d = 1, so clamp.
           zq = hn::Min(hn::ConvertTo(di, hn::Add(hn::Mul(zf.v, hn::Set(d, depth_unorm_max)), hn::Set(d, 0.5f))),
                        hn::Set(di, int32_t(depth_unorm_max)));
-          auto stored = hn::LoadU(di, reinterpret_cast<const int32_t*>(tile.depth24) + index);
+          auto stored = hn::LoadU(di, reinterpret_cast<const int32_t*>(tile.depth24) + at);
           auto lt = hn::RebindMask(d, hn::Lt(zq, stored));
           auto eq = hn::RebindMask(d, hn::Eq(zq, stored));
           auto gt = hn::RebindMask(d, hn::Gt(zq, stored));
           return hn::Or(hn::Or(hn::And(lt, m_less), hn::And(eq, m_equal)), hn::And(gt, m_greater));
         }
       };
-      auto write_depth = [&](Float<Lanes> zf, hn::Mask<Lanes> m) {
+      // Writes zf (D24: the zq depth_pass last computed) on lanes m at `at`.
+      auto write_depth = [&](Float<Lanes> zf, hn::Mask<Lanes> m, size_t at) {
         if constexpr (DL == DepthLayout::kD32F) {
-          float* p = tile.depth32 + index;
+          float* p = tile.depth32 + at;
           hn::StoreU(hn::IfThenElse(m, zf.v, hn::LoadU(d, p)), d, p);
         } else if constexpr (DL == DepthLayout::kD24S8) {
-          int32_t* p = reinterpret_cast<int32_t*>(tile.depth24) + index;
+          int32_t* p = reinterpret_cast<int32_t*>(tile.depth24) + at;
           hn::StoreU(hn::IfThenElse(hn::RebindMask(di, m), zq, hn::LoadU(di, p)), di, p);
         }
       };
-      // Stencil and depth tests of zf on lanes m, with their writes: the
-      // lanes that pass both.
-      auto stencil_depth = [&](Float<Lanes> zf, hn::Mask<Lanes> m) {
+      // Stencil and depth tests of zf on lanes m at `at`, with their
+      // writes: the lanes that pass both.
+      auto stencil_depth = [&](Float<Lanes> zf, hn::Mask<Lanes> m, size_t at) {
         HWY_ALIGN int32_t sv[N];
-        uint8_t* sp = tile.stencil + index;
+        uint8_t* sp = tile.stencil + at;
         for (size_t i = 0; i < N; ++i) sv[i] = sp[i];
         const auto s = hn::Load(di, sv);
         const auto cmask = hn::Set(di, int32_t(face.compare_mask));
@@ -1353,7 +1445,7 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
         if (sc & 4) s_pass = hn::Or(s_pass, hn::Gt(ref, stored));
         const auto mi = hn::RebindMask(di, m);
         auto d_pass = hn::Eq(ref, ref);
-        if (depth_on) d_pass = hn::RebindMask(di, depth_pass(zf));
+        if (depth_on) d_pass = hn::RebindMask(di, depth_pass(zf, at));
         const auto s_fail = hn::AndNot(s_pass, mi);
         const auto s_ok = hn::And(mi, s_pass);
         const auto d_fail = hn::AndNot(d_pass, s_ok);
@@ -1380,25 +1472,39 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
         hn::Store(nv, di, sv);
         for (size_t i = 0; i < N; ++i) sp[i] = uint8_t(sv[i]);
         if (depth_write) {
-          write_depth(zf, hn::RebindMask(d, pass));
+          write_depth(zf, hn::RebindMask(d, pass), at);
           wrote_depth = true;
         }
         return hn::RebindMask(d, pass);
       };
+      // The early depth test alone on lanes m at `at`, with its write when
+      // nothing after shading can drop the fragment.
+      auto early_depth = [&](Float<Lanes> zf, hn::Mask<Lanes> m, size_t at) {
+        auto pass = depth_pass(zf, at);
+        rejected += hn::CountTrue(d, hn::AndNot(pass, m));
+        m = hn::And(m, pass);
+        if (depth_write && !late_write) {
+          write_depth(zf, m, at);
+          wrote_depth = true;
+        }
+        return m;
+      };
       if constexpr (DL != DepthLayout::kNone) {
-        if (stencil_on && early_tests) {
-          live = stencil_depth(z, live);
-          if (hn::AllFalse(d, live)) continue;
-        } else if (!stencil_on && depth_on && !kLateDepth) {
-          auto pass = depth_pass(z);
-          auto failed = hn::AndNot(pass, live);
-          rejected += hn::CountTrue(d, failed);
-          live = hn::And(live, pass);
-          if (hn::AllFalse(d, live)) continue;
-          if (depth_write && !late_write) {
-            write_depth(z, live);
-            wrote_depth = true;
+        if (multi && (stencil_on ? early_tests : depth_on && !kLateDepth)) {
+          for (uint32_t s = 0; s < samples; ++s) {
+            if (hn::AllFalse(d, slive[s])) continue;
+            const Float<Lanes> zs = sample_depth(s);
+            slive[s] = stencil_on ? stencil_depth(zs, slive[s], index + s * sstride)
+                                  : early_depth(zs, slive[s], index + s * sstride);
           }
+          live = union_of_samples();
+          if (hn::AllFalse(d, live)) continue;
+        } else if (!multi && stencil_on && early_tests) {
+          live = stencil_depth(z, live, index);
+          if (hn::AllFalse(d, live)) continue;
+        } else if (!multi && !stencil_on && depth_on && !kLateDepth) {
+          live = early_depth(z, live, index);
+          if (hn::AllFalse(d, live)) continue;
         }
       }
 
@@ -1406,6 +1512,27 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
       // derivatives are defined at triangle edges.
       Float<Lanes> inv_w = constant_w ? Float<Lanes>(tri.inv_w.f0) : value(1);
       Float<Lanes> w = constant_w ? w_constant : Float<Lanes>(1.0f) / inv_w;
+      // Centroid varyings: at the nearest covered sample where a lane is
+      // only partly covered, at the shading point elsewhere.
+      Float<Lanes> Pc = P, Qc = Q, wc = w;
+      bool centroid_moved = false;
+      if (multi) {
+        auto full = hn::Not(hn::FirstN(d, 0));
+        for (uint32_t s = 0; s < samples; ++s)
+          full = hn::And(full, hn::RebindMask(d, hn::TestBit(hn::Set(di, int32_t(smask[s])), hn::Load(di, lanes::bit + step))));
+        for (uint32_t i = 0; i < samples; ++i) {
+          const uint32_t s = centroid_order[i];
+          const auto cov = hn::RebindMask(d, hn::TestBit(hn::Set(di, int32_t(smask[s])), hn::Load(di, lanes::bit + step)));
+          const auto sel = hn::AndNot(full, cov);
+          if (hn::AllFalse(d, sel)) continue;
+          Float<Lanes> Ps, Qs;
+          sample_pq(s, Ps, Qs);
+          Pc = hn::IfThenElse(sel, Ps.v, Pc.v);
+          Qc = hn::IfThenElse(sel, Qs.v, Qc.v);
+          centroid_moved = true;
+        }
+        if (centroid_moved && !constant_w) wc = Float<Lanes>(1.0f) / value_at(1, Pc, Qc);
+      }
       typename T::Varyings vars;
       uint32_t k = 2;
       for_each_field(vars, [&](auto& field) {
@@ -1416,6 +1543,8 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
             field[c] = Float<Lanes>(tri.varyings()[k - 2].f0);
           } else if constexpr (mode == Interp::kNoPerspective) {
             field[c] = value(k);
+          } else if constexpr (mode == Interp::kCentroid) {
+            field[c] = w_is_one ? value_at(k, Pc, Qc) : value_at(k, Pc, Qc) * wc;
           } else {
             // w == 1 (no perspective at all) leaves the value as it is.
             field[c] = w_is_one ? value(k) : value(k) * w;
@@ -1429,8 +1558,16 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
       shaded += hn::CountTrue(d, live);
 
       if constexpr (features.discards) live = hn::AndNot(out.discard.m, live);
-      if constexpr (features.writes_sample_mask)
-        live = hn::And(live, hn::RebindMask(d, hn::TestBit(out.sample_mask.v, hn::Set(di, 1))));
+      // The shader's sample mask: bit s keeps sample s (bit 0 with one sample).
+      if constexpr (features.writes_sample_mask) {
+        if (multi) {
+          for (uint32_t s = 0; s < samples; ++s)
+            slive[s] = hn::And(slive[s], hn::RebindMask(d, hn::TestBit(out.sample_mask.v, hn::Set(di, 1 << s))));
+        } else {
+          const int32_t bit = per_sample ? 1 << pass : 1;
+          live = hn::And(live, hn::RebindMask(d, hn::TestBit(out.sample_mask.v, hn::Set(di, bit))));
+        }
+      }
       // Alpha test and chroma key on colour 0, in the API's order.
       if (alpha_on) {
         const uint8_t ac = uint8_t(st.alpha_test.compare);  // Vulkan's order: bits less, equal, greater
@@ -1440,9 +1577,9 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
         const auto a_equal = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, (ac & 2) ? -1 : 0)));
         const auto a_greater = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, (ac & 4) ? -1 : 0)));
         const auto a = out.color[0].w.v;
-        const auto pass = hn::Or(hn::Or(hn::And(hn::Lt(a, alpha_ref), a_less), hn::And(hn::Eq(a, alpha_ref), a_equal)),
-                                 hn::And(hn::Gt(a, alpha_ref), a_greater));
-        const auto failed = hn::AndNot(alpha_always ? hn::Not(hn::FirstN(d, 0)) : pass, live);
+        const auto pass_a = hn::Or(hn::Or(hn::And(hn::Lt(a, alpha_ref), a_less), hn::And(hn::Eq(a, alpha_ref), a_equal)),
+                                   hn::And(hn::Gt(a, alpha_ref), a_greater));
+        const auto failed = hn::AndNot(alpha_always ? hn::Not(hn::FirstN(d, 0)) : pass_a, live);
         alpha_rejected += hn::CountTrue(d, failed);
         live = hn::AndNot(failed, live);
       }
@@ -1460,6 +1597,22 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
         const auto dropped = hn::And(keyed, live);
         chroma_rejected += hn::CountTrue(d, dropped);
         live = hn::AndNot(dropped, live);
+      }
+      // Alpha to coverage: the first floor(a * samples + 0.5) samples stay.
+      if (a2c) {
+        auto a = hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(out.color[0].w.v), out.color[0].w.v), hn::Zero(d)),
+                         hn::Set(d, 1.0f));
+        const auto kept = hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(a, hn::Set(d, float(samples))), hn::Set(d, 0.5f))));
+        if (multi) {
+          for (uint32_t s = 0; s < samples; ++s)
+            slive[s] = hn::And(slive[s], hn::RebindMask(d, hn::Gt(kept, hn::Set(di, int32_t(s)))));
+        } else {
+          live = hn::And(live, hn::RebindMask(d, hn::Gt(kept, hn::Set(di, int32_t(per_sample ? pass : 0)))));
+        }
+      }
+      if (multi) {
+        for (uint32_t s = 0; s < samples; ++s) slive[s] = hn::And(slive[s], live);
+        live = union_of_samples();
       }
       // Fog on every colour output (types.hpp's formulas).
       if (fog_on) {
@@ -1485,44 +1638,58 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
           for (int c = 0; c < 3; ++c) out.color[t][c] = f * out.color[t][c] + g * Float<Lanes>(fog.color[size_t(c)]);
       }
       if constexpr (DL != DepthLayout::kNone) {
-        if (stencil_on && !early_tests) {
-          Float<Lanes> zf = z;
+        // The shader's depth, as the depth range requires, for every sample.
+        auto shader_depth = [&] {
+          Float<Lanes> zf = hn::IfThenZeroElse(hn::IsNaN(out.depth.v), out.depth.v);
+          return Float<Lanes>(hn::Min(hn::Max(zf.v, hn::Zero(d)), hn::Set(d, 1.0f)));
+        };
+        // The late tests and writes of one sample plane.
+        auto late_tests = [&](Float<Lanes> zf, hn::Mask<Lanes> m, size_t at) {
+          if (stencil_on) return stencil_depth(zf, m, at);
           if constexpr (kLateDepth) {
-            zf = hn::IfThenZeroElse(hn::IsNaN(out.depth.v), out.depth.v);
-            zf = hn::Min(hn::Max(zf.v, hn::Zero(d)), hn::Set(d, 1.0f));
-          }
-          live = stencil_depth(zf, live);
-        } else if (!stencil_on && depth_on && late_write) {
-          Float<Lanes> zf = z;
-          if constexpr (kLateDepth) {
-            zf = hn::IfThenZeroElse(hn::IsNaN(out.depth.v), out.depth.v);
-            zf = hn::Min(hn::Max(zf.v, hn::Zero(d)), hn::Set(d, 1.0f));
-            auto pass = depth_pass(zf);
-            rejected += hn::CountTrue(d, hn::AndNot(pass, live));
-            live = hn::And(live, pass);
+            auto pass_d = depth_pass(zf, at);
+            rejected += hn::CountTrue(d, hn::AndNot(pass_d, m));
+            m = hn::And(m, pass_d);
           } else if constexpr (DL == DepthLayout::kD24S8) {
-            depth_pass(zf);  // recomputes zq for the write
+            depth_pass(zf, at);  // recomputes zq for the write
           }
           if (depth_write) {
-            write_depth(zf, live);
+            write_depth(zf, m, at);
             wrote_depth = true;
           }
+          return m;
+        };
+        const bool late = stencil_on ? !early_tests : depth_on && late_write;
+        if (late && multi) {
+          for (uint32_t s = 0; s < samples; ++s) {
+            if (hn::AllFalse(d, slive[s])) continue;
+            slive[s] = late_tests(kLateDepth ? shader_depth() : sample_depth(s), slive[s], index + s * sstride);
+          }
+          live = union_of_samples();
+        } else if (late) {
+          live = late_tests(kLateDepth ? shader_depth() : z, live, index);
         }
       }
       if (hn::AllFalse(d, live)) continue;
-      if (!blends) {
-        for (uint32_t t = 0; t < st.color_count && t < features.color_outputs; ++t)
-          store_color<CL>(tile.color[t], index, out.color[t], live);
-      } else {
-        for (uint32_t t = 0; t < st.color_count && t < features.color_outputs; ++t) {
-          // Dual-source blending reads the second output (one target only).
-          blend_color<CL>(tile.color[t], index, out.color[t], out.color[features.color_outputs > 1 ? 1 : 0],
-                          live, st.blend[t], st.blend_constant, st.logic_op_enable, st.logic_op,
-                          st.encoding[t]);
+      // Colour, into each sample plane its lanes are live in.
+      const uint32_t planes = multi ? samples : 1;
+      for (uint32_t s = 0; s < planes; ++s) {
+        const auto m = multi ? slive[s] : live;
+        if (multi && hn::AllFalse(d, m)) continue;
+        const size_t at = index + (multi ? s * sstride : 0);
+        if (!blends) {
+          for (uint32_t t = 0; t < st.color_count && t < features.color_outputs; ++t)
+            store_color<CL>(tile.color[t], at, out.color[t], m);
+        } else {
+          for (uint32_t t = 0; t < st.color_count && t < features.color_outputs; ++t) {
+            // Dual-source blending reads the second output (one target only).
+            blend_color<CL>(tile.color[t], at, out.color[t], out.color[features.color_outputs > 1 ? 1 : 0], m,
+                            st.blend[t], st.blend_constant, st.logic_op_enable, st.logic_op, st.encoding[t]);
+          }
         }
+        written += hn::CountTrue(d, m);
+        if (blend0) blended += hn::CountTrue(d, m);
       }
-      written += hn::CountTrue(d, live);
-      if (blend0) blended += hn::CountTrue(d, live);
     }
     // Hierarchical depth: refresh the block's bounds where depth was written.
     if (wrote_depth && tile.hiz_max != nullptr) {

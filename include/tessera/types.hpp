@@ -126,6 +126,10 @@ struct TextureDesc {
   uint32_t width = 0;
   uint32_t height = 0;
   Format format = Format::kRGBA8_UNORM;
+  // Samples per pixel: 1, or 2, 4 or 8 for a multisampled render target
+  // (Vulkan's standard sample locations). All attachments of a pass share
+  // it; Device::resolve averages a multisampled texture into a plain one.
+  uint32_t samples = 1;
 };
 
 struct VertexBinding {
@@ -349,6 +353,15 @@ struct PipelineDesc {
   ChromaKey chroma_key{};
   StencilState stencil{};
   Fog fog{};
+  // Multisampling. By default a pass with several samples shades once per
+  // pixel, at its centre (Centroid<> varyings: at a covered sample when the
+  // centre is not), and tests depth and stencil and writes colour per
+  // sample. sample_shading shades every covered sample at its own position.
+  bool sample_shading = false;
+  // Colour 0's alpha a (clamped to [0, 1]) keeps the first
+  // floor(a * samples + 0.5) samples of each fragment, in sample order
+  // (with one sample: a >= 0.5); the fragment's depth write becomes late.
+  bool alpha_to_coverage = false;
 };
 
 struct ColorAttachment {

@@ -20,11 +20,13 @@ TriangleSetup* BinBatch::reserve(uint32_t n) {
   return reinterpret_cast<TriangleSetup*>(setups.data() + size_t(triangle_count) * setup_stride);
 }
 
-bool triangle_touches_tile(const TriangleSetup& tri, int32_t x0, int32_t y0, int32_t size) {
-  // Sample positions of the tile's first and last pixel centres.
-  const int64_t sx0 = int64_t(x0) * kSubpixelScale + kSubpixelHalf;
-  const int64_t sy0 = int64_t(y0) * kSubpixelScale + kSubpixelHalf;
-  const int64_t span = int64_t(size - 1) * kSubpixelScale;
+bool triangle_touches_tile(const TriangleSetup& tri, int32_t x0, int32_t y0, int32_t size, int32_t sample_lo,
+                           int32_t sample_hi) {
+  // The extremes of the tile's sample positions (its pixel centres, with
+  // one sample) along each axis.
+  const int64_t sx0 = int64_t(x0) * kSubpixelScale + sample_lo;
+  const int64_t sy0 = int64_t(y0) * kSubpixelScale + sample_lo;
+  const int64_t span = int64_t(size - 1) * kSubpixelScale + (sample_hi - sample_lo);
   for (int e = 0; e < 3; ++e) {
     const int64_t a = tri.edge_a[e], b = tri.edge_b[e];
     const int64_t best = a * (sx0 + (a > 0 ? span : 0)) + b * (sy0 + (b > 0 ? span : 0)) + tri.edge_c[e];
@@ -56,7 +58,9 @@ void for_each_tile(const TriangleSetup& tri, const TileGrid& grid, const TileDiv
   const bool test_edges = (tx1 - tx0 + 1) * (ty1 - ty0 + 1) > 4;
   for (uint32_t ty = ty0; ty <= ty1; ++ty) {
     for (uint32_t tx = tx0; tx <= tx1; ++tx) {
-      if (test_edges && !triangle_touches_tile(tri, int32_t(tx) * s, int32_t(ty) * s, s)) continue;
+      if (test_edges &&
+          !triangle_touches_tile(tri, int32_t(tx) * s, int32_t(ty) * s, s, grid.sample_lo, grid.sample_hi))
+        continue;
       f(ty * grid.tiles_x + tx);
     }
   }

@@ -16,6 +16,8 @@ namespace tessera::detail {
 struct TileGrid {
   uint32_t tile_size = 64;
   uint32_t tiles_x = 0, tiles_y = 0;
+  // The pass's sample offsets within a pixel (SetupParams::sample_lo/hi).
+  int32_t sample_lo = 128, sample_hi = 128;
   uint32_t count() const { return tiles_x * tiles_y; }
 };
 
@@ -52,6 +54,7 @@ void bin_triangles(BinBatch& batch, const TileGrid& grid);
 
 // Whether a triangle can touch the tile (conservative edge test at the
 // tile's most inside corner sample).
-bool triangle_touches_tile(const TriangleSetup& tri, int32_t x0, int32_t y0, int32_t size);
+bool triangle_touches_tile(const TriangleSetup& tri, int32_t x0, int32_t y0, int32_t size, int32_t sample_lo = 128,
+                           int32_t sample_hi = 128);
 
 }  // namespace tessera::detail

@@ -8,6 +8,16 @@
 
 namespace tessera::detail {
 
+namespace {
+
+// Sample s of a multisampled target: the planes follow one another.
+TargetPlane sample_plane(TargetPlane p, uint32_t s) {
+  p.data += size_t(p.width) * p.height * p.bytes_per_pixel * s;
+  return p;
+}
+
+}  // namespace
+
 void DeviceImpl::run_back_end(PassState& p, const TileGrid& grid, size_t batch_count, bool first_chunk,
                               bool last_chunk) {
   pool.run(grid.count(), [&](uint32_t tile, uint32_t worker) {
@@ -40,29 +50,34 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
   TileStore& ts = tile_stores_[worker];
   ts.begin_tile(x0, y0);
   const auto rx0 = uint32_t(cx0 - x0), ry0 = uint32_t(cy0 - y0), rx1 = uint32_t(cx1 - x0), ry1 = uint32_t(cy1 - y0);
-  for (uint32_t i = 0; i < p.desc.color_count; ++i) {
-    const bool clear = first_chunk && clear_any && p.desc.color[i].clear;
-    if (clear && clear_all) {
-      ts.clear_color(i, p.desc.color[i].clear_color.data());
-    } else {
-      ts.load_color(i, p.color[i]->target_plane());
-      if (clear) ts.clear_color_rect(i, p.desc.color[i].clear_color.data(), rx0, ry0, rx1, ry1);
+  for (uint32_t s = 0; s < p.samples; ++s) {
+    ts.select_sample(s);
+    for (uint32_t i = 0; i < p.desc.color_count; ++i) {
+      const bool clear = first_chunk && clear_any && p.desc.color[i].clear;
+      if (clear && clear_all) {
+        ts.clear_color(i, p.desc.color[i].clear_color.data());
+      } else {
+        ts.load_color(i, sample_plane(p.color[i]->target_plane(), s));
+        if (clear) ts.clear_color_rect(i, p.desc.color[i].clear_color.data(), rx0, ry0, rx1, ry1);
+      }
     }
-  }
-  if (p.depth != nullptr) {
-    TargetPlane stencil = p.depth->stencil_plane();
-    const TargetPlane* sp = p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr;
-    const bool clear = first_chunk && clear_any && p.desc.depth.clear;
-    if (clear && clear_all) {
-      ts.clear_depth(p.desc.depth.clear_depth, p.desc.depth.clear_stencil);
-    } else {
-      ts.load_depth(p.depth->target_plane(), sp);
-      if (clear) ts.clear_depth_rect(p.desc.depth.clear_depth, p.desc.depth.clear_stencil, rx0, ry0, rx1, ry1);
+    if (p.depth != nullptr) {
+      TargetPlane stencil = sample_plane(p.depth->stencil_plane(), s);
+      const TargetPlane* sp = p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr;
+      const bool clear = first_chunk && clear_any && p.desc.depth.clear;
+      if (clear && clear_all) {
+        ts.clear_depth(p.desc.depth.clear_depth, p.desc.depth.clear_stencil);
+      } else {
+        ts.load_depth(sample_plane(p.depth->target_plane(), s), sp);
+        if (clear) ts.clear_depth_rect(p.desc.depth.clear_depth, p.desc.depth.clear_stencil, rx0, ry0, rx1, ry1);
+      }
     }
   }
 
   TileRect rect{x0, y0, grid.tile_size / kBlockSize, grid.tile_size / kBlockSize};
   Block* blocks = block_scratch_[worker].data();
+  SampleScratch& sc = sample_scratch_[worker];
+  const SamplePosition* positions = sample_positions(p.samples);
   WorkerStats& stats = worker_stats_[worker];
   TileBuffers& tile_buffers = ts.buffers();
   RasterCounters counters;
@@ -84,11 +99,13 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
     job.stats = &stats;
     for (uint32_t e = begin; e < end; ++e) {
       const TriangleSetup& tri = batch.triangle(batch.entries[e]);
-      const uint32_t n = rasterize_tile_(tri, rect, hiz, blocks, &counters);
+      const uint32_t n = p.samples == 1 ? rasterize_tile_(tri, rect, hiz, blocks, &counters)
+                                        : rasterize_samples(tri, rect, positions, p.samples, sc, blocks);
       if (n == 0) continue;
       job.tri = &tri;
       job.blocks = blocks;
       job.block_count = n;
+      job.sample_masks = p.samples == 1 ? nullptr : sc.masks.data();
       rec.fragment(job);
     }
   }
@@ -96,12 +113,52 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
 
   // The last chunk's stores bypass the caches: nothing reads the tile again
   // this pass, while an earlier chunk's tile is loaded again by the next.
-  for (uint32_t i = 0; i < p.desc.color_count; ++i) ts.store_color(i, p.color[i]->target_plane(), last_chunk);
-  if (p.depth != nullptr) {
-    TargetPlane stencil = p.depth->stencil_plane();
-    ts.store_depth(p.depth->target_plane(), p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr,
-                   last_chunk);
+  for (uint32_t s = 0; s < p.samples; ++s) {
+    ts.select_sample(s);
+    for (uint32_t i = 0; i < p.desc.color_count; ++i)
+      ts.store_color(i, sample_plane(p.color[i]->target_plane(), s), last_chunk);
+    if (p.depth != nullptr) {
+      TargetPlane stencil = sample_plane(p.depth->stencil_plane(), s);
+      ts.store_depth(sample_plane(p.depth->target_plane(), s),
+                     p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr, last_chunk);
+    }
   }
+}
+
+// Each sample's coverage is the triangle moved by minus the sample's offset
+// from the pixel centre, rasterized at pixel centres: edge E(x + o) =
+// E(x) + A o_x + B o_y, so C grows by A o_x + B o_y (exact integers; the
+// top-left rule folded into C is kept). The rasterizer reads only the
+// setup's edges and bounds (hierarchical depth is off with several
+// samples), so a copy of the fixed part is enough. The per-sample block
+// lists are merged into `out` in order of first appearance, their masks
+// into sc.masks.
+uint32_t DeviceImpl::rasterize_samples(const TriangleSetup& tri, const TileRect& rect,
+                                       const SamplePosition* positions, uint32_t samples, SampleScratch& sc,
+                                       Block* out) {
+  const HizView no_hiz;
+  RasterCounters counters;
+  uint32_t n = 0;
+  for (uint32_t s = 0; s < samples; ++s) {
+    TriangleSetup moved = tri;
+    const int64_t ox = positions[s].x - kSubpixelScale / 2, oy = positions[s].y - kSubpixelScale / 2;
+    for (int i = 0; i < 3; ++i) moved.edge_c[i] += int64_t(tri.edge_a[i]) * ox + int64_t(tri.edge_b[i]) * oy;
+    const uint32_t m = rasterize_tile_(moved, rect, no_hiz, sc.blocks.data(), &counters);
+    for (uint32_t i = 0; i < m; ++i) {
+      const Block& b = sc.blocks[i];
+      int32_t& slot = sc.slot[size_t(b.by) * rect.blocks_x + b.bx];
+      if (slot < 0) {
+        slot = int32_t(n);
+        out[n] = Block{b.bx, b.by, 0};
+        std::fill_n(sc.masks.data() + size_t(n) * samples, samples, uint16_t(0));
+        ++n;
+      }
+      out[slot].mask = uint16_t(out[slot].mask | b.mask);
+      sc.masks[size_t(slot) * samples + s] = b.mask;
+    }
+  }
+  for (uint32_t i = 0; i < n; ++i) sc.slot[size_t(out[i].by) * rect.blocks_x + out[i].bx] = -1;
+  return n;
 }
 
 }  // namespace tessera::detail

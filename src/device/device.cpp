@@ -45,6 +45,7 @@ detail::DeviceImpl::DeviceImpl(const DeviceDesc& d, uint32_t threads, int64_t t)
       store_blocks32_(store_blocks32_for(t)) {
   tile_stores_.resize(threads);
   block_scratch_.resize(threads);
+  sample_scratch_.resize(threads);
   worker_stats_.resize(threads);
 }
 
@@ -111,9 +112,12 @@ Result<Texture> Device::create_texture(const TextureDesc& desc) {
                                                 " is outside 1x1 .. 16384x16384");
   if (desc.format == Format::kUndefined)
     return invalid(ErrorCode::kInvalidArgument, "texture format is undefined");
+  if (!detail::valid_sample_count(desc.samples))
+    return invalid(ErrorCode::kUnsupported, "texture sample count " + std::to_string(desc.samples) +
+                                                " is not supported (1, 2, 4 or 8)");
   detail::TextureResource t;
   t.desc = desc;
-  const size_t pixels = size_t(desc.width) * desc.height;
+  const size_t pixels = size_t(desc.width) * desc.height * desc.samples;
   try {
     t.plane.assign(pixels * bytes_per_pixel(desc.format), 0);
     if (desc.format == Format::kD24_UNORM_S8_UINT) t.stencil.assign(pixels, 0);
@@ -240,9 +244,16 @@ Status Device::begin_pass(const PassDesc& desc) {
   auto check_size = [&](const detail::TextureResource& t) {
     if (w == 0) {
       w = t.desc.width, h = t.desc.height;
+      pass.samples = t.desc.samples;
       return true;
     }
     return t.desc.width == w && t.desc.height == h;
+  };
+  auto check_samples = [&](const detail::TextureResource& t, const std::string& what) -> Status {
+    if (t.desc.samples == pass.samples) return {};
+    return invalid(ErrorCode::kInvalidArgument, what + " has " + std::to_string(t.desc.samples) +
+                                                    " samples per pixel, the pass's first attachment " +
+                                                    std::to_string(pass.samples));
   };
   for (uint32_t i = 0; i < desc.color_count; ++i) {
     auto* t = impl_->textures.get(desc.color[i].texture);
@@ -258,6 +269,7 @@ Status Device::begin_pass(const PassDesc& desc) {
       return invalid(ErrorCode::kUnsupported, "all colour attachments of a pass must share a format");
     pass.color_layout = layout;
     if (!check_size(*t)) return invalid(ErrorCode::kInvalidSize, "attachments differ in size");
+    if (Status s = check_samples(*t, "colour attachment " + std::to_string(i)); !s) return s;
     pass.color[i] = t;
   }
   if (desc.depth.texture.valid()) {
@@ -267,6 +279,7 @@ Status Device::begin_pass(const PassDesc& desc) {
       return invalid(ErrorCode::kInvalidArgument, std::string("depth attachment has format ") +
                                                       to_string(t->desc.format));
     if (!check_size(*t)) return invalid(ErrorCode::kInvalidSize, "attachments differ in size");
+    if (Status s = check_samples(*t, "the depth attachment"); !s) return s;
     pass.depth = t;
     pass.depth_layout = t->desc.format == Format::kD32_FLOAT ? detail::DepthLayout::kD32F
                                                              : detail::DepthLayout::kD24S8;
@@ -415,6 +428,8 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   fs.chroma_key = pipe->desc.chroma_key;
   fs.stencil = pipe->desc.stencil;
   fs.fog = pipe->desc.fog;
+  fs.sample_shading = pipe->desc.sample_shading;
+  fs.alpha_to_coverage = pipe->desc.alpha_to_coverage;
   if (ds.clamp) {
     fs.depth_clamp = true;
     fs.z_min = std::min(pass.depth_range[0], pass.depth_range[1]);
@@ -422,7 +437,8 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   }
   // The kernel that reads the fixed-function state only for draws that use it.
   bool fixed_function = fs.depth_clamp || fs.logic_op_enable || fs.alpha_test.enable || fs.chroma_key.enable ||
-                        fs.stencil.enable || fs.fog.mode != FogMode::kOff;
+                        fs.stencil.enable || fs.fog.mode != FogMode::kOff || fs.alpha_to_coverage ||
+                        pass.samples > 1;
   for (const BlendState& b : fs.blend) fixed_function = fixed_function || b.enable || b.write_mask != kWriteAll;
   rec.fragment = (fixed_function ? pipe->kernels->fragment_ff
                                  : pipe->kernels->fragment)[size_t(pass.color_layout)][size_t(pass.depth_layout)];
@@ -439,6 +455,8 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
       rec.hiz_test = detail::HizView::Test::kNone;
     // Clamped depth is not the vertices' range: no hierarchical rejection.
     if (ds.clamp) rec.hiz_test = detail::HizView::Test::kNone;
+    // Hierarchical bounds are kept for single-sample tiles only.
+    if (pass.samples > 1) rec.hiz_test = detail::HizView::Test::kNone;
   }
   rec.setup.viewport = pass.viewport;
   rec.setup.scissor = pass.scissor;
@@ -446,6 +464,8 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   rec.setup.front_face = pipe->desc.front_face;
   rec.setup.varying_count = info.varying_count;
   rec.setup.interp = info.interp;
+  rec.setup.sample_lo = detail::sample_offset_min(pass.samples);
+  rec.setup.sample_hi = detail::sample_offset_max(pass.samples);
   pass.draws.push_back(std::move(rec));
   return {};
 }
@@ -460,7 +480,7 @@ Status Device::end_pass() {
 Status Device::read_texture(Texture texture, std::span<std::byte> out) const {
   const auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_texture: stale or unknown texture");
-  const size_t pixels = size_t(t->desc.width) * t->desc.height;
+  const size_t pixels = size_t(t->desc.width) * t->desc.height * t->desc.samples;
   const size_t need = pixels * bytes_per_pixel(t->desc.format);
   if (out.size() != need)
     return invalid(ErrorCode::kInvalidSize, "read_texture: needs " + std::to_string(need) + " bytes, got " +
@@ -483,7 +503,7 @@ Status Device::write_texture(Texture texture, std::span<const std::byte> data) {
   if (impl_->pass) return invalid(ErrorCode::kInvalidState, "write_texture: a pass is open");
   auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "write_texture: stale or unknown texture");
-  const size_t pixels = size_t(t->desc.width) * t->desc.height;
+  const size_t pixels = size_t(t->desc.width) * t->desc.height * t->desc.samples;
   const size_t need = pixels * bytes_per_pixel(t->desc.format);
   if (data.size() != need)
     return invalid(ErrorCode::kInvalidSize, "write_texture: needs " + std::to_string(need) + " bytes, got " +
@@ -520,6 +540,8 @@ Status Device::accumulate(AccumOp op, Texture accum, Texture color, float value)
   auto* a = impl_->textures.get(accum);
   auto* c = impl_->textures.get(color);
   if (a == nullptr || c == nullptr) return invalid(ErrorCode::kInvalidHandle, "accumulate: stale or unknown texture");
+  if (a->desc.samples != 1 || c->desc.samples != 1)
+    return invalid(ErrorCode::kInvalidArgument, "accumulate: multisampled textures must be resolved first");
   if (a->desc.format != Format::kRGBA32_FLOAT)
     return invalid(ErrorCode::kInvalidArgument, std::string("accumulate: the accumulation texture is ") +
                                                     to_string(a->desc.format) + "; it must be RGBA32_FLOAT");
@@ -574,9 +596,53 @@ Status Device::accumulate(AccumOp op, Texture accum, Texture color, float value)
   return {};
 }
 
+Status Device::resolve(Texture src, Texture dst) {
+  if (impl_->pass) return invalid(ErrorCode::kInvalidState, "resolve: a pass is open");
+  const auto* a = impl_->textures.get(src);
+  auto* b = impl_->textures.get(dst);
+  if (a == nullptr || b == nullptr) return invalid(ErrorCode::kInvalidHandle, "resolve: stale or unknown texture");
+  if (a->desc.format != b->desc.format || a->desc.width != b->desc.width || a->desc.height != b->desc.height)
+    return invalid(ErrorCode::kInvalidArgument, std::string("resolve: the textures differ (") +
+                                                    to_string(a->desc.format) + " " +
+                                                    size_text(a->desc.width, a->desc.height) + " and " +
+                                                    to_string(b->desc.format) + " " +
+                                                    size_text(b->desc.width, b->desc.height) + ")");
+  if (b->desc.samples != 1)
+    return invalid(ErrorCode::kInvalidArgument, "resolve: the destination must have one sample per pixel");
+  const Format f = a->desc.format;
+  if (f != Format::kRGBA8_UNORM && f != Format::kR8_UNORM && f != Format::kRGBA32_FLOAT)
+    return invalid(ErrorCode::kUnsupported, std::string("resolve: ") + to_string(f) +
+                                                " textures cannot be resolved (colour formats only)");
+  const uint32_t n = a->desc.samples;
+  const size_t pixels = size_t(a->desc.width) * a->desc.height;
+  if (f == Format::kRGBA32_FLOAT) {
+    const float* in = reinterpret_cast<const float*>(a->plane.data());
+    float* out = reinterpret_cast<float*>(b->plane.data());
+    const float scale = 1.0f / float(n);
+    for (size_t i = 0; i < pixels * 4; ++i) {
+      float sum = 0.0f;
+      for (uint32_t s = 0; s < n; ++s) sum += in[s * pixels * 4 + i];
+      out[i] = sum * scale;
+    }
+  } else {
+    // UNORM bytes: the mean of the stored values, rounded half up.
+    const size_t bytes = pixels * bytes_per_pixel(f);
+    const uint8_t* in = a->plane.data();
+    uint8_t* out = b->plane.data();
+    for (size_t i = 0; i < bytes; ++i) {
+      uint32_t sum = 0;
+      for (uint32_t s = 0; s < n; ++s) sum += in[s * bytes + i];
+      out[i] = uint8_t((sum + n / 2) / n);
+    }
+  }
+  return {};
+}
+
 Result<Image> Device::read_image(Texture texture) const {
   const auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_image: stale or unknown texture");
+  if (t->desc.samples != 1)
+    return invalid(ErrorCode::kInvalidArgument, "read_image: the texture is multisampled; resolve it first");
   if (t->desc.format != Format::kRGBA8_UNORM && t->desc.format != Format::kR8_UNORM)
     return invalid(ErrorCode::kInvalidArgument, std::string("read_image: texture has format ") +
                                                     to_string(t->desc.format) +

@@ -121,6 +121,7 @@ struct DrawRecord {
 struct PassState {
   PassDesc desc;
   uint32_t width = 0, height = 0;
+  uint32_t samples = 1;  // of every attachment
   ColorLayout color_layout = ColorLayout::kRGBA8;
   DepthLayout depth_layout = DepthLayout::kNone;
   TextureResource* color[kMaxColorTargets] = {};
@@ -187,6 +188,17 @@ class DeviceImpl {
   std::vector<BinBatch> bins_;
   std::vector<TileStore> tile_stores_;
   std::vector<CacheAlignedVector<Block>> block_scratch_;
+  // Multisampled passes, per worker: each sample's blocks, their merged
+  // per-sample masks (FragmentJob::sample_masks), and per block of the tile
+  // its place in the merged list (-1: none yet).
+  struct SampleScratch {
+    CacheAlignedVector<Block> blocks;
+    std::vector<uint16_t> masks;
+    std::vector<int32_t> slot;
+  };
+  std::vector<SampleScratch> sample_scratch_;
+  uint32_t rasterize_samples(const TriangleSetup& tri, const TileRect& rect, const SamplePosition* positions,
+                             uint32_t samples, SampleScratch& sc, Block* out);
   std::vector<WorkerStats> worker_stats_;
 };
 

@@ -29,6 +29,7 @@ uint32_t choose_tile_size(const PassState& pass, uint32_t requested) {
     bytes += pass.color_layout == ColorLayout::kR8 ? 1 : pass.color_layout == ColorLayout::kRGBA32F ? 16 : 4;
   if (pass.depth_layout == DepthLayout::kD32F) bytes += 4;
   if (pass.depth_layout == DepthLayout::kD24S8) bytes += 5;
+  bytes *= pass.samples;  // so that a tile of 8 samples fits the budget too
   uint32_t size = 128;
   while (size > 16 && size * size * bytes > kTileCacheBudget) size /= 2;
   return size;
@@ -47,14 +48,25 @@ Status DeviceImpl::execute_pass() {
   grid.tile_size = tile_size;
   grid.tiles_x = (p.width + tile_size - 1) / tile_size;
   grid.tiles_y = (p.height + tile_size - 1) / tile_size;
+  grid.sample_lo = sample_offset_min(p.samples);
+  grid.sample_hi = sample_offset_max(p.samples);
   TileLayout layout;
   layout.color_count = p.desc.color_count;
   layout.color_bytes = p.color_layout == ColorLayout::kR8 ? 1 : p.color_layout == ColorLayout::kRGBA32F ? 16 : 4;
   layout.depth = p.depth_layout;
   layout.tile_size = tile_size;
+  layout.samples = p.samples;
   layout.store_blocks32 = store_blocks32_;
   for (auto& ts : tile_stores_) ts.prepare(layout);
-  for (auto& b : block_scratch_) b.resize(size_t(tile_size / kBlockSize) * (tile_size / kBlockSize));
+  const size_t tile_blocks = size_t(tile_size / kBlockSize) * (tile_size / kBlockSize);
+  for (auto& b : block_scratch_) b.resize(tile_blocks);
+  if (p.samples > 1) {
+    for (auto& sc : sample_scratch_) {
+      sc.blocks.resize(tile_blocks);
+      sc.masks.resize(tile_blocks * p.samples);
+      sc.slot.assign(tile_blocks, -1);
+    }
+  }
 
   if (Status s = shade_vertices(p); !s) return s;
 

@@ -124,8 +124,10 @@ uint32_t pack_rgba8(const float rgba[4]) {
 
 void TileStore::prepare(const TileLayout& layout) {
   layout_ = layout;
-  const size_t pixels = size_t(layout.tile_size) * layout.tile_size;
-  const size_t blocks = pixels / kBlockPixels;
+  sample_ = 0;
+  const size_t plane_pixels = size_t(layout.tile_size) * layout.tile_size;
+  const size_t pixels = plane_pixels * layout.samples;  // every sample plane
+  const size_t blocks = plane_pixels / kBlockPixels;
   for (uint32_t t = 0; t < layout.color_count; ++t) {
     size_t words = (pixels * layout.color_bytes + 3) / 4;
     if (color_[t].size() < words) color_[t].resize(words);
@@ -140,13 +142,16 @@ void TileStore::prepare(const TileLayout& layout) {
   }
   buffers_ = TileBuffers{};
   buffers_.blocks_x = buffers_.blocks_y = layout.tile_size / kBlockSize;
+  buffers_.samples = layout.samples;
+  buffers_.sample_stride = plane_pixels;
   for (uint32_t t = 0; t < layout.color_count; ++t) buffers_.color[t] = color_[t].data();
   if (layout.depth == DepthLayout::kD32F) buffers_.depth32 = reinterpret_cast<float*>(depth_.data());
   if (layout.depth == DepthLayout::kD24S8) {
     buffers_.depth24 = depth_.data();
     buffers_.stencil = stencil_.data();
   }
-  if (layout.depth != DepthLayout::kNone) {
+  // Hierarchical depth bounds cover one sample per pixel only.
+  if (layout.depth != DepthLayout::kNone && layout.samples == 1) {
     buffers_.hiz_max = hiz_max_.data();
     buffers_.hiz_min = hiz_min_.data();
   }
@@ -160,13 +165,13 @@ void TileStore::begin_tile(int32_t x0, int32_t y0) {
 void TileStore::clear_color(uint32_t target, const float rgba[4]) {
   const size_t pixels = size_t(layout_.tile_size) * layout_.tile_size;
   if (layout_.color_bytes == 16) {
-    float* p = reinterpret_cast<float*>(color_[target].data());
+    float* p = reinterpret_cast<float*>(color_plane(target));
     for (size_t b = 0; b < pixels / kBlockPixels; ++b)
       for (int ch = 0; ch < 4; ++ch) std::fill_n(p + b * 64 + ch * 16, 16, rgba[ch]);
   } else if (layout_.color_bytes == 4) {
-    std::fill_n(color_[target].data(), pixels, pack_rgba8(rgba));
+    std::fill_n(color_plane(target), pixels, pack_rgba8(rgba));
   } else {
-    std::memset(color_[target].data(), int(pack_rgba8(rgba) & 0xFF), pixels);
+    std::memset(color_plane(target), int(pack_rgba8(rgba) & 0xFF), pixels);
   }
 }
 
@@ -175,13 +180,14 @@ void TileStore::clear_depth(float depth, uint8_t stencil) {
   const size_t blocks = pixels / kBlockPixels;
   float d = std::clamp(depth, 0.0f, 1.0f);
   if (layout_.depth == DepthLayout::kD32F) {
-    std::fill_n(buffers_.depth32, pixels, d);
+    std::fill_n(reinterpret_cast<float*>(depth_plane()), pixels, d);
   } else if (layout_.depth == DepthLayout::kD24S8) {
     const uint32_t q = quantize_d24(d);
-    std::fill_n(buffers_.depth24, pixels, q);
-    std::memset(buffers_.stencil, stencil, pixels);
+    std::fill_n(depth_plane(), pixels, q);
+    std::memset(stencil_plane(), stencil, pixels);
     d = float(q) / 16777215.0f;
   }
+  if (layout_.samples > 1) return;
   std::fill_n(hiz_max_.data(), blocks, d);
   std::fill_n(hiz_min_.data(), blocks, d);
 }
@@ -194,12 +200,12 @@ void TileStore::clear_color_rect(uint32_t target, const float rgba[4], uint32_t 
     for (uint32_t x = x0; x < x1; ++x) {
       const size_t i = tile_index(x, y, blocks_x);
       if (layout_.color_bytes == 16) {
-        float* p = reinterpret_cast<float*>(color_[target].data()) + (i & ~size_t(15)) * 4 + (i & 15);
+        float* p = reinterpret_cast<float*>(color_plane(target)) + (i & ~size_t(15)) * 4 + (i & 15);
         for (int ch = 0; ch < 4; ++ch) p[ch * 16] = rgba[ch];
       } else if (layout_.color_bytes == 4) {
-        color_[target][i] = packed;
+        color_plane(target)[i] = packed;
       } else {
-        reinterpret_cast<uint8_t*>(color_[target].data())[i] = uint8_t(packed & 0xFF);
+        reinterpret_cast<uint8_t*>(color_plane(target))[i] = uint8_t(packed & 0xFF);
       }
     }
   }
@@ -214,10 +220,10 @@ void TileStore::clear_depth_rect(float depth, uint8_t stencil, uint32_t x0, uint
     for (uint32_t x = x0; x < x1; ++x) {
       const size_t i = tile_index(x, y, blocks_x);
       if (layout_.depth == DepthLayout::kD32F) {
-        buffers_.depth32[i] = d;
+        reinterpret_cast<float*>(depth_plane())[i] = d;
       } else if (layout_.depth == DepthLayout::kD24S8) {
-        buffers_.depth24[i] = q;
-        buffers_.stencil[i] = stencil;
+        depth_plane()[i] = q;
+        stencil_plane()[i] = stencil;
       }
     }
   }
@@ -226,25 +232,25 @@ void TileStore::clear_depth_rect(float depth, uint8_t stencil, uint32_t x0, uint
 
 void TileStore::load_color(uint32_t target, const TargetPlane& plane) {
   if (layout_.color_bytes == 16) {
-    copy_float_tile<false>(reinterpret_cast<float*>(color_[target].data()), plane, buffers_.x0,
+    copy_float_tile<false>(reinterpret_cast<float*>(color_plane(target)), plane, buffers_.x0,
                            buffers_.y0, layout_.tile_size);
   } else if (layout_.color_bytes == 4) {
-    copy_tile<uint32_t, false>(color_[target].data(), plane, buffers_.x0, buffers_.y0, layout_.tile_size);
+    copy_tile<uint32_t, false>(color_plane(target), plane, buffers_.x0, buffers_.y0, layout_.tile_size);
   } else {
-    copy_tile<uint8_t, false>(reinterpret_cast<uint8_t*>(color_[target].data()), plane, buffers_.x0,
+    copy_tile<uint8_t, false>(reinterpret_cast<uint8_t*>(color_plane(target)), plane, buffers_.x0,
                               buffers_.y0, layout_.tile_size);
   }
 }
 
 void TileStore::store_color(uint32_t target, const TargetPlane& plane, bool stream) const {
   if (layout_.color_bytes == 16) {
-    copy_float_tile<true>(reinterpret_cast<float*>(const_cast<uint32_t*>(color_[target].data())), plane,
+    copy_float_tile<true>(reinterpret_cast<float*>(color_plane(target)), plane,
                           buffers_.x0, buffers_.y0, layout_.tile_size);
   } else if (layout_.color_bytes == 4) {
-    copy_tile<uint32_t, true>(const_cast<uint32_t*>(color_[target].data()), plane, buffers_.x0,
+    copy_tile<uint32_t, true>(color_plane(target), plane, buffers_.x0,
                               buffers_.y0, layout_.tile_size, layout_.store_blocks32, stream);
   } else {
-    copy_tile<uint8_t, true>(reinterpret_cast<uint8_t*>(const_cast<uint32_t*>(color_[target].data())),
+    copy_tile<uint8_t, true>(reinterpret_cast<uint8_t*>(color_plane(target)),
                              plane, buffers_.x0, buffers_.y0, layout_.tile_size);
   }
 }
@@ -253,29 +259,30 @@ void TileStore::load_depth(const TargetPlane& depth, const TargetPlane* stencil)
   // Pixels of the tile beyond the target keep the far value, so they never
   // hold the hierarchical bounds back.
   const size_t pixels = size_t(layout_.tile_size) * layout_.tile_size;
-  std::fill_n(depth_.data(), pixels, layout_.depth == DepthLayout::kD32F ? 0x3F800000u : 0xFFFFFFu);
-  copy_tile<uint32_t, false>(depth_.data(), depth, buffers_.x0, buffers_.y0, layout_.tile_size);
+  std::fill_n(depth_plane(), pixels, layout_.depth == DepthLayout::kD32F ? 0x3F800000u : 0xFFFFFFu);
+  copy_tile<uint32_t, false>(depth_plane(), depth, buffers_.x0, buffers_.y0, layout_.tile_size);
   if (stencil != nullptr && layout_.depth == DepthLayout::kD24S8)
-    copy_tile<uint8_t, false>(stencil_.data(), *stencil, buffers_.x0, buffers_.y0, layout_.tile_size);
+    copy_tile<uint8_t, false>(stencil_plane(), *stencil, buffers_.x0, buffers_.y0, layout_.tile_size);
   refresh_hiz();
 }
 
 void TileStore::store_depth(const TargetPlane& depth, const TargetPlane* stencil, bool stream) const {
-  copy_tile<uint32_t, true>(const_cast<uint32_t*>(depth_.data()), depth, buffers_.x0, buffers_.y0,
+  copy_tile<uint32_t, true>(depth_plane(), depth, buffers_.x0, buffers_.y0,
                             layout_.tile_size, layout_.store_blocks32, stream);
   if (stencil != nullptr && layout_.depth == DepthLayout::kD24S8)
-    copy_tile<uint8_t, true>(const_cast<uint8_t*>(stencil_.data()), *stencil, buffers_.x0,
+    copy_tile<uint8_t, true>(stencil_plane(), *stencil, buffers_.x0,
                              buffers_.y0, layout_.tile_size);
 }
 
 void TileStore::refresh_hiz() {
+  if (layout_.samples > 1) return;
   const size_t blocks = size_t(layout_.tile_size) * layout_.tile_size / kBlockPixels;
   for (size_t b = 0; b < blocks; ++b) {
     float lo = 0, hi = 0;
     for (int l = 0; l < kBlockPixels; ++l) {
       float v = layout_.depth == DepthLayout::kD32F
-                    ? buffers_.depth32[b * kBlockPixels + l]
-                    : float(buffers_.depth24[b * kBlockPixels + l]) / 16777215.0f;
+                    ? reinterpret_cast<float*>(depth_plane())[b * kBlockPixels + l]
+                    : float(depth_plane()[b * kBlockPixels + l]) / 16777215.0f;
       if (l == 0 || v < lo) lo = v;
       if (l == 0 || v > hi) hi = v;
     }

@@ -26,6 +26,7 @@ struct TileLayout {
   uint32_t color_bytes = 4;  // per pixel (1, 4 or 16), shared by all colour targets of a pass
   DepthLayout depth = DepthLayout::kNone;
   uint32_t tile_size = 64;
+  uint32_t samples = 1;  // sample planes per buffer (contract.hpp)
   // Whole blocks of 32-bit planes go out through this (SIMD) when set.
   StoreBlocks32Fn store_blocks32 = nullptr;
 };
@@ -38,6 +39,10 @@ class alignas(kCacheLine) TileStore {
 
   // Points the buffers at the tile with origin (x0, y0).
   void begin_tile(int32_t x0, int32_t y0);
+  // The sample plane the clears, loads and stores below act on (0 until
+  // changed; prepare() resets it). Hierarchical depth is kept for
+  // single-sample tiles only.
+  void select_sample(uint32_t s) { sample_ = s; }
   void clear_color(uint32_t target, const float rgba[4]);
   void clear_depth(float depth, uint8_t stencil);
   // The same inside [x0, x1) x [y0, y1), in pixels from the tile's origin.
@@ -53,8 +58,17 @@ class alignas(kCacheLine) TileStore {
 
  private:
   void refresh_hiz();
+  // Sample plane sample_ of each buffer (the buffers stay logically const
+  // for the stores, which only read them).
+  size_t plane_pixels() const { return size_t(layout_.tile_size) * layout_.tile_size; }
+  uint32_t* color_plane(uint32_t t) const {
+    return const_cast<uint32_t*>(color_[t].data()) + plane_pixels() * sample_ * layout_.color_bytes / 4;
+  }
+  uint32_t* depth_plane() const { return const_cast<uint32_t*>(depth_.data()) + plane_pixels() * sample_; }
+  uint8_t* stencil_plane() const { return const_cast<uint8_t*>(stencil_.data()) + plane_pixels() * sample_; }
 
   TileLayout layout_;
+  uint32_t sample_ = 0;
   CacheAlignedVector<uint32_t> color_[kMaxColorTargets];  // sized in bytes / 4, rounded up
   CacheAlignedVector<uint32_t> depth_;
   CacheAlignedVector<uint8_t> stencil_;

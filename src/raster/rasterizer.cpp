@@ -33,9 +33,10 @@ constexpr int64_t kBlockSpan = kSubpixelScale * (kBlockSize - 1);  // first to l
 constexpr int64_t k32BitLimit = int64_t(1) << 31;
 
 // Sample position of pixel p in 1/256 pixel units: the pixel's origin plus
-// the sample's offset from the table (contract.hpp; one sample for now).
-constexpr int64_t sample_pos(int64_t p) { return p * kSubpixelScale + kSamplePositions[0].x; }
-constexpr int64_t sample_pos_y(int64_t p) { return p * kSubpixelScale + kSamplePositions[0].y; }
+// the centre sample's offset (contract.hpp; other samples are the triangle
+// moved by their offset from the centre, see the back end).
+constexpr int64_t sample_pos(int64_t p) { return p * kSubpixelScale + kSamplePositions1[0].x; }
+constexpr int64_t sample_pos_y(int64_t p) { return p * kSubpixelScale + kSamplePositions1[0].y; }
 
 // Lanes of a block whose column (row) lies in [a, b), for a, b in 0..4.
 constexpr std::array<std::array<uint16_t, 5>, 5> axis_masks(const uint8_t (&coord)[16]) {

@@ -70,13 +70,15 @@ void SetupTriangles(const SetupGroup& g, const SetupParams& params, std::byte* o
     const auto x1 = hn::IfThenElse(swap_i, X[2], X[1]), x2 = hn::IfThenElse(swap_i, X[1], X[2]);
     const auto y1 = hn::IfThenElse(swap_i, Y[2], Y[1]), y2 = hn::IfThenElse(swap_i, Y[1], Y[2]);
     const auto area2 = hn::Abs(area_signed);
-    // Pixel bounds: ceil((min - 128) / 256) and floor((max - 128) / 256) + 1.
+    // Pixel bounds: ceil((min - hi) / 256) and floor((max - lo) / 256) + 1,
+    // with lo = hi = 128 (the centre) for one sample (triangle_setup.cpp).
     const auto min_x = hn::Min(hn::Min(X[0], X[1]), X[2]), max_x = hn::Max(hn::Max(X[0], X[1]), X[2]);
     const auto min_y = hn::Min(hn::Min(Y[0], Y[1]), Y[2]), max_y = hn::Max(hn::Max(Y[0], Y[1]), Y[2]);
-    const auto px0 = hn::ShiftRight<kSubpixelBits>(hn::Add(min_x, hn::Set(di, kSubpixelHalf - 1)));
-    const auto py0 = hn::ShiftRight<kSubpixelBits>(hn::Add(min_y, hn::Set(di, kSubpixelHalf - 1)));
-    const auto px1 = hn::Add(hn::ShiftRight<kSubpixelBits>(hn::Sub(max_x, hn::Set(di, kSubpixelHalf))), hn::Set(di, 1));
-    const auto py1 = hn::Add(hn::ShiftRight<kSubpixelBits>(hn::Sub(max_y, hn::Set(di, kSubpixelHalf))), hn::Set(di, 1));
+    const auto round_up = hn::Set(di, int32_t(kSubpixelScale - 1) - params.sample_hi), lo = hn::Set(di, params.sample_lo);
+    const auto px0 = hn::ShiftRight<kSubpixelBits>(hn::Add(min_x, round_up));
+    const auto py0 = hn::ShiftRight<kSubpixelBits>(hn::Add(min_y, round_up));
+    const auto px1 = hn::Add(hn::ShiftRight<kSubpixelBits>(hn::Sub(max_x, lo)), hn::Set(di, 1));
+    const auto py1 = hn::Add(hn::ShiftRight<kSubpixelBits>(hn::Sub(max_y, lo)), hn::Set(di, 1));
     const auto sx0 = hn::Set(di, params.scissor.x0), sy0 = hn::Set(di, params.scissor.y0);
     const auto sx1 = hn::Set(di, params.scissor.x1), sy1 = hn::Set(di, params.scissor.y1);
     const auto scissored = hn::Or(hn::Or(hn::Lt(px0, sx0), hn::Lt(py0, sy0)), hn::Or(hn::Gt(px1, sx1), hn::Gt(py1, sy1)));
@@ -95,9 +97,9 @@ void SetupTriangles(const SetupGroup& g, const SetupParams& params, std::byte* o
       const auto top_left = hn::Or(hn::Gt(ea[e], zero), hn::And(hn::Eq(ea[e], zero), hn::Gt(eb[e], zero)));
       flags = hn::Or(flags, hn::IfThenElseZero(top_left, hn::Set(di, int32_t(kTriangleTopLeftEdge0 << e))));
     }
-    // Exact barycentrics need 2 * area + 768 * (|A| + |B|) < 2^31 for edges
-    // 0 and 2 (contract.hpp): always so here, where 2 * area < 2^29 and
-    // |A|, |B| < 2^15.
+    // Exact barycentrics need 2 * area + (768 + sample span) * (|A| + |B|)
+    // < 2^31 for edges 0 and 2 (contract.hpp; the span is under 256): always
+    // so here, where 2 * area < 2^29 and |A|, |B| < 2^15.
     flags = hn::Or(flags, hn::Set(di, int32_t(kTriangleExactBarycentrics)));
     // What each lane's triangle becomes, in setup_edges' order of tests.
     const auto result = hn::IfThenElse(
@@ -204,6 +206,7 @@ void SetupTriangles(const SetupGroup& g, const SetupParams& params, std::byte* o
           write(v0, v1, v2, offset);
           break;
         case Interp::kSmooth:
+        case Interp::kCentroid:
           write(hn::Mul(v0, iw0), hn::Mul(v1, iw1), hn::Mul(v2, iw2), offset);
           break;
       }

@@ -84,14 +84,16 @@ SetupResult setup_edges(const int32_t xs[3], const int32_t ys[3], const SetupPar
     y[i] = ys[order[i]];
   }
 
-  // Bounds: pixel px is a candidate when its centre px * 256 + 128 lies in
-  // [min x, max x]; then clipped to the scissor.
+  // Bounds: pixel px is a candidate when one of its samples, px * 256 plus
+  // an offset in [sample_lo, sample_hi] (the centre, 128, with one sample),
+  // may lie in [min x, max x]; then clipped to the scissor.
   int32_t min_x = std::min({x[0], x[1], x[2]}), max_x = std::max({x[0], x[1], x[2]});
   int32_t min_y = std::min({y[0], y[1], y[2]}), max_y = std::max({y[0], y[1], y[2]});
-  int64_t px0 = -floor_div(-(int64_t(min_x) - kSubpixelHalf), kSubpixelScale);
-  int64_t px1 = floor_div(int64_t(max_x) - kSubpixelHalf, kSubpixelScale) + 1;
-  int64_t py0 = -floor_div(-(int64_t(min_y) - kSubpixelHalf), kSubpixelScale);
-  int64_t py1 = floor_div(int64_t(max_y) - kSubpixelHalf, kSubpixelScale) + 1;
+  const int64_t lo = params.sample_lo, hi = params.sample_hi;
+  int64_t px0 = -floor_div(-(int64_t(min_x) - hi), kSubpixelScale);
+  int64_t px1 = floor_div(int64_t(max_x) - lo, kSubpixelScale) + 1;
+  int64_t py0 = -floor_div(-(int64_t(min_y) - hi), kSubpixelScale);
+  int64_t py1 = floor_div(int64_t(max_y) - lo, kSubpixelScale) + 1;
   const bool scissored = px0 < params.scissor.x0 || py0 < params.scissor.y0 || px1 > params.scissor.x1 ||
                          py1 > params.scissor.y1;
   px0 = std::max<int64_t>(px0, params.scissor.x0);
@@ -117,8 +119,8 @@ SetupResult setup_edges(const int32_t xs[3], const int32_t ys[3], const SetupPar
     if (top_left) flags |= kTriangleTopLeftEdge0 << i;
   }
   // Exact barycentrics when the edge values of every block touching the
-  // triangle fit 32 bits (contract.hpp).
-  constexpr int64_t kSpan = 3 * kSubpixelScale;
+  // triangle fit 32 bits (contract.hpp), at every sample of the block.
+  const int64_t kSpan = 3 * kSubpixelScale + (hi - lo);
   const int64_t limit = int64_t(1) << 31;
   auto edge_span = [&](int e) {
     return kSpan * (std::abs(int64_t(out->edge_a[e])) + std::abs(int64_t(out->edge_b[e])));
@@ -160,6 +162,7 @@ void setup_interpolants(const WinVertex v_in[3], bool swapped, const SetupParams
         values[k] = interpolant(v[0]->varyings[k], v[1]->varyings[k], v[2]->varyings[k]);
         break;
       case Interp::kSmooth:
+      case Interp::kCentroid:
         values[k] = interpolant(v[0]->varyings[k] * v[0]->inv_w, v[1]->varyings[k] * v[1]->inv_w,
                                 v[2]->varyings[k] * v[2]->inv_w);
         break;

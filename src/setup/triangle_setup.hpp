@@ -46,6 +46,10 @@ struct SetupParams {
   FrontFace front_face = FrontFace::kCounterClockwise;
   uint32_t varying_count = 0;
   const Interp* interp = nullptr;
+  // The smallest and largest sample offset within a pixel, either axis, in
+  // 1/256 pixel (contract.hpp's table): pixel bounds take every pixel one of
+  // whose samples may be inside, and exact barycentrics allow for the span.
+  int32_t sample_lo = 128, sample_hi = 128;
 };
 
 enum class SetupResult : uint8_t { kEmitted, kCulledFace, kCulledZeroArea, kCulledScissor };

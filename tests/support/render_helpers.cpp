@@ -39,7 +39,8 @@ Rendered render(Device& device, const TargetSpec& target, std::span<const DrawSp
   Rendered out;
   std::vector<Texture> colors;
   for (uint32_t i = 0; i < target.color_count; ++i) {
-    auto t = device.create_texture({.width = target.width, .height = target.height, .format = target.color});
+    auto t = device.create_texture(
+        {.width = target.width, .height = target.height, .format = target.color, .samples = target.samples});
     if (!t) {
       ADD_FAILURE() << "create_texture: " << t.error().message;
       return out;
@@ -48,7 +49,8 @@ Rendered render(Device& device, const TargetSpec& target, std::span<const DrawSp
   }
   Texture depth{};
   if (target.depth != Format::kUndefined) {
-    auto t = device.create_texture({.width = target.width, .height = target.height, .format = target.depth});
+    auto t = device.create_texture(
+        {.width = target.width, .height = target.height, .format = target.depth, .samples = target.samples});
     if (!t) {
       ADD_FAILURE() << "create_texture: " << t.error().message;
       return out;
@@ -113,13 +115,13 @@ Rendered render(Device& device, const TargetSpec& target, std::span<const DrawSp
   out.stats = device.stats();
   const size_t bpp = bytes_per_pixel(target.color);
   for (Texture t : colors) {
-    std::vector<std::byte> px(size_t(target.width) * target.height * bpp);
+    std::vector<std::byte> px(size_t(target.width) * target.height * target.samples * bpp);
     if (Status s = device.read_texture(t, px); !s) return fail("read_texture", s.error());
     out.color.push_back(std::move(px));
     (void)device.destroy(t);
   }
   if (depth.valid()) {
-    out.depth.resize(size_t(target.width) * target.height * 4);
+    out.depth.resize(size_t(target.width) * target.height * target.samples * 4);
     if (Status s = device.read_texture(depth, out.depth); !s) return fail("read_texture", s.error());
     (void)device.destroy(depth);
   }

@@ -35,6 +35,7 @@ struct TargetSpec {
   float clear_depth = 1.0f;
   Viewport viewport{};
   Scissor scissor{};
+  uint32_t samples = 1;  // every attachment; read back with all its samples
 };
 
 struct Rendered {

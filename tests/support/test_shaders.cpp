@@ -227,6 +227,52 @@ struct DualColor {
   }
 };
 
+// Multisampling probes.
+struct CentroidProbe {
+  using Uniforms = TestUniforms;
+  static constexpr ShaderFeatures kFeatures{.color_outputs = 2};
+  template <class D>
+  using Attributes = PosColor<D>;
+  template <class D>
+  struct Varyings {
+    Vec4<D> smooth;
+    Centroid<Vec4<D>> centroid;
+  };
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
+    out.smooth = in.color;
+    out.centroid = in.color;
+    return u.mvp * in.pos;
+  }
+  template <class D>
+  static FragmentOut<D, 2> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
+    FragmentOut<D, 2> out;
+    out.color[0] = in.smooth;
+    out.color[1] = in.centroid;
+    return out;
+  }
+};
+
+struct FragCoord : Solid {
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>& frag, const Varyings<D>&, const Uniforms&) {
+    FragmentOut<D> out;
+    out.color[0] = Vec4<D>(frag.frag_coord.x, frag.frag_coord.y, frag.frag_coord.z, Float<D>(1.0f));
+    return out;
+  }
+};
+
+struct SampleBits : Solid {
+  static constexpr ShaderFeatures kFeatures{.writes_sample_mask = true};
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>&, const Uniforms& u) {
+    FragmentOut<D> out;
+    out.color[0] = Vec4<D>(u.color);
+    out.sample_mask = Int<D>(int32_t(u.params.x));
+    return out;
+  }
+};
+
 }  // namespace tessera::test::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -242,3 +288,6 @@ TESSERA_REGISTER_SHADER(tessera::test, Funcs)
 TESSERA_REGISTER_SHADER(tessera::test, SampleMask)
 TESSERA_REGISTER_SHADER(tessera::test, Solid)
 TESSERA_REGISTER_SHADER(tessera::test, DualColor)
+TESSERA_REGISTER_SHADER(tessera::test, CentroidProbe)
+TESSERA_REGISTER_SHADER(tessera::test, FragCoord)
+TESSERA_REGISTER_SHADER(tessera::test, SampleBits)

@@ -43,5 +43,12 @@ Program Solid_program();
 // Attributes {Vec4 pos, Vec4 color, Vec4 color1}; two outputs, both flat:
 // color and color1.
 Program DualColor_program();
+// Multisampling. Attributes {Vec4 pos, Vec4 value}; two outputs: value
+// smooth and value Centroid<> (RGBA32F targets).
+Program CentroidProbe_program();
+// Attributes {Vec4 pos}; out (frag_coord.x, frag_coord.y, frag_coord.z, 1).
+Program FragCoord_program();
+// Attributes {Vec4 pos}; uniform colour, sample mask int(params.x).
+Program SampleBits_program();
 
 }  // namespace tessera::test

@@ -4,6 +4,7 @@
 // Target-independent; nothing here depends on the SIMD width.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -11,7 +12,9 @@
 
 namespace tessera::detail {
 
-enum class Interp : uint8_t { kSmooth, kFlat, kNoPerspective };
+// kCentroid: perspective-correct like kSmooth, evaluated (with several
+// samples) at a covered sample when the pixel centre is not covered.
+enum class Interp : uint8_t { kSmooth, kFlat, kNoPerspective, kCentroid };
 
 // The pixel layout of a tile buffer: 4 x 4 blocks, block-major, and inside
 // a block four 2 x 2 quads, quad-major. Lane l of a 16-pixel block is pixel
@@ -24,13 +27,39 @@ inline constexpr uint8_t kBlockLaneY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 
 
 // RGBA32F tiles keep each block's 16 pixels as four planes of 16 floats
 // (r, g, b, a), so a step of N lanes stores one vector per channel.
-// Sample positions within a pixel in 1/256 pixel units. Coverage is a mask
-// over this table and depth is stored per sample; with one sample, it sits
-// at the pixel centre. MSAA extends the table, not the rasterizer.
+//
+// Sample positions within a pixel in 1/256 pixel units, from the pixel's
+// top-left corner: Vulkan's standard locations (also Direct3D's). With one
+// sample it sits at the pixel centre. A multisampled tile holds one plane
+// per sample, each in the block layout above; sample s of a triangle is
+// rasterized as the triangle moved by the sample's offset from the centre,
+// so the rasterizer itself only ever samples pixel centres.
 struct SamplePosition {
   int32_t x, y;
 };
-inline constexpr SamplePosition kSamplePositions[1] = {{128, 128}};
+inline constexpr uint32_t kMaxSamples = 8;
+inline constexpr SamplePosition kSamplePositions1[1] = {{128, 128}};
+inline constexpr SamplePosition kSamplePositions2[2] = {{192, 192}, {64, 64}};
+inline constexpr SamplePosition kSamplePositions4[4] = {{96, 32}, {224, 96}, {32, 160}, {160, 224}};
+inline constexpr SamplePosition kSamplePositions8[8] = {{144, 80}, {112, 176}, {208, 144}, {80, 48},
+                                                        {48, 208}, {16, 112},  {176, 240}, {240, 16}};
+inline constexpr bool valid_sample_count(uint32_t n) { return n == 1 || n == 2 || n == 4 || n == 8; }
+// The table for a valid sample count.
+inline constexpr const SamplePosition* sample_positions(uint32_t samples) {
+  return samples == 8 ? kSamplePositions8 : samples == 4 ? kSamplePositions4 : samples == 2 ? kSamplePositions2
+                                                                                         : kSamplePositions1;
+}
+// The smallest and largest offset of the table, over both axes.
+inline constexpr int32_t sample_offset_min(uint32_t samples) {
+  int32_t m = 256;
+  for (uint32_t s = 0; s < samples; ++s) m = std::min({m, sample_positions(samples)[s].x, sample_positions(samples)[s].y});
+  return m;
+}
+inline constexpr int32_t sample_offset_max(uint32_t samples) {
+  int32_t m = 0;
+  for (uint32_t s = 0; s < samples; ++s) m = std::max({m, sample_positions(samples)[s].x, sample_positions(samples)[s].y});
+  return m;
+}
 
 enum class ColorLayout : uint8_t { kRGBA8, kR8, kRGBA32F, kCount };
 
@@ -140,11 +169,15 @@ struct Block {
 struct TileBuffers {
   int32_t x0 = 0, y0 = 0;        // tile origin in pixels
   uint32_t blocks_x = 0, blocks_y = 0;
+  // Samples per pixel; sample s of every buffer below starts s * sample_stride
+  // pixels (elements of the plane's type, in the block layout) after sample 0.
+  uint32_t samples = 1;
+  size_t sample_stride = 0;
   void* color[kMaxColorTargets] = {};  // uint32_t RGBA8, uint8_t R8, or 4 float planes per block
   float* depth32 = nullptr;      // D32F
   uint32_t* depth24 = nullptr;   // D24: 24-bit unsigned in a 32-bit lane
   uint8_t* stencil = nullptr;
-  float* hiz_max = nullptr;      // per block, over its depth samples
+  float* hiz_max = nullptr;      // per block, over its depth samples (single-sample tiles only)
   float* hiz_min = nullptr;
 };
 
@@ -172,6 +205,11 @@ struct FragmentState {
   float z_min = 0.0f, z_max = 1.0f;
   // UNORM depth in the 24-bit layout: 2^bits - 1 (D24 or D16).
   float depth_unorm_max = 16777215.0f;
+  // Multisampling (tiles with more than one sample): shade once per sample
+  // instead of once per pixel; and turn colour 0's alpha into a mask of the
+  // first round(alpha * samples) samples.
+  bool sample_shading = false;
+  bool alpha_to_coverage = false;
 };
 
 // One per worker, on its own cache line: workers update theirs constantly.
@@ -195,6 +233,10 @@ struct FragmentJob {
   const TriangleSetup* tri = nullptr;
   const Block* blocks = nullptr;
   uint32_t block_count = 0;
+  // Multisampled tiles: tile->samples masks per block, sample-major within
+  // the block (mask of sample s of block i at [i * samples + s]); each
+  // Block's own mask is their union.
+  const uint16_t* sample_masks = nullptr;
   TileBuffers* tile = nullptr;
   const std::byte* uniforms = nullptr;
   const FragmentState* state = nullptr;
