@@ -229,6 +229,40 @@ TEST(Blend, EveryFactorAndOpMatchesTheReference) {
   }
 }
 
+// The forms the kernel blends as straight-line code (blend_fast_form:
+// SrcAlpha or One over OneMinusSrcAlpha or One, added, colour and alpha
+// chosen apart) give the reference's bytes too; with any channel masked
+// they take the general path, also checked.
+TEST(Blend, StraightLineFormsMatchTheReference) {
+  const Format f = Format::kRGBA8_UNORM;
+  Rng rng(0xFA57);
+  const Cells cells = make_cells(rng, true);
+  const std::vector<std::byte> before = random_target(rng, f);
+  const Color constant{0, 0, 0, 0};
+  const BlendFactor srcs[] = {BlendFactor::kSrcAlpha, BlendFactor::kOne};
+  const BlendFactor dsts[] = {BlendFactor::kOneMinusSrcAlpha, BlendFactor::kOne};
+  for (SimdTarget simd : runnable_targets()) {
+    Blender blender = Blender::make(simd, f, cells);
+    for (int form = 0; form < 32; ++form) {
+      BlendState bs;
+      bs.enable = true;
+      bs.src_color = srcs[form & 1];
+      bs.dst_color = dsts[(form >> 1) & 1];
+      bs.src_alpha = srcs[(form >> 2) & 1];
+      bs.dst_alpha = dsts[(form >> 3) & 1];
+      if (form & 16) bs.write_mask = kWriteR | kWriteG | kWriteB;
+      EXPECT_EQ(detail::blend_fast_form(bs, true) != 0, (form & 16) == 0);
+      const std::vector<std::byte> got = blender.draw(bs, constant, before);
+      for (size_t i = 0; i < size_t(kSize) * kSize; ++i) {
+        std::byte want[4];
+        const uint32_t cell = cell_of(uint32_t(i % kSize), uint32_t(i / kSize));
+        expected_pixel(bs, f, cells.src[cell], cells.src1[cell], before, i, constant, want);
+        ASSERT_EQ(std::memcmp(got.data() + 4 * i, want, 4), 0) << to_string(simd) << " form " << form << " pixel " << i;
+      }
+    }
+  }
+}
+
 // Every logic op on the UNORM targets, on the bytes a store would write and
 // the old ones, with write masks; float targets ignore logic ops (and
 // blend as the state says, here not at all).

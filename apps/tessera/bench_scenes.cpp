@@ -109,6 +109,26 @@ class FillGouraud : public GeometryScene {
   }
 };
 
+// Not in SCENES.md: fill_blend's quads and blending (alpha 128, src x
+// srcAlpha + dst x (1 - srcAlpha) on all four channels) with fill_flat's
+// colour c_k instead of the texel times c_k.
+class FillBlendFlat : public GeometryScene {
+ public:
+  FillBlendFlat() {
+    for (int k = 0; k < 8; ++k) {
+      const float z = 0.5f - 0.05f * float(k);
+      Vertex c[4] = {colored(-1, -1, z, k), colored(1, -1, z, k), colored(1, 1, z, k), colored(-1, 1, z, k)};
+      for (Vertex& v : c) v.a = 128.0f / 255.0f;
+      add_quad(&vertices_, c);
+    }
+    pipeline_.blend[0] = {.enable = true,
+                          .src_color = BlendFactor::kSrcAlpha,
+                          .dst_color = BlendFactor::kOneMinusSrcAlpha,
+                          .src_alpha = BlendFactor::kSrcAlpha,
+                          .dst_alpha = BlendFactor::kOneMinusSrcAlpha};
+  }
+};
+
 class DepthComplexity : public GeometryScene {
  public:
   DepthComplexity() {
@@ -161,6 +181,7 @@ const std::vector<BenchSceneInfo>& bench_scenes() {
       {"fill_tex_nearest", RateUnit::kMpixels, false, "textures", kFillFragments},
       {"fill_tex_bilinear", RateUnit::kMpixels, false, "textures", kFillFragments},
       {"fill_blend", RateUnit::kMpixels, false, "textures and blending", kFillFragments},
+      {"fill_blend_flat", RateUnit::kMpixels, true, "", kFillFragments},
       {"depth_complexity", RateUnit::kFrames, true, "", 0},
       {"landscape_nearest", RateUnit::kFrames, false, "textures", 0},
       {"landscape_bilinear", RateUnit::kFrames, false, "textures", 0},
@@ -174,6 +195,7 @@ const std::vector<BenchSceneInfo>& bench_scenes() {
 std::unique_ptr<BenchScene> make_bench_scene(const std::string& name) {
   if (name == "fill_flat") return std::make_unique<FillFlat>();
   if (name == "fill_gouraud") return std::make_unique<FillGouraud>();
+  if (name == "fill_blend_flat") return std::make_unique<FillBlendFlat>();
   if (name == "depth_complexity") return std::make_unique<DepthComplexity>();
   if (name == "many_tris") return std::make_unique<ManyTris>();
   return nullptr;

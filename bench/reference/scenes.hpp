@@ -216,6 +216,10 @@ inline const std::vector<SceneDesc>& scenes() {
        Filter::kBilinear, 1, false, false, false, fill_flat_mesh, identity},
       {"fill_blend", RateUnit::kMpixels, kFillFragments, Shading::kTextureTimesColor, Filter::kBilinear, 1,
        false, true, false, fill_blend_mesh, identity},
+      // Ours, not SCENES.md's: fill_blend with the flat colour c_k instead
+      // of the texel times it, so blending is measured before textures exist.
+      {"fill_blend_flat", RateUnit::kMpixels, kFillFragments, Shading::kColor, Filter::kNearest, 1, false,
+       true, false, fill_blend_mesh, identity},
       {"depth_complexity", RateUnit::kFrames, 0, Shading::kColor, Filter::kNearest, 1, true, false, false,
        depth_complexity_mesh, identity},
       {"landscape_nearest", RateUnit::kFrames, 0, Shading::kTexture, Filter::kNearest, 1, true, false, false,

@@ -1030,7 +1030,7 @@ HWY_INLINE V apply_logic_op(LogicOp op, V s, V d) {
 }
 
 // Blending and colour write masks (types.hpp's BlendState) for N lanes of
-// a target: the target's colour is read (UNORM bytes as b / 255), the
+// a target: the target's colour is read (UNORM bytes as b * kInv255), the
 // shader's colour and the constant are clamped to [0, 1] on UNORM targets
 // (NaN to 0), each channel becomes op(src * sf, dst * df), and the result
 // is stored as store_color would store it, channels outside the write
@@ -1055,25 +1055,27 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
   for (int c = 0; c < 4; ++c) {
     s[c] = kUnorm ? clamp01(src_in[c].v) : src_in[c].v;
     s1[c] = kUnorm ? clamp01(src1_in[c].v) : src1_in[c].v;
-    k[c] = hn::Set(d, kUnorm ? std::fmin(std::fmax(std::isnan(constant[c]) ? 0.0f : constant[c], 0.0f), 1.0f)
-                             : constant[c]);
+    const float kc = constant[c];
+    k[c] = hn::Set(d, !kUnorm ? kc : !(kc > 0.0f) ? 0.0f : kc > 1.0f ? 1.0f : kc);  // NaN to 0
   }
   hn::Vec<decltype(di)> old_packed;
   float* fplanes = nullptr;
   if constexpr (CL == ColorLayout::kRGBA8) {
     old_packed = hn::LoadU(di, static_cast<const int32_t*>(plane) + index);
-    const V inv = hn::Set(d, 255.0f);
-    dst[0] = hn::Div(hn::ConvertTo(d, hn::And(old_packed, hn::Set(di, 0xFF))), inv);
-    dst[1] = hn::Div(hn::ConvertTo(d, hn::And(hn::ShiftRight<8>(old_packed), hn::Set(di, 0xFF))), inv);
-    dst[2] = hn::Div(hn::ConvertTo(d, hn::And(hn::ShiftRight<16>(old_packed), hn::Set(di, 0xFF))), inv);
-    dst[3] = hn::Div(hn::ConvertTo(d, hn::And(hn::ShiftRight<24>(old_packed), hn::Set(di, 0xFF))), inv);
+    // b * fl(1 / 255), as unorm8_to_float (blend.cpp) reads a byte.
+    const V inv = hn::Set(d, kInv255);
+    const auto byte = hn::Set(di, 0xFF);
+    dst[0] = hn::Mul(hn::ConvertTo(d, hn::And(old_packed, byte)), inv);
+    dst[1] = hn::Mul(hn::ConvertTo(d, hn::And(hn::ShiftRight<8>(old_packed), byte)), inv);
+    dst[2] = hn::Mul(hn::ConvertTo(d, hn::And(hn::ShiftRight<16>(old_packed), byte)), inv);
+    dst[3] = hn::Mul(hn::ConvertTo(d, hn::And(hn::ShiftRight<24>(old_packed), byte)), inv);
   } else if constexpr (CL == ColorLayout::kR8) {
     constexpr size_t N = hn::MaxLanes(d);
     HWY_ALIGN int32_t bytes[N];
     const uint8_t* p = static_cast<const uint8_t*>(plane) + index;
     for (size_t i = 0; i < N; ++i) bytes[i] = p[i];
     old_packed = hn::Load(di, bytes);
-    dst[0] = hn::Div(hn::ConvertTo(d, old_packed), hn::Set(d, 255.0f));
+    dst[0] = hn::Mul(hn::ConvertTo(d, old_packed), hn::Set(d, kInv255));
     dst[1] = dst[2] = zero;  // R8 reads as (r, 0, 0, 1)
     dst[3] = one;
   } else {
@@ -1156,6 +1158,60 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
       for (size_t i = 0; i < N; ++i) p[i] = uint8_t(v[i]);
     }
   }
+}
+
+// blend_color's result for the forms FragmentState::blend_fast covers
+// (contract.hpp), as straight-line code: the same float operations in the
+// same order (a factor of One is no multiply: s * 1 == s), so the same bits.
+HWY_INLINE void blend_fast_rgba8(void* plane, size_t index, const tessera::HWY_NAMESPACE::Vec4<Lanes>& src,
+                                 hn::Mask<Lanes> live, uint8_t form) {
+  const Lanes d;
+  const hn::RebindToSigned<Lanes> di;
+  using V = hn::Vec<Lanes>;
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  // Clamp to [0, 1], NaN to 0 (x86 max returns its second operand for NaN).
+  auto clamp01 = [&](V x) {
+#if HWY_ARCH_X86
+    return hn::Min(hn::Max(x, zero), one);
+#else
+    return hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(x), x), zero), one);
+#endif
+  };
+  int32_t* p = static_cast<int32_t*>(plane) + index;
+  const auto old = hn::LoadU(di, p);
+  const V a = clamp01(src.w.v), inv_a = hn::Sub(one, a);
+  const V inv255 = hn::Set(d, kInv255);
+  const auto byte = hn::Set(di, 0xFF);
+  // Channel c of one stored pixel per lane, as a byte, and back.
+  auto unpack = [&](int c) {
+    switch (c) {
+      case 0: return hn::And(old, byte);
+      case 1: return hn::And(hn::ShiftRight<8>(old), byte);
+      case 2: return hn::And(hn::ShiftRight<16>(old), byte);
+      default: return hn::And(hn::ShiftRight<24>(old), byte);
+    }
+  };
+  auto place = [&](int c, hn::Vec<decltype(di)> q) {
+    switch (c) {
+      case 0: return q;
+      case 1: return hn::ShiftLeft<8>(q);
+      case 2: return hn::ShiftLeft<16>(q);
+      default: return hn::ShiftLeft<24>(q);
+    }
+  };
+  hn::Vec<decltype(di)> packed = hn::Zero(di);
+  for (int c = 0; c < 4; ++c) {
+    const bool src_one = (form & (c == 3 ? kBlendFastAlphaSrcOne : kBlendFastColorSrcOne)) != 0;
+    const bool dst_one = (form & (c == 3 ? kBlendFastAlphaDstOne : kBlendFastColorDstOne)) != 0;
+    const V s = c == 3 ? a : clamp01(src[c].v);
+    const V dv = hn::Mul(hn::ConvertTo(d, unpack(c)), inv255);
+    const V x = src_one ? s : hn::Mul(s, a);
+    const V y = dst_one ? dv : hn::Mul(dv, inv_a);
+    // Finite inputs in [0, 1]: the sum is never NaN.
+    const V r = hn::Min(hn::Max(hn::Add(x, y), zero), one);
+    packed = hn::Or(packed, place(c, hn::ConvertTo(di, hn::Add(hn::Mul(r, hn::Set(d, 255.0f)), hn::Set(d, 0.5f)))));
+  }
+  hn::StoreU(hn::IfThenElse(hn::RebindMask(di, live), packed, old), di, p);
 }
 
 // Fragment kernel: for each block a triangle covers in a tile, N lanes per
@@ -1682,6 +1738,12 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
             store_color<CL>(tile.color[t], at, out.color[t], m);
         } else {
           for (uint32_t t = 0; t < st.color_count && t < features.color_outputs; ++t) {
+            if constexpr (CL == ColorLayout::kRGBA8) {
+              if (st.blend_fast[t] != 0) {
+                blend_fast_rgba8(tile.color[t], at, out.color[t], m, st.blend_fast[t]);
+                continue;
+              }
+            }
             // Dual-source blending reads the second output (one target only).
             blend_color<CL>(tile.color[t], at, out.color[t], out.color[features.color_outputs > 1 ? 1 : 0], m,
                             st.blend[t], st.blend_constant, st.logic_op_enable, st.logic_op, st.encoding[t]);

@@ -421,6 +421,10 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   // Logic ops apply to UNORM targets only, as in Vulkan.
   fs.logic_op_enable = pipe->desc.logic_op_enable && pass.color_layout != detail::ColorLayout::kRGBA32F;
   fs.logic_op = pipe->desc.logic_op;
+  for (uint32_t t = 0; t < kMaxColorTargets; ++t)
+    fs.blend_fast[t] = detail::blend_fast_form(fs.blend[t], pass.color_layout == detail::ColorLayout::kRGBA8 &&
+                                                                fs.encoding[t] == detail::TargetEncoding::kNone &&
+                                                                !fs.logic_op_enable);
   fs.alpha_test = pipe->desc.alpha_test;
   rec.depth_bias = pass.depth != nullptr && ds.bias.enable &&
                    (ds.bias.constant != 0.0f || ds.bias.slope != 0.0f);

@@ -10,7 +10,7 @@ float clamp_unit(float x) {
   return x < 0.0f ? 0.0f : x > 1.0f ? 1.0f : x;
 }
 
-float unorm8_to_float(uint8_t b) { return float(b) / 255.0f; }
+float unorm8_to_float(uint8_t b) { return float(b) * kInv255; }
 
 uint8_t float_to_unorm8(float x) { return uint8_t(int32_t(clamp_unit(x) * 255.0f + 0.5f)); }
 
@@ -103,6 +103,21 @@ bool uses_dual_source(const BlendState& b) {
   const bool color = b.color_op != BlendOp::kMin && b.color_op != BlendOp::kMax;
   const bool alpha = b.alpha_op != BlendOp::kMin && b.alpha_op != BlendOp::kMax;
   return (color && (dual(b.src_color) || dual(b.dst_color))) || (alpha && (dual(b.src_alpha) || dual(b.dst_alpha)));
+}
+
+uint8_t blend_fast_form(const BlendState& b, bool rgba8_plain) {
+  if (!rgba8_plain || !b.enable || b.write_mask != kWriteAll || b.color_op != BlendOp::kAdd ||
+      b.alpha_op != BlendOp::kAdd)
+    return 0;
+  auto src = [](BlendFactor f) { return f == BlendFactor::kOne || f == BlendFactor::kSrcAlpha; };
+  auto dst = [](BlendFactor f) { return f == BlendFactor::kOne || f == BlendFactor::kOneMinusSrcAlpha; };
+  if (!src(b.src_color) || !dst(b.dst_color) || !src(b.src_alpha) || !dst(b.dst_alpha)) return 0;
+  uint8_t form = kBlendFast;
+  if (b.src_color == BlendFactor::kOne) form |= kBlendFastColorSrcOne;
+  if (b.dst_color == BlendFactor::kOne) form |= kBlendFastColorDstOne;
+  if (b.src_alpha == BlendFactor::kOne) form |= kBlendFastAlphaSrcOne;
+  if (b.dst_alpha == BlendFactor::kOne) form |= kBlendFastAlphaDstOne;
+  return form;
 }
 
 }  // namespace tessera::detail

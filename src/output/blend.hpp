@@ -6,13 +6,14 @@
 
 #include <cstdint>
 
+#include "tessera/detail/contract.hpp"
 #include "tessera/types.hpp"
 
 namespace tessera::detail {
 
 // [0, 1] with NaN as 0.
 float clamp_unit(float x);
-// A UNORM byte to [0, 1]: b / 255, correctly rounded.
+// A UNORM byte to [0, 1]: b * kInv255 (contract.hpp), as blending reads it.
 float unorm8_to_float(uint8_t b);
 // [0, 1] to a UNORM byte: clamp (NaN to 0), x * 255 + 0.5, truncate: round
 // half up, within half a step of the exact value.
@@ -31,5 +32,9 @@ uint32_t logic_op_reference(LogicOp op, uint32_t s, uint32_t d);
 
 // Whether the state uses the shader's second output.
 bool uses_dual_source(const BlendState& b);
+// FragmentState::blend_fast (contract.hpp) for a target, 0 when the state
+// is not one of the forms it covers; `rgba8_plain`: the target is RGBA8
+// with no encoding and no logic op applies.
+uint8_t blend_fast_form(const BlendState& b, bool rgba8_plain);
 
 }  // namespace tessera::detail

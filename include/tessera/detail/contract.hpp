@@ -63,6 +63,10 @@ inline constexpr int32_t sample_offset_max(uint32_t samples) {
 
 enum class ColorLayout : uint8_t { kRGBA8, kR8, kRGBA32F, kCount };
 
+// A UNORM8 byte b reads as b * kInv255 (the float nearest 1/255): within an
+// ulp of b / 255, exact at 0 and 255, one multiply instead of a division.
+inline constexpr float kInv255 = 1.0f / 255.0f;
+
 // How a colour target's format differs from its tile layout's plain
 // values, applied by blend_color on every write (shader.hpp): sRGB encodes
 // linear colour (and blending decodes the stored value first), RGB565
@@ -193,6 +197,9 @@ struct FragmentState {
   BlendState blend[kMaxColorTargets] = {};
   float blend_constant[4] = {};
   TargetEncoding encoding[kMaxColorTargets] = {};
+  // Per target: nonzero when its blending is one of the common forms the
+  // kernel runs as straight-line code (blend_fast_rgba8 in shader.hpp).
+  uint8_t blend_fast[kMaxColorTargets] = {};
   bool logic_op_enable = false;
   LogicOp logic_op = LogicOp::kCopy;
   AlphaTest alpha_test{};
@@ -211,6 +218,13 @@ struct FragmentState {
   bool sample_shading = false;
   bool alpha_to_coverage = false;
 };
+
+// FragmentState::blend_fast: kBlendFast, plus which factors are One
+// rather than SrcAlpha (source) or OneMinusSrcAlpha (destination), for the
+// colour and the alpha channels. Add on both, every channel written, no
+// logic op, an RGBA8 target with no encoding.
+inline constexpr uint8_t kBlendFast = 1, kBlendFastColorSrcOne = 2, kBlendFastColorDstOne = 4,
+                         kBlendFastAlphaSrcOne = 8, kBlendFastAlphaDstOne = 16;
 
 // One per worker, on its own cache line: workers update theirs constantly.
 struct alignas(64) WorkerStats {
