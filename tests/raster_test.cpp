@@ -893,5 +893,44 @@ TEST(HierarchicalDepth, NeverChangesThePerPixelResult) {
   }
 }
 
+// Line and point primitives are front-facing, whatever way the quads that
+// draw them wind; lines and points of the polygon modes face as their
+// polygon does (Solid draws front red, back blue).
+TEST(Facing, LinesAndPointsFaceAsTheirPrimitive) {
+  auto dev = Device::create({.threads = 1});
+  ASSERT_TRUE(dev.ok());
+  constexpr uint32_t kW = 32;
+  const uint32_t red = 0xFF0000FFu, blue = 0xFFFF0000u;
+  auto count = [](const std::vector<uint32_t>& px, uint32_t c) { return std::count(px.begin(), px.end(), c); };
+  // Segments and points in every direction.
+  std::vector<Point> lines = {{4, 4}, {28, 6}, {28, 10}, {4, 8}, {10, 30}, {12, 2}, {20, 2}, {18, 30}};
+  for (Topology topo : {Topology::kLineList, Topology::kPointList}) {
+    DrawSpec d = solid_draw(lines, kW, kW);
+    d.pipeline.topology = topo;
+    d.pipeline.point_size = 3.0f;
+    d.uniforms.params.x = 1.0f;
+    TargetSpec ts{.width = kW, .height = kW};
+    const auto px = to_pixels(render(*dev, ts, std::span(&d, 1)), kW, kW);
+    EXPECT_GT(count(px, red), 20) << int(topo);
+    EXPECT_EQ(count(px, blue), 0) << int(topo);
+  }
+  // One triangle each way round: counter-clockwise as the target shows it
+  // (y down) is front, as for filled triangles.
+  const std::vector<Point> ccw = {{4, 4}, {4, 28}, {28, 4}}, cw = {{4, 4}, {28, 4}, {4, 28}};
+  for (PolygonMode mode : {PolygonMode::kLine, PolygonMode::kPoint}) {
+    for (int k = 0; k < 2; ++k) {
+      DrawSpec d = solid_draw(k == 0 ? ccw : cw, kW, kW);
+      d.pipeline.polygon_mode = mode;
+      d.pipeline.point_size = 3.0f;
+      d.uniforms.params.x = 1.0f;
+      TargetSpec ts{.width = kW, .height = kW};
+      const auto px = to_pixels(render(*dev, ts, std::span(&d, 1)), kW, kW);
+      const uint32_t want = k == 0 ? red : blue, other = k == 0 ? blue : red;
+      EXPECT_GT(count(px, want), 8) << int(mode) << " " << k;
+      EXPECT_EQ(count(px, other), 0) << int(mode) << " " << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tessera::test

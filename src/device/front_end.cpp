@@ -256,17 +256,29 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
       emitted = true;
     }
   };
-  auto emit_line = [&](const WinVertex& a, const WinVertex& b, const float* provoking) {
+  // The quads of lines and points face as their primitive does: front for
+  // line and point primitives, the polygon's way in the line and point
+  // polygon modes (so two-sided stencil and front_facing see it), whatever
+  // way the quad's own triangles wind.
+  auto emit_quad = [&](const WinVertex q[6], const float* provoking, bool front) {
+    for (int h = 0; h < 2; ++h) {
+      TriangleSetup* tri = out.next_triangle();
+      if (setup_triangle(q + 3 * h, rec.setup, false, provoking, tri) != SetupResult::kEmitted) continue;
+      tri->flags = front ? tri->flags | kTriangleFrontFacing : tri->flags & ~kTriangleFrontFacing;
+      if (rec.depth_bias && triangles) apply_depth_bias(tri, pd.depth.bias, rec.float_depth);
+      out.commit_triangle();
+      emitted = true;
+    }
+  };
+  auto emit_line = [&](const WinVertex& a, const WinVertex& b, const float* provoking, bool front = true) {
     WinVertex q[6];
     line_quad(a, b, q);
-    emit(q, false, provoking);
-    emit(q + 3, false, provoking);
+    emit_quad(q, provoking, front);
   };
-  auto emit_point = [&](const WinVertex& v, const float* provoking) {
+  auto emit_point = [&](const WinVertex& v, const float* provoking, bool front = true) {
     WinVertex q[6];
     point_quad(v, pd.point_size, q);
-    emit(q, false, provoking);
-    emit(q + 3, false, provoking);
+    emit_quad(q, provoking, front);
   };
   // A polygon of n window vertices (a fan) as the polygon mode draws it;
   // culling uses its first triangle, which has the polygon's orientation.
@@ -278,12 +290,13 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
       }
       return;
     }
-    if (cull_triangle(w, rec.setup) != SetupResult::kEmitted) return;
+    bool front = true;
+    if (cull_triangle(w, rec.setup, &front) != SetupResult::kEmitted) return;
     for (int k = 0; k < n; ++k) {
       if (pd.polygon_mode == PolygonMode::kLine) {
-        emit_line(w[k], w[(k + 1) % n], provoking);
+        emit_line(w[k], w[(k + 1) % n], provoking, front);
       } else {
-        emit_point(w[k], provoking);
+        emit_point(w[k], provoking, front);
       }
     }
   };

@@ -51,7 +51,7 @@ bool face_culled(bool front, Cull cull) {
 
 }  // namespace
 
-SetupResult cull_triangle(const WinVertex v[3], const SetupParams& params) {
+SetupResult cull_triangle(const WinVertex v[3], const SetupParams& params, bool* front) {
   int32_t xs[3], ys[3];
   for (int i = 0; i < 3; ++i) {
     xs[i] = snap(v[i].x);
@@ -59,8 +59,9 @@ SetupResult cull_triangle(const WinVertex v[3], const SetupParams& params) {
   }
   int64_t area2 = signed_area2(xs, ys);
   if (area2 == 0) return SetupResult::kCulledZeroArea;
-  return face_culled(is_front(area2, params.front_face), params.cull) ? SetupResult::kCulledFace
-                                                                     : SetupResult::kEmitted;
+  const bool is_front_face = is_front(area2, params.front_face);
+  if (front != nullptr) *front = is_front_face;
+  return face_culled(is_front_face, params.cull) ? SetupResult::kCulledFace : SetupResult::kEmitted;
 }
 
 SetupResult setup_edges(const int32_t xs[3], const int32_t ys[3], const SetupParams& params, bool cull,

@@ -83,8 +83,8 @@ void setup_interpolants(const WinVertex v[3], bool swapped, const SetupParams& p
 int32_t snap_coordinate(float v);
 
 // Face culling alone, for triangles drawn as lines or points: kEmitted when
-// the triangle is kept.
-SetupResult cull_triangle(const WinVertex v[3], const SetupParams& params);
+// the triangle is kept; `front` (if set) receives its facing.
+SetupResult cull_triangle(const WinVertex v[3], const SetupParams& params, bool* front = nullptr);
 
 // Bytes of one TriangleSetup with its interpolants, rounded up so that
 // records laid end to end keep TriangleSetup's alignment.
