@@ -113,6 +113,41 @@ TEST(Fog, TableIsIndexedByWindowDepth) {
                 "table");
 }
 
+// Per-vertex fog: the factors at the quad's left (w = 1) and right (w = 4)
+// vertices, interpolated perspective-correctly, which for exp fog is not
+// the per-pixel factor of the interpolated distance.
+TEST(Fog, PerVertexInterpolatesTheVertexFactors) {
+  const auto v = quad(1.0f, 4.0f, 0.0f, 0.0f);
+  auto interpolated = [](double f_left, double f_right, uint32_t x) {
+    const double s = (x + 0.5) / kW, wl = 1.0, wr = 4.0;
+    return (f_left / wl * (1 - s) + f_right / wr * s) / (1 / wl * (1 - s) + 1 / wr * s);
+  };
+  Fog fog{.mode = FogMode::kExp, .color = kFogColor, .density = 0.6f, .per_vertex = true};
+  const auto per_vertex = render_fog(fog, v);
+  expect_fogged(per_vertex, [&](uint32_t x) { return interpolated(std::exp(-0.6), std::exp(-2.4), x); },
+                "exp per vertex");
+  fog.per_vertex = false;
+  const auto per_pixel = render_fog(fog, v);
+  int most = 0;
+  for (size_t i = 0; i < per_pixel.size(); ++i)
+    most = std::max(most, std::abs(int(per_pixel[i]) - int(per_vertex[i])));
+  EXPECT_GT(most, 4) << "exp fog per vertex should differ visibly from per pixel";
+  // Linear fog clamps at each vertex first: start and end both inside the
+  // quad's distances, so the vertex factors are 1 and 0.
+  const Fog linear{.mode = FogMode::kLinear, .color = kFogColor, .start = 1.5f, .end = 3.5f, .per_vertex = true};
+  expect_fogged(render_fog(linear, v), [&](uint32_t x) { return interpolated(1.0, 0.0, x); }, "linear per vertex");
+  // Table fog from the vertices' window depths.
+  Rng rng(65);
+  Fog table{.mode = FogMode::kTable, .color = kFogColor, .per_vertex = true};
+  for (float& f : table.table) f = float(rng.uniform(0, 1));
+  expect_fogged(render_fog(table, quad(1.0f, 1.0f, -1.0f, 1.0f)),
+                [&](uint32_t x) {
+                  const double s = (x + 0.5) / kW;
+                  return table.table[0] * (1 - s) + table.table[63] * s;
+                },
+                "table per vertex");
+}
+
 TEST(Fog, BadStateIsRefused) {
   auto dev = Device::create({.threads = 1});
   ASSERT_TRUE(dev.ok());

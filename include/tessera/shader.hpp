@@ -1256,13 +1256,52 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
   const auto& uniforms = *reinterpret_cast<const typename T::Uniforms*>(job.uniforms);
   const bool bary = (tri.flags & kTriangleExactBarycentrics) != 0;
   const uint32_t count = 2 + tri.varying_count;  // z, 1/w, then the varyings
-  float c0[2 + kMaxVaryingComponents], c1[2 + kMaxVaryingComponents], c2[2 + kMaxVaryingComponents];
-  double slope_x[2 + kMaxVaryingComponents], slope_y[2 + kMaxVaryingComponents];
+  // The fog factor (types.hpp) at distance c = w_clip, or window depth zz
+  // for the table; unclamped.
+  auto fog_factor = [&](Float<Lanes> c, Float<Lanes> zz) {
+    const Fog& fog = st.fog;
+    if (fog.mode == FogMode::kTable) {
+      const auto pos = hn::Mul(zz.v, hn::Set(d, 63.0f));
+      const auto i = hn::Min(hn::ConvertTo(di, hn::Floor(pos)), hn::Set(di, 62));
+      const auto t = hn::Sub(pos, hn::ConvertTo(d, i));
+      const auto a = hn::GatherIndex(d, fog.table.data(), i);
+      const auto b = hn::GatherIndex(d, fog.table.data(), hn::Add(i, hn::Set(di, 1)));
+      return Float<Lanes>(hn::Add(a, hn::Mul(hn::Sub(b, a), t)));
+    }
+    if (fog.mode == FogMode::kLinear) return (Float<Lanes>(fog.end) - c) * Float<Lanes>(1.0f / (fog.end - fog.start));
+    Float<Lanes> x = Float<Lanes>(fog.density) * c;
+    if (fog.mode == FogMode::kExp2) x = x * x;
+    return tessera::HWY_NAMESPACE::exp(-x);
+  };
+  // Per-vertex fog: the factor at each vertex (clamped), over w, as one
+  // more perspective-correct interpolant after the varyings.
+  const bool fog_vertex = kFixedFunction && st.fog.mode != FogMode::kOff && st.fog.per_vertex;
+  Interpolant fog_interp{};
+  if (fog_vertex) {
+    HWY_ALIGN float vc[hn::MaxLanes(d)] = {}, vz[hn::MaxLanes(d)] = {}, vf[hn::MaxLanes(d)];
+    const float iw[3] = {tri.inv_w.f0, tri.inv_w.f0 + tri.inv_w.d1, tri.inv_w.f0 + tri.inv_w.d2};
+    const float zv[3] = {tri.z.f0, tri.z.f0 + tri.z.d1, tri.z.f0 + tri.z.d2};
+    for (int i = 0; i < 3; ++i) {
+      vc[i] = 1.0f / iw[i];
+      vz[i] = std::fmin(std::fmax(zv[i], 0.0f), 1.0f);
+    }
+    auto f = fog_factor(Float<Lanes>(hn::Load(d, vc)), Float<Lanes>(hn::Load(d, vz))).v;
+    f = hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(f), f), hn::Zero(d)), hn::Set(d, 1.0f));
+    hn::Store(f, d, vf);
+    const float g0 = vf[0] * iw[0];
+    fog_interp = Interpolant{g0, vf[1] * iw[1] - g0, vf[2] * iw[2] - g0};
+  }
+  const uint32_t interpolants = count + (fog_vertex ? 1 : 0);
+  const Interpolant* vin = tri.varyings();
+  auto interpolant = [&](uint32_t k) -> const Interpolant& {
+    return k == 0 ? tri.z : k == 1 ? tri.inv_w : k < count ? vin[k - 2] : fog_interp;
+  };
+  float c0[3 + kMaxVaryingComponents], c1[3 + kMaxVaryingComponents], c2[3 + kMaxVaryingComponents];
+  double slope_x[3 + kMaxVaryingComponents], slope_y[3 + kMaxVaryingComponents];
   {
-    const Interpolant* vin = tri.varyings();
     const double inv_det = bary ? 0.0 : 1.0 / (double(tri.dx1) * tri.dy2 - double(tri.dx2) * tri.dy1);
-    for (uint32_t k = 0; k < count; ++k) {
-      const Interpolant& f = k == 0 ? tri.z : k == 1 ? tri.inv_w : vin[k - 2];
+    for (uint32_t k = 0; k < interpolants; ++k) {
+      const Interpolant& f = interpolant(k);
       c0[k] = f.f0;
       if (bary) {
         c1[k] = f.d1;
@@ -1371,8 +1410,8 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
     if (!bary && (rx != region_x || ry != region_y)) {
       region_x = rx, region_y = ry;
       const double ox = double(rx) - tri.x0, oy = double(ry) - tri.y0;
-      for (uint32_t k = 0; k < count; ++k) {
-        const Interpolant& f = k == 0 ? tri.z : k == 1 ? tri.inv_w : tri.varyings()[k - 2];
+      for (uint32_t k = 0; k < interpolants; ++k) {
+        const Interpolant& f = interpolant(k);
         c0[k] = float(double(f.f0) + slope_x[k] * ox + slope_y[k] * oy);
       }
     }
@@ -1670,24 +1709,11 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
         for (uint32_t s = 0; s < samples; ++s) slive[s] = hn::And(slive[s], live);
         live = union_of_samples();
       }
-      // Fog on every colour output (types.hpp's formulas).
+      // Fog on every colour output (types.hpp's formulas): the factor of
+      // this point, or the vertices' factors interpolated.
       if (fog_on) {
         const Fog& fog = st.fog;
-        Float<Lanes> f;
-        if (fog.mode == FogMode::kTable) {
-          const auto pos = hn::Mul(z.v, hn::Set(d, 63.0f));
-          const auto i = hn::Min(hn::ConvertTo(di, hn::Floor(pos)), hn::Set(di, 62));
-          const auto t = hn::Sub(pos, hn::ConvertTo(d, i));
-          const auto a = hn::GatherIndex(d, fog.table.data(), i);
-          const auto b = hn::GatherIndex(d, fog.table.data(), hn::Add(i, hn::Set(di, 1)));
-          f = Float<Lanes>(hn::Add(a, hn::Mul(hn::Sub(b, a), t)));
-        } else if (fog.mode == FogMode::kLinear) {
-          f = (Float<Lanes>(fog.end) - w) * Float<Lanes>(1.0f / (fog.end - fog.start));
-        } else {
-          Float<Lanes> x = Float<Lanes>(fog.density) * w;
-          if (fog.mode == FogMode::kExp2) x = x * x;
-          f = tessera::HWY_NAMESPACE::exp(-x);
-        }
+        Float<Lanes> f = fog_vertex ? (w_is_one ? value(count) : value(count) * w) : fog_factor(w, z);
         f = hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(f.v), f.v), hn::Zero(d)), hn::Set(d, 1.0f));
         const Float<Lanes> g = Float<Lanes>(1.0f) - f;
         for (uint32_t t = 0; t < features.color_outputs; ++t)

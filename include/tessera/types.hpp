@@ -319,6 +319,10 @@ struct ChromaKey {
 //   kExp2:   f = exp(-(density * c)^2)
 //   kTable:  as the 3dfx Voodoo: 64 factors indexed by window depth z,
 //            f = table[i] + (table[i + 1] - table[i]) * t, z * 63 = i + t
+// per_vertex: f is computed (and clamped) at each vertex of the primitive
+// as set up, from its own c or z, and interpolated perspective-correctly
+// across it, as fixed-function OpenGL's per-vertex fog; cheaper to
+// evaluate, and close to per-pixel fog where f is nearly linear.
 enum class FogMode : uint8_t { kOff, kLinear, kExp, kExp2, kTable };
 
 struct Fog {
@@ -327,6 +331,7 @@ struct Fog {
   float start = 0.0f, end = 1.0f;  // kLinear; start != end
   float density = 1.0f;            // kExp, kExp2
   std::array<float, 64> table{};   // kTable: the factor at z = i / 63
+  bool per_vertex = false;
 };
 
 struct PipelineDesc {
