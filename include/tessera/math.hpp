@@ -57,4 +57,10 @@ double sin(double x);
 double cos(double x);
 double tan(double x);
 
+// IEEE binary16 (RGBA16_FLOAT texels): a float rounded to the nearest half
+// (ties to even; beyond 65504 to infinity; NaN stays NaN, quiet, sign
+// kept), and a half widened to float (exact). Integer operations only.
+uint16_t float_to_half(float x);
+float half_to_float(uint16_t h);
+
 }  // namespace tessera

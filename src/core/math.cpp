@@ -3,6 +3,7 @@
 #include "tessera/math.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace tessera {
 
@@ -189,5 +190,54 @@ double cos(double x) {
 }
 
 double tan(double x) { return sin(x) / cos(x); }
+
+uint16_t float_to_half(float x) {
+  uint32_t bits;
+  std::memcpy(&bits, &x, 4);
+  const uint32_t sign = (bits >> 16) & 0x8000u, a = bits & 0x7FFFFFFFu;
+  if (a >= 0x7F800000u)  // infinity, or NaN with the top of its payload and the quiet bit
+    return uint16_t(sign | (a > 0x7F800000u ? 0x7E00u | ((a >> 13) & 0x3FFu) : 0x7C00u));
+  if (a >= 0x477FF000u) return uint16_t(sign | 0x7C00u);  // 65520 and up round past 65504
+  if (a >= 0x38800000u) {
+    // Normal half: round the 23-bit mantissa to 10 bits, ties to even (a
+    // carry moves into the exponent, as it should), and rebias 127 -> 15.
+    const uint32_t r = a + 0xFFFu + ((a >> 13) & 1u);
+    return uint16_t(sign | ((r - 0x38000000u) >> 13));
+  }
+  // Subnormal half: |x| = mant * 2^(e - 150) in steps of 2^-24 is
+  // mant >> (126 - e), rounded to nearest even; the shift is at least 14.
+  const uint32_t e = a >> 23;
+  const uint32_t shift = 126 - e;
+  if (e == 0 || shift > 24) return uint16_t(sign);
+  const uint32_t mant = (a & 0x7FFFFFu) | 0x800000u;
+  uint32_t q = mant >> shift;
+  const uint32_t rem = mant & ((1u << shift) - 1), half = 1u << (shift - 1);
+  if (rem > half || (rem == half && (q & 1u))) ++q;
+  return uint16_t(sign | q);
+}
+
+float half_to_float(uint16_t h) {
+  const uint32_t sign = uint32_t(h & 0x8000u) << 16;
+  int32_t e = (h >> 10) & 0x1F;
+  uint32_t m = h & 0x3FFu, bits;
+  if (e == 31) {
+    bits = sign | 0x7F800000u | (m << 13);
+  } else if (e == 0 && m == 0) {
+    bits = sign;
+  } else {
+    if (e == 0) {  // subnormal: normalise, one exponent step per shift
+      e = 1;
+      while (!(m & 0x400u)) {
+        m <<= 1;
+        --e;
+      }
+      m &= 0x3FFu;
+    }
+    bits = sign | (uint32_t(e + 112) << 23) | (m << 13);
+  }
+  float f;
+  std::memcpy(&f, &bits, 4);
+  return f;
+}
 
 }  // namespace tessera
