@@ -1018,6 +1018,44 @@ HWY_INLINE V apply_logic_op(LogicOp op, V s, V d) {
   return s;
 }
 
+// A channel rounded to the nearest half float and widened back (types.hpp's
+// RGBA16_FLOAT), with integer operations, so every target gives the same
+// bits as float_to_half (math.hpp): normal halves round the mantissa to 10
+// bits, ties to even (a carry moves into the exponent); magnitudes from
+// 65520 up become infinity; below 2^-14 the step is 2^-24, and adding 0.5
+// (whose float step is 2^-24) rounds to it in IEEE arithmetic; infinities
+// and NaN pass; the sign is kept, so tiny negatives give -0.
+HWY_INLINE hn::Vec<Lanes> round_to_half(hn::Vec<Lanes> x) {
+  const Lanes d;
+  const hn::RebindToSigned<Lanes> di;
+  const auto bits = hn::BitCast(di, x);
+  const auto sign = hn::And(bits, hn::Set(di, int32_t(0x80000000u)));
+  const auto a = hn::And(bits, hn::Set(di, 0x7FFFFFFF));
+  auto normal = hn::Add(a, hn::Add(hn::Set(di, 0xFFF), hn::And(hn::ShiftRight<13>(a), hn::Set(di, 1))));
+  normal = hn::And(normal, hn::Set(di, ~0x1FFF));
+  normal = hn::IfThenElse(hn::Gt(normal, hn::Set(di, 0x477FE000)), hn::Set(di, 0x7F800000), normal);
+  const auto tiny = hn::BitCast(
+      di, hn::Sub(hn::Add(hn::BitCast(d, a), hn::Set(d, 0.5f)), hn::Set(d, 0.5f)));
+  auto r = hn::IfThenElse(hn::Lt(a, hn::Set(di, 0x38800000)), tiny, normal);
+  r = hn::IfThenElse(hn::Gt(a, hn::Set(di, 0x7F7FFFFF)), a, r);
+  return hn::BitCast(d, hn::Or(r, sign));
+}
+
+// Linear [0, 1] (clamped, NaN as 0) to the sRGB byte round(255 *
+// encode(v)): the count of kSrgbThreshold entries <= v (srgb_tables.hpp),
+// found by binary search, one gather per step of 128, 64, ..., 1.
+HWY_INLINE hn::Vec<hn::RebindToSigned<Lanes>> linear_to_srgb8(hn::Vec<Lanes> v) {
+  const Lanes d;
+  const hn::RebindToSigned<Lanes> di;
+  auto b = hn::Zero(di);
+  for (int32_t step = 128; step >= 1; step >>= 1) {
+    const auto next = hn::Add(b, hn::Set(di, step));
+    const auto t = hn::GatherIndex(d, kSrgbThreshold, hn::Sub(next, hn::Set(di, 1)));
+    b = hn::IfThenElse(hn::RebindMask(di, hn::Ge(v, t)), next, b);
+  }
+  return b;
+}
+
 // Blending and colour write masks (types.hpp's BlendState) for N lanes of
 // a target: the target's colour is read (UNORM bytes as b / 255), the
 // shader's colour and the constant are clamped to [0, 1] on UNORM targets
@@ -1028,16 +1066,36 @@ HWY_INLINE V apply_logic_op(LogicOp op, V s, V d) {
 // instead of blended. Min and max are `a < b ? a : b` and
 // `a > b ? a : b`. src/output/blend.cpp is the scalar reference, with the
 // same float operations in the same order.
+//
+// `encoding` (contract.hpp) makes the write what the target's format
+// holds, on the tile layout's values:
+//   kSRGB: dst's R, G, B decode through kSrgbDecode; the result encodes
+//     through linear_to_srgb8; alpha is linear. No logic op, and no
+//     blending while logic ops are on (Vulkan: such formats pass through).
+//   kRGB565(Dither): dst reads as v / 31, v / 63, v / 31 of the bits the
+//     8-bit values expand; the result is truncated after x * (2^bits - 1)
+//     plus 0.5 or the lane's kDitherThreshold, and stored as its bit
+//     replication ((v << 3) | (v >> 2) for 5 bits), alpha 255. Bitwise
+//     logic ops on replicated bits equal those on the 5/6-bit values.
+//   kRG8: blue 0 and alpha 255 after everything else.
+//   kRGBA16F: each written channel is rounded by round_to_half.
+// The dither's lane is index & 15: N lanes from the step's first pixel.
 template <ColorLayout CL>
 HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAMESPACE::Vec4<Lanes>& src_in,
                               const tessera::HWY_NAMESPACE::Vec4<Lanes>& src1_in, hn::Mask<Lanes> live,
                               const BlendState& bs, const float* constant, bool logic, LogicOp logic_op,
                               TargetEncoding encoding) {
-  (void)encoding;  // TODO(formats): applied on write
   const Lanes d;
   const hn::RebindToSigned<Lanes> di;
   using V = hn::Vec<Lanes>;
   constexpr bool kUnorm = CL != ColorLayout::kRGBA32F;
+  const bool srgb = CL == ColorLayout::kRGBA8 && encoding == TargetEncoding::kSRGB;
+  const bool rgb565 = CL == ColorLayout::kRGBA8 &&
+                      (encoding == TargetEncoding::kRGB565 || encoding == TargetEncoding::kRGB565Dither);
+  const bool rg8 = CL == ColorLayout::kRGBA8 && encoding == TargetEncoding::kRG8;
+  const bool half = CL == ColorLayout::kRGBA32F && encoding == TargetEncoding::kRGBA16F;
+  const bool blending = bs.enable && !(kUnorm && logic);  // a logic op replaces blending
+  const bool logic_bits = kUnorm && logic && !srgb;
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
   auto clamp01 = [&](V x) { return hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(x), x), zero), one); };
   V s[4], s1[4], dst[4], k[4];
@@ -1052,10 +1110,16 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
   if constexpr (CL == ColorLayout::kRGBA8) {
     old_packed = hn::LoadU(di, static_cast<const int32_t*>(plane) + index);
     const V inv = hn::Set(d, 255.0f);
-    dst[0] = hn::Div(hn::ConvertTo(d, hn::And(old_packed, hn::Set(di, 0xFF))), inv);
-    dst[1] = hn::Div(hn::ConvertTo(d, hn::And(hn::ShiftRight<8>(old_packed), hn::Set(di, 0xFF))), inv);
-    dst[2] = hn::Div(hn::ConvertTo(d, hn::And(hn::ShiftRight<16>(old_packed), hn::Set(di, 0xFF))), inv);
-    dst[3] = hn::Div(hn::ConvertTo(d, hn::And(hn::ShiftRight<24>(old_packed), hn::Set(di, 0xFF))), inv);
+    hn::Vec<decltype(di)> byte[4];
+    for (int c = 0; c < 4; ++c) byte[c] = hn::And(hn::ShiftRightSame(old_packed, 8 * c), hn::Set(di, 0xFF));
+    for (int c = 0; c < 4; ++c) dst[c] = hn::Div(hn::ConvertTo(d, byte[c]), inv);
+    if (srgb) {
+      for (int c = 0; c < 3; ++c) dst[c] = hn::GatherIndex(d, kSrgbDecode, byte[c]);
+    } else if (rgb565) {
+      dst[0] = hn::Div(hn::ConvertTo(d, hn::ShiftRight<3>(byte[0])), hn::Set(d, 31.0f));
+      dst[1] = hn::Div(hn::ConvertTo(d, hn::ShiftRight<2>(byte[1])), hn::Set(d, 63.0f));
+      dst[2] = hn::Div(hn::ConvertTo(d, hn::ShiftRight<3>(byte[2])), hn::Set(d, 31.0f));
+    }
   } else if constexpr (CL == ColorLayout::kR8) {
     constexpr size_t N = hn::MaxLanes(d);
     HWY_ALIGN int32_t bytes[N];
@@ -1099,7 +1163,7 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
   };
   V r[4];
   for (int c = 0; c < 4; ++c) {
-    if (!bs.enable || (kUnorm && logic)) {  // a logic op replaces blending
+    if (!blending) {
       r[c] = s[c];
       continue;
     }
@@ -1117,21 +1181,36 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
     for (int c = 0; c < 4; ++c) {
       if (!(bs.write_mask & (1u << c))) continue;
       float* p = fplanes + c * 16;
-      hn::StoreU(hn::IfThenElse(live, r[c], dst[c]), d, p);
+      hn::StoreU(hn::IfThenElse(live, half ? round_to_half(r[c]) : r[c], dst[c]), d, p);
     }
   } else {
     // As store_color: clamp (NaN to 0), scale by 255, add 0.5, truncate.
     auto to_u8 = [&](V x) { return hn::ConvertTo(di, hn::Add(hn::Mul(clamp01(x), hn::Set(d, 255.0f)), hn::Set(d, 0.5f))); };
     const auto lanes_live = hn::RebindMask(di, live);
     if constexpr (CL == ColorLayout::kRGBA8) {
-      auto packed = hn::Or(hn::Or(to_u8(r[0]), hn::ShiftLeft<8>(to_u8(r[1]))),
-                           hn::Or(hn::ShiftLeft<16>(to_u8(r[2])), hn::ShiftLeft<24>(to_u8(r[3]))));
-      if (logic) packed = apply_logic_op(logic_op, packed, old_packed);
+      hn::Vec<decltype(di)> q[4];
+      for (int c = 0; c < 4; ++c) q[c] = to_u8(r[c]);
+      if (srgb) {
+        for (int c = 0; c < 3; ++c) q[c] = linear_to_srgb8(clamp01(r[c]));
+      } else if (rgb565) {
+        const V t = encoding == TargetEncoding::kRGB565Dither ? hn::LoadU(d, kDitherThreshold.data() + (index & 15))
+                                                              : hn::Set(d, 0.5f);
+        for (int c = 0; c < 3; ++c) {
+          const bool six = c == 1;
+          const auto v = hn::ConvertTo(di, hn::Add(hn::Mul(clamp01(r[c]), hn::Set(d, six ? 63.0f : 31.0f)), t));
+          q[c] = six ? hn::Or(hn::ShiftLeft<2>(v), hn::ShiftRight<4>(v)) : hn::Or(hn::ShiftLeft<3>(v), hn::ShiftRight<2>(v));
+        }
+      }
+      auto packed = hn::Or(hn::Or(q[0], hn::ShiftLeft<8>(q[1])), hn::Or(hn::ShiftLeft<16>(q[2]), hn::ShiftLeft<24>(q[3])));
+      if (logic_bits) packed = apply_logic_op(logic_op, packed, old_packed);
       uint32_t keep = 0;
       for (int c = 0; c < 4; ++c)
         if (bs.write_mask & (1u << c)) keep |= 0xFFu << (8 * c);
       const auto m = hn::Set(di, int32_t(keep));
       packed = hn::Or(hn::And(packed, m), hn::AndNot(m, old_packed));
+      // Channels the format lacks read back as 0 (blue) and 1 (alpha).
+      if (rgb565) packed = hn::Or(packed, hn::Set(di, int32_t(0xFF000000u)));
+      if (rg8) packed = hn::Or(hn::And(packed, hn::Set(di, 0x0000FFFF)), hn::Set(di, int32_t(0xFF000000u)));
       int32_t* p = static_cast<int32_t*>(plane) + index;
       hn::StoreU(hn::IfThenElse(lanes_live, packed, old_packed), di, p);
     } else {

@@ -19,22 +19,38 @@ inline constexpr uint32_t kMaxVertexAttributes = 16;
 inline constexpr uint32_t kMaxUserClipPlanes = 8;
 inline constexpr uint32_t kMaxVaryingComponents = 32;
 
+// Render target formats. Colour formats of one pass must share a tile
+// layout (RGBA8-like: R8 alone; RGBA8, BGRA8, sRGB, RGB565, RG8; float:
+// RGBA32F, RGBA16F). Read-back (Device::read_texture) bytes are listed
+// per format, little-endian.
 enum class Format : uint8_t {
   kUndefined,
   kR8_UNORM,
   kRGBA8_UNORM,
   kRGBA32_FLOAT,  // for exact read-back and later HDR passes
   kD32_FLOAT,
-  kD24_UNORM_S8_UINT,
+  kD24_UNORM_S8_UINT,  // read back as uint32: depth << 8 | stencil
+  kBGRA8_UNORM,   // bytes B, G, R, A
+  kRGBA8_SRGB,    // bytes R, G, B sRGB-encoded, A linear; blending is in linear
+  kRGB565_UNORM,  // uint16: R in bits 11-15, G 5-10, B 0-4; alpha reads as 1
+  kRG8_UNORM,     // bytes R, G; blue reads as 0, alpha as 1
+  kRGBA16_FLOAT,  // four IEEE half floats (binary16)
+  kD16_UNORM,     // uint16
+  kD32_FLOAT_S8_UINT,  // read back as 8 bytes: float depth, then uint32 stencil (low 8 bits)
 };
 const char* to_string(Format f);
 uint32_t bytes_per_pixel(Format f);  // as read back by Device::read_texture
 inline bool is_depth_format(Format f) {
-  return f == Format::kD32_FLOAT || f == Format::kD24_UNORM_S8_UINT;
+  return f == Format::kD32_FLOAT || f == Format::kD24_UNORM_S8_UINT || f == Format::kD16_UNORM ||
+         f == Format::kD32_FLOAT_S8_UINT;
 }
+inline bool has_stencil(Format f) { return f == Format::kD24_UNORM_S8_UINT || f == Format::kD32_FLOAT_S8_UINT; }
 inline bool is_color_format(Format f) {
-  return f == Format::kR8_UNORM || f == Format::kRGBA8_UNORM || f == Format::kRGBA32_FLOAT;
+  return f == Format::kR8_UNORM || f == Format::kRGBA8_UNORM || f == Format::kRGBA32_FLOAT ||
+         f == Format::kBGRA8_UNORM || f == Format::kRGBA8_SRGB || f == Format::kRGB565_UNORM ||
+         f == Format::kRG8_UNORM || f == Format::kRGBA16_FLOAT;
 }
+inline bool is_float_format(Format f) { return f == Format::kRGBA32_FLOAT || f == Format::kRGBA16_FLOAT; }
 
 enum class VertexFormat : uint8_t {
   kFloat32x1,
@@ -151,8 +167,9 @@ struct Scissor {
 
 // Polygon offset, as Vulkan defines it: each triangle's window depth moves
 // by o = slope * m + constant * r, m = max(|dz/dx|, |dz/dy|) over the
-// triangle's plane, r the depth format's resolution (2^-24 for D24; for
-// D32F 2^(e - 23), e the exponent of the triangle's largest depth), then
+// triangle's plane, r the depth format's resolution (2^-24 for D24, 2^-16
+// for D16; for D32F 2^(e - 23), e the exponent of the triangle's largest
+// depth), then
 // o = min(o, clamp) for clamp > 0 or max(o, clamp) for clamp < 0. For
 // shadow maps (push receivers back) and overlays (pull lines forward).
 struct DepthBias {
@@ -166,8 +183,8 @@ struct DepthBias {
 // (stored & compare_mask); then the stored value becomes op(value) under
 // write_mask, with fail_op where the stencil test failed, depth_fail_op
 // where it passed and the depth test failed, pass_op where both passed.
-// Triangles take the state of their facing; needs a D24_UNORM_S8_UINT
-// depth buffer.
+// Triangles take the state of their facing; needs a depth buffer with
+// stencil (D24_UNORM_S8_UINT or D32_FLOAT_S8_UINT).
 enum class StencilOp : uint8_t {
   kKeep,
   kZero,
@@ -214,6 +231,11 @@ struct DepthState {
 // float ones; kMin and kMax ignore the factors. Colour and alpha have their
 // own factors and op. The Src1 factors read the shader's second output
 // (dual-source blending: the pass may then have one colour target only).
+// Every write, blended or not, stores what the format can hold: sRGB
+// targets blend in linear (dst decoded, the result encoded, alpha linear),
+// RGB565 rounds to 5/6/5 bits (dst reads as v / 31, v / 63; alpha as 1),
+// RG8 stores blue 0 and alpha 1 (so dst alpha reads as 1), RGBA16F rounds
+// to the nearest half float (ties to even, overflow to infinity).
 enum class BlendFactor : uint8_t {
   kZero,
   kOne,
@@ -268,7 +290,10 @@ inline constexpr BlendState kBlendAlpha{true,
 
 // Logic ops on UNORM targets (Vulkan's order), bitwise on the stored bits:
 // s is the shader's colour as it would be stored, d the target's. They
-// replace blending on UNORM targets; float targets ignore them.
+// replace blending on UNORM targets (RGB565 included: on its 5/6/5 bits;
+// RG8 on red and green). Float targets ignore them and blend as their
+// state says. sRGB targets, as Vulkan has it, take no logic op and no
+// blending while logic ops are on: the shader's colour is stored encoded.
 enum class LogicOp : uint8_t {
   kClear,         // 0
   kAnd,           // s & d
@@ -345,6 +370,10 @@ struct PipelineDesc {
   std::array<float, 4> blend_constant{0, 0, 0, 0};
   bool logic_op_enable = false;  // all colour targets; write masks still apply
   LogicOp logic_op = LogicOp::kCopy;
+  // RGB565 targets: a 4 x 4 ordered (Bayer) dither before each channel is
+  // rounded to 5 or 6 bits, indexed by window pixel (x & 3, y & 3), so the
+  // pattern is fixed to the screen. Other formats ignore it.
+  bool dither = false;
   AlphaTest alpha_test{};
   ChromaKey chroma_key{};
   StencilState stencil{};

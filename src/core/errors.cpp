@@ -26,6 +26,13 @@ const char* to_string(Format f) {
     case Format::kRGBA32_FLOAT: return "RGBA32_FLOAT";
     case Format::kD32_FLOAT: return "D32_FLOAT";
     case Format::kD24_UNORM_S8_UINT: return "D24_UNORM_S8_UINT";
+    case Format::kBGRA8_UNORM: return "BGRA8_UNORM";
+    case Format::kRGBA8_SRGB: return "RGBA8_SRGB";
+    case Format::kRGB565_UNORM: return "RGB565_UNORM";
+    case Format::kRG8_UNORM: return "RG8_UNORM";
+    case Format::kRGBA16_FLOAT: return "RGBA16_FLOAT";
+    case Format::kD16_UNORM: return "D16_UNORM";
+    case Format::kD32_FLOAT_S8_UINT: return "D32_FLOAT_S8_UINT";
   }
   return "?";
 }
@@ -38,6 +45,13 @@ uint32_t bytes_per_pixel(Format f) {
     case Format::kRGBA32_FLOAT: return 16;
     case Format::kD32_FLOAT: return 4;
     case Format::kD24_UNORM_S8_UINT: return 4;
+    case Format::kBGRA8_UNORM: return 4;
+    case Format::kRGBA8_SRGB: return 4;
+    case Format::kRGB565_UNORM: return 2;
+    case Format::kRG8_UNORM: return 2;
+    case Format::kRGBA16_FLOAT: return 8;
+    case Format::kD16_UNORM: return 2;
+    case Format::kD32_FLOAT_S8_UINT: return 8;
   }
   return 0;
 }

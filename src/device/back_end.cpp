@@ -51,7 +51,7 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
   }
   if (p.depth != nullptr) {
     TargetPlane stencil = p.depth->stencil_plane();
-    const TargetPlane* sp = p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr;
+    const TargetPlane* sp = p.depth->has_stencil_plane() ? &stencil : nullptr;
     const bool clear = first_chunk && clear_any && p.desc.depth.clear;
     if (clear && clear_all) {
       ts.clear_depth(p.desc.depth.clear_depth, p.desc.depth.clear_stencil);
@@ -99,7 +99,7 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
   for (uint32_t i = 0; i < p.desc.color_count; ++i) ts.store_color(i, p.color[i]->target_plane(), last_chunk);
   if (p.depth != nullptr) {
     TargetPlane stencil = p.depth->stencil_plane();
-    ts.store_depth(p.depth->target_plane(), p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr,
+    ts.store_depth(p.depth->target_plane(), p.depth->has_stencil_plane() ? &stencil : nullptr,
                    last_chunk);
   }
 }

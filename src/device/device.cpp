@@ -10,6 +10,7 @@
 #include "core/simd_targets.hpp"
 #include "device/device_impl.hpp"
 #include "output/blend.hpp"
+#include "tessera/math.hpp"
 
 namespace tessera {
 
@@ -20,6 +21,96 @@ namespace {
 Error invalid(ErrorCode code, std::string message) { return Error{code, std::move(message)}; }
 
 std::string size_text(uint32_t w, uint32_t h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+// The tile layout a colour format is held in (tile_buffer.hpp converts).
+detail::ColorLayout color_layout_of(Format f) {
+  if (f == Format::kR8_UNORM) return detail::ColorLayout::kR8;
+  if (is_float_format(f)) return detail::ColorLayout::kRGBA32F;
+  return detail::ColorLayout::kRGBA8;
+}
+const char* layout_text(detail::ColorLayout l) {
+  return l == detail::ColorLayout::kR8 ? "R8" : l == detail::ColorLayout::kRGBA32F ? "float RGBA" : "8-bit RGBA";
+}
+
+// What blend_color must apply on each write to a target of format f.
+detail::TargetEncoding encoding_of(Format f, bool dither) {
+  switch (f) {
+    case Format::kRGBA8_SRGB: return detail::TargetEncoding::kSRGB;
+    case Format::kRGB565_UNORM: return dither ? detail::TargetEncoding::kRGB565Dither : detail::TargetEncoding::kRGB565;
+    case Format::kRG8_UNORM: return detail::TargetEncoding::kRG8;
+    case Format::kRGBA16_FLOAT: return detail::TargetEncoding::kRGBA16F;
+    default: return detail::TargetEncoding::kNone;
+  }
+}
+
+// A colour texel as a shader would read it (linear; channels the format
+// lacks as 0 and alpha 1), and a colour stored as a draw without blending
+// or dither stores it.
+void texel_to_float(Format f, const uint8_t* p, float c[4]) {
+  c[0] = c[1] = c[2] = 0.0f;
+  c[3] = 1.0f;
+  switch (f) {
+    case Format::kR8_UNORM: c[0] = detail::unorm8_to_float(p[0]); break;
+    case Format::kRGBA8_UNORM:
+      for (int k = 0; k < 4; ++k) c[k] = detail::unorm8_to_float(p[k]);
+      break;
+    case Format::kBGRA8_UNORM:
+      for (int k = 0; k < 4; ++k) c[k] = detail::unorm8_to_float(p[k == 3 ? 3 : 2 - k]);
+      break;
+    case Format::kRGBA8_SRGB:
+      for (int k = 0; k < 3; ++k) c[k] = detail::srgb8_to_linear(p[k]);
+      c[3] = detail::unorm8_to_float(p[3]);
+      break;
+    case Format::kRGB565_UNORM: {
+      const uint32_t v = uint32_t(p[0]) | uint32_t(p[1]) << 8;
+      c[0] = float(v >> 11) / 31.0f;
+      c[1] = float((v >> 5) & 63) / 63.0f;
+      c[2] = float(v & 31) / 31.0f;
+      break;
+    }
+    case Format::kRG8_UNORM:
+      c[0] = detail::unorm8_to_float(p[0]);
+      c[1] = detail::unorm8_to_float(p[1]);
+      break;
+    case Format::kRGBA16_FLOAT:
+      for (int k = 0; k < 4; ++k) c[k] = half_to_float(uint16_t(p[2 * k] | p[2 * k + 1] << 8));
+      break;
+    default: std::memcpy(c, p, 16); break;  // RGBA32F
+  }
+}
+void float_to_texel(Format f, const float c[4], uint8_t* p) {
+  switch (f) {
+    case Format::kR8_UNORM: p[0] = detail::float_to_unorm8(c[0]); break;
+    case Format::kRGBA8_UNORM:
+      for (int k = 0; k < 4; ++k) p[k] = detail::float_to_unorm8(c[k]);
+      break;
+    case Format::kBGRA8_UNORM:
+      for (int k = 0; k < 4; ++k) p[k == 3 ? 3 : 2 - k] = detail::float_to_unorm8(c[k]);
+      break;
+    case Format::kRGBA8_SRGB:
+      for (int k = 0; k < 3; ++k) p[k] = detail::linear_to_srgb8(c[k]);
+      p[3] = detail::float_to_unorm8(c[3]);
+      break;
+    case Format::kRGB565_UNORM: {
+      const uint32_t v = uint32_t(detail::quantize_unorm_bits(c[0], 5, 0.5f) >> 3) << 11 |
+                         uint32_t(detail::quantize_unorm_bits(c[1], 6, 0.5f) >> 2) << 5 |
+                         uint32_t(detail::quantize_unorm_bits(c[2], 5, 0.5f) >> 3);
+      p[0] = uint8_t(v), p[1] = uint8_t(v >> 8);
+      break;
+    }
+    case Format::kRG8_UNORM:
+      p[0] = detail::float_to_unorm8(c[0]);
+      p[1] = detail::float_to_unorm8(c[1]);
+      break;
+    case Format::kRGBA16_FLOAT:
+      for (int k = 0; k < 4; ++k) {
+        const uint16_t h = float_to_half(c[k]);
+        p[2 * k] = uint8_t(h), p[2 * k + 1] = uint8_t(h >> 8);
+      }
+      break;
+    default: std::memcpy(p, c, 16); break;  // RGBA32F
+  }
+}
 
 }  // namespace
 
@@ -111,12 +202,14 @@ Result<Texture> Device::create_texture(const TextureDesc& desc) {
                                                 " is outside 1x1 .. 16384x16384");
   if (desc.format == Format::kUndefined)
     return invalid(ErrorCode::kInvalidArgument, "texture format is undefined");
+  if (bytes_per_pixel(desc.format) == 0)
+    return invalid(ErrorCode::kInvalidArgument, "texture format " + std::to_string(int(desc.format)) + " is unknown");
   detail::TextureResource t;
   t.desc = desc;
   const size_t pixels = size_t(desc.width) * desc.height;
   try {
-    t.plane.assign(pixels * bytes_per_pixel(desc.format), 0);
-    if (desc.format == Format::kD24_UNORM_S8_UINT) t.stencil.assign(pixels, 0);
+    t.plane.assign(pixels * detail::plane_bytes_per_pixel(desc.format), 0);
+    if (has_stencil(desc.format)) t.stencil.assign(pixels, 0);
   } catch (const std::bad_alloc&) {
     return invalid(ErrorCode::kOutOfMemory, "not enough memory for a " + size_text(desc.width, desc.height) +
                                                 " " + to_string(desc.format) + " texture");
@@ -251,11 +344,14 @@ Status Device::begin_pass(const PassDesc& desc) {
     if (!is_color_format(t->desc.format))
       return invalid(ErrorCode::kInvalidArgument, "colour attachment " + std::to_string(i) + " has format " +
                                                       to_string(t->desc.format));
-    const auto layout = t->desc.format == Format::kR8_UNORM        ? detail::ColorLayout::kR8
-                        : t->desc.format == Format::kRGBA32_FLOAT ? detail::ColorLayout::kRGBA32F
-                                                                  : detail::ColorLayout::kRGBA8;
+    const auto layout = color_layout_of(t->desc.format);
     if (i > 0 && layout != pass.color_layout)
-      return invalid(ErrorCode::kUnsupported, "all colour attachments of a pass must share a format");
+      return invalid(ErrorCode::kUnsupported,
+                     "colour attachment " + std::to_string(i) + " is " + to_string(t->desc.format) + " (" +
+                         layout_text(layout) + " tiles) but attachment 0 is " +
+                         to_string(pass.color[0]->desc.format) + " (" + layout_text(pass.color_layout) +
+                         " tiles); the colour attachments of a pass must share a tile layout: R8 alone, "
+                         "RGBA8/BGRA8/RGBA8_SRGB/RGB565/RG8, or RGBA32_FLOAT/RGBA16_FLOAT");
     pass.color_layout = layout;
     if (!check_size(*t)) return invalid(ErrorCode::kInvalidSize, "attachments differ in size");
     pass.color[i] = t;
@@ -268,8 +364,8 @@ Status Device::begin_pass(const PassDesc& desc) {
                                                       to_string(t->desc.format));
     if (!check_size(*t)) return invalid(ErrorCode::kInvalidSize, "attachments differ in size");
     pass.depth = t;
-    pass.depth_layout = t->desc.format == Format::kD32_FLOAT ? detail::DepthLayout::kD32F
-                                                             : detail::DepthLayout::kD24S8;
+    const bool float_depth = t->desc.format == Format::kD32_FLOAT || t->desc.format == Format::kD32_FLOAT_S8_UINT;
+    pass.depth_layout = float_depth ? detail::DepthLayout::kD32F : detail::DepthLayout::kD24S8;
     if (!(desc.depth.clear_depth >= 0.0f && desc.depth.clear_depth <= 1.0f))
       return invalid(ErrorCode::kInvalidArgument, "clear depth must be in [0, 1]");
   }
@@ -336,10 +432,11 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
     return invalid(ErrorCode::kInvalidArgument, "draw: the pipeline blends with SRC1 factors (dual-source), "
                                                 "which allows one colour target; the pass has " +
                                                     std::to_string(pass.desc.color_count));
-  if (pipe->desc.stencil.enable && pass.depth_layout != detail::DepthLayout::kD24S8)
+  if (pipe->desc.stencil.enable && (pass.depth == nullptr || !has_stencil(pass.depth->desc.format)))
     return invalid(ErrorCode::kInvalidArgument,
-                   "draw: the pipeline tests stencil but the pass has no stencil buffer (use a "
-                   "D24_UNORM_S8_UINT depth attachment)");
+                   std::string("draw: the pipeline tests stencil but the pass has no stencil buffer (") +
+                       (pass.depth == nullptr ? "no depth attachment" : to_string(pass.depth->desc.format)) +
+                       "; use a D24_UNORM_S8_UINT or D32_FLOAT_S8_UINT depth attachment)");
   if (desc.count == 0 || desc.instance_count == 0) return {};
 
   detail::DrawRecord rec;
@@ -405,13 +502,22 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   fs.depth_greater = c & 4;
   for (uint32_t t = 0; t < kMaxColorTargets; ++t) fs.blend[t] = pipe->desc.blend[t];
   for (int i = 0; i < 4; ++i) fs.blend_constant[i] = pipe->desc.blend_constant[i];
-  // Logic ops apply to UNORM targets only, as in Vulkan.
+  // Logic ops apply to UNORM targets only, as in Vulkan (blend_color
+  // passes sRGB targets through).
   fs.logic_op_enable = pipe->desc.logic_op_enable && pass.color_layout != detail::ColorLayout::kRGBA32F;
+  bool encodes = false;
+  for (uint32_t t = 0; t < pass.desc.color_count; ++t) {
+    fs.encoding[t] = encoding_of(pass.color[t]->desc.format, pipe->desc.dither);
+    encodes = encodes || (t < fs.color_count && fs.encoding[t] != detail::TargetEncoding::kNone);
+  }
   fs.logic_op = pipe->desc.logic_op;
   fs.alpha_test = pipe->desc.alpha_test;
   rec.depth_bias = pass.depth != nullptr && ds.bias.enable &&
                    (ds.bias.constant != 0.0f || ds.bias.slope != 0.0f);
-  rec.float_depth = pass.depth_layout == detail::DepthLayout::kD32F;
+  rec.depth_unorm_bits = pass.depth == nullptr || pass.depth_layout == detail::DepthLayout::kD32F ? 0
+                         : pass.depth->desc.format == Format::kD16_UNORM                  ? 16
+                                                                                          : 24;
+  fs.depth_unorm_max = rec.depth_unorm_bits == 16 ? 65535.0f : 16777215.0f;
   fs.chroma_key = pipe->desc.chroma_key;
   fs.stencil = pipe->desc.stencil;
   fs.fog = pipe->desc.fog;
@@ -422,7 +528,7 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   }
   // The kernel that reads the fixed-function state only for draws that use it.
   bool fixed_function = fs.depth_clamp || fs.logic_op_enable || fs.alpha_test.enable || fs.chroma_key.enable ||
-                        fs.stencil.enable || fs.fog.mode != FogMode::kOff;
+                        fs.stencil.enable || fs.fog.mode != FogMode::kOff || encodes;
   for (const BlendState& b : fs.blend) fixed_function = fixed_function || b.enable || b.write_mask != kWriteAll;
   rec.fragment = (fixed_function ? pipe->kernels->fragment_ff
                                  : pipe->kernels->fragment)[size_t(pass.color_layout)][size_t(pass.depth_layout)];
@@ -473,6 +579,14 @@ Status Device::read_texture(Texture texture, std::span<std::byte> out) const {
       uint32_t v = (d << 8) | t->stencil[i];
       std::memcpy(out.data() + 4 * i, &v, 4);
     }
+  } else if (t->desc.format == Format::kD32_FLOAT_S8_UINT) {
+    // Float depth, then the stencil in the low byte of a uint32 (OpenGL's
+    // FLOAT_32_UNSIGNED_INT_24_8_REV): a whole number of bytes per pixel.
+    for (size_t i = 0; i < pixels; ++i) {
+      const uint32_t v = t->stencil[i];
+      std::memcpy(out.data() + 8 * i, t->plane.data() + 4 * i, 4);
+      std::memcpy(out.data() + 8 * i + 4, &v, 4);
+    }
   } else {
     std::memcpy(out.data(), t->plane.data(), need);
   }
@@ -496,16 +610,28 @@ Status Device::write_texture(Texture texture, std::span<const std::byte> data) {
       std::memcpy(t->plane.data() + 4 * i, &depth, 4);
       t->stencil[i] = uint8_t(v & 0xFF);
     }
-  } else if (t->desc.format == Format::kD32_FLOAT) {
+  } else if (t->desc.format == Format::kD32_FLOAT || t->desc.format == Format::kD32_FLOAT_S8_UINT) {
     // Depth tests read stored values as they are: keep them in [0, 1].
+    const uint32_t stride = bytes_per_pixel(t->desc.format);
     for (size_t i = 0; i < pixels; ++i) {
       float v;
-      std::memcpy(&v, data.data() + 4 * i, 4);
+      std::memcpy(&v, data.data() + stride * i, 4);
       if (!(v >= 0.0f && v <= 1.0f))
-        return invalid(ErrorCode::kInvalidArgument, "write_texture: D32_FLOAT value " + std::to_string(v) +
-                                                        " at pixel " + std::to_string(i) + " is outside [0, 1]");
+        return invalid(ErrorCode::kInvalidArgument, std::string("write_texture: ") + to_string(t->desc.format) +
+                                                        " depth " + std::to_string(v) + " at pixel " +
+                                                        std::to_string(i) + " is outside [0, 1]");
     }
-    std::memcpy(t->plane.data(), data.data(), need);
+    if (t->desc.format == Format::kD32_FLOAT) {
+      std::memcpy(t->plane.data(), data.data(), need);
+    } else {
+      for (size_t i = 0; i < pixels; ++i) {
+        std::memcpy(t->plane.data() + 4 * i, data.data() + 8 * i, 4);
+        t->stencil[i] = uint8_t(data[8 * i + 4]);  // the low byte of the little-endian uint32
+      }
+    }
+  } else if (t->desc.format == Format::kRGB565_UNORM || t->desc.format == Format::kRG8_UNORM ||
+             t->desc.format == Format::kRGBA16_FLOAT || t->desc.format == Format::kD16_UNORM) {
+    std::memcpy(t->plane.data(), data.data(), need);  // every bit pattern is a value of the format
   } else {
     std::memcpy(t->plane.data(), data.data(), need);
   }
@@ -534,16 +660,11 @@ Status Device::accumulate(AccumOp op, Texture accum, Texture color, float value)
   float* acc = reinterpret_cast<float*>(a->plane.data());
   uint8_t* bytes = c->plane.data();
   const Format f = c->desc.format;
+  const uint32_t bpp = bytes_per_pixel(f);
   for (size_t i = 0; i < pixels; ++i) {
     float* A = acc + 4 * i;
-    float C[4] = {0, 0, 0, 1};
-    if (f == Format::kRGBA8_UNORM) {
-      for (int k = 0; k < 4; ++k) C[k] = detail::unorm8_to_float(bytes[4 * i + size_t(k)]);
-    } else if (f == Format::kR8_UNORM) {
-      C[0] = detail::unorm8_to_float(bytes[i]);
-    } else {
-      std::memcpy(C, bytes + 16 * i, 16);
-    }
+    float C[4];
+    texel_to_float(f, bytes + bpp * i, C);
     switch (op) {
       case AccumOp::kAccumulate:
         for (int k = 0; k < 4; ++k) A[k] += value * C[k];
@@ -560,13 +681,7 @@ Status Device::accumulate(AccumOp op, Texture accum, Texture color, float value)
       case AccumOp::kReturn: {
         float r[4];
         for (int k = 0; k < 4; ++k) r[k] = value * A[k];
-        if (f == Format::kRGBA8_UNORM) {
-          for (int k = 0; k < 4; ++k) bytes[4 * i + size_t(k)] = detail::float_to_unorm8(r[k]);
-        } else if (f == Format::kR8_UNORM) {
-          bytes[i] = detail::float_to_unorm8(r[0]);
-        } else {
-          std::memcpy(bytes + 16 * i, r, 16);
-        }
+        float_to_texel(f, r, bytes + bpp * i);
         break;
       }
     }
@@ -577,15 +692,36 @@ Status Device::accumulate(AccumOp op, Texture accum, Texture color, float value)
 Result<Image> Device::read_image(Texture texture) const {
   const auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_image: stale or unknown texture");
-  if (t->desc.format != Format::kRGBA8_UNORM && t->desc.format != Format::kR8_UNORM)
-    return invalid(ErrorCode::kInvalidArgument, std::string("read_image: texture has format ") +
-                                                    to_string(t->desc.format) +
-                                                    "; images are RGBA8 or R8 (use read_texture)");
+  const Format f = t->desc.format;
+  if (!is_color_format(f) || is_float_format(f))
+    return invalid(ErrorCode::kInvalidArgument, std::string("read_image: texture has format ") + to_string(f) +
+                                                    "; images are 8-bit colour (use read_texture, or "
+                                                    "image16_from_texels for float formats)");
   Image img;
   img.width = t->desc.width;
   img.height = t->desc.height;
-  img.channels = t->desc.format == Format::kR8_UNORM ? 1 : 4;
-  img.pixels.assign(t->plane.begin(), t->plane.end());
+  img.channels = f == Format::kR8_UNORM ? 1 : 4;
+  if (f == Format::kR8_UNORM || f == Format::kRGBA8_UNORM || f == Format::kRGBA8_SRGB) {
+    img.pixels.assign(t->plane.begin(), t->plane.end());  // sRGB bytes are what a PNG holds
+    return img;
+  }
+  // BGRA8 reordered; RGB565 and RG8 expanded to 8 bits (blue 0, alpha 255).
+  const size_t pixels = size_t(img.width) * img.height;
+  const uint32_t bpp = bytes_per_pixel(f);
+  img.pixels.resize(pixels * 4);
+  for (size_t i = 0; i < pixels; ++i) {
+    const uint8_t* p = t->plane.data() + bpp * i;
+    uint8_t* q = img.pixels.data() + 4 * i;
+    if (f == Format::kBGRA8_UNORM) {
+      q[0] = p[2], q[1] = p[1], q[2] = p[0], q[3] = p[3];
+    } else if (f == Format::kRG8_UNORM) {
+      q[0] = p[0], q[1] = p[1], q[2] = 0, q[3] = 255;
+    } else {
+      const uint32_t v = uint32_t(p[0]) | uint32_t(p[1]) << 8, r = v >> 11, g = (v >> 5) & 63, b = v & 31;
+      q[0] = uint8_t((r << 3) | (r >> 2)), q[1] = uint8_t((g << 2) | (g >> 4)), q[2] = uint8_t((b << 3) | (b >> 2));
+      q[3] = 255;
+    }
+  }
   return img;
 }
 

@@ -72,15 +72,22 @@ struct BufferResource {
   std::vector<std::byte> data;
 };
 
+// Bytes per pixel of a texture's main plane: the read-back size, except
+// that depth with stencil keeps its stencil in a plane of its own (D24 as
+// 24-bit in uint32, D32F as float).
+inline uint32_t plane_bytes_per_pixel(Format f) {
+  return f == Format::kD24_UNORM_S8_UINT || f == Format::kD32_FLOAT_S8_UINT ? 4u : bytes_per_pixel(f);
+}
+
 struct TextureResource {
   TextureDesc desc;
   // Cache-aligned, so that a tile row of 16 pixels is whole cache lines.
-  CacheAlignedVector<uint8_t> plane;    // colour, or depth (float or 24-bit in uint32)
-  CacheAlignedVector<uint8_t> stencil;  // D24S8 only
+  CacheAlignedVector<uint8_t> plane;    // colour as read back, or depth (float, 24-bit in uint32, uint16)
+  CacheAlignedVector<uint8_t> stencil;  // formats with stencil only
   TargetPlane target_plane() {
-    return TargetPlane{plane.data(), desc.width, desc.height,
-                       is_color_format(desc.format) ? bytes_per_pixel(desc.format) : 4u};
+    return TargetPlane{plane.data(), desc.width, desc.height, plane_bytes_per_pixel(desc.format)};
   }
+  bool has_stencil_plane() const { return !stencil.empty(); }
   TargetPlane stencil_plane() { return TargetPlane{stencil.data(), desc.width, desc.height, 1}; }
 };
 
@@ -115,7 +122,7 @@ struct DrawRecord {
   SetupParams setup;
   HizView::Test hiz_test = HizView::Test::kNone;
   bool depth_bias = false;                  // apply pipe->desc.depth.bias to each set-up triangle
-  bool float_depth = false;                 // the depth buffer is D32F
+  uint32_t depth_unorm_bits = 0;            // 24 (D24), 16 (D16), 0 (D32F: float depth)
 };
 
 struct PassState {

@@ -27,8 +27,7 @@ uint32_t choose_tile_size(const PassState& pass, uint32_t requested) {
   uint32_t bytes = 0;
   for (uint32_t i = 0; i < pass.desc.color_count; ++i)
     bytes += pass.color_layout == ColorLayout::kR8 ? 1 : pass.color_layout == ColorLayout::kRGBA32F ? 16 : 4;
-  if (pass.depth_layout == DepthLayout::kD32F) bytes += 4;
-  if (pass.depth_layout == DepthLayout::kD24S8) bytes += 5;
+  if (pass.depth != nullptr) bytes += pass.depth->has_stencil_plane() ? 5 : 4;
   uint32_t size = 128;
   while (size > 16 && size * size * bytes > kTileCacheBudget) size /= 2;
   return size;
@@ -50,7 +49,9 @@ Status DeviceImpl::execute_pass() {
   TileLayout layout;
   layout.color_count = p.desc.color_count;
   layout.color_bytes = p.color_layout == ColorLayout::kR8 ? 1 : p.color_layout == ColorLayout::kRGBA32F ? 16 : 4;
+  for (uint32_t i = 0; i < p.desc.color_count; ++i) layout.color_format[i] = p.color[i]->desc.format;
   layout.depth = p.depth_layout;
+  if (p.depth != nullptr) layout.depth_format = p.depth->desc.format;
   layout.tile_size = tile_size;
   layout.store_blocks32 = store_blocks32_;
   for (auto& ts : tile_stores_) ts.prepare(layout);
@@ -239,7 +240,7 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
     TriangleSetup* tri = out.next_triangle();
     if (setup_triangle(v, rec.setup, cull, provoking, tri) == SetupResult::kEmitted) {
       // Bias moves polygons (in any polygon mode), not line or point primitives.
-      if (rec.depth_bias && triangles) apply_depth_bias(tri, pd.depth.bias, rec.float_depth);
+      if (rec.depth_bias && triangles) apply_depth_bias(tri, pd.depth.bias, rec.depth_unorm_bits);
       out.commit_triangle();
       emitted = true;
     }
@@ -300,7 +301,7 @@ void DeviceImpl::process_batch(PassState& p, const TileGrid& grid, const BatchRa
     }
     if (rec.depth_bias)
       for (uint32_t i = 0; i < kept; ++i)
-        apply_depth_bias(reinterpret_cast<TriangleSetup*>(base + i * record), pd.depth.bias, rec.float_depth);
+        apply_depth_bias(reinterpret_cast<TriangleSetup*>(base + i * record), pd.depth.bias, rec.depth_unorm_bits);
     for (uint32_t i = 0; i < kept; ++i) out.commit_triangle();
     group.count = 0;
   };

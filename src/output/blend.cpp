@@ -2,6 +2,7 @@
 #include "output/blend.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace tessera::detail {
 
@@ -95,6 +96,92 @@ uint32_t logic_op_reference(LogicOp op, uint32_t s, uint32_t d) {
     case LogicOp::kSet: return ~0u;
   }
   return s;
+}
+
+float srgb8_to_linear(uint8_t b) { return kSrgbDecode[b]; }
+
+uint8_t linear_to_srgb8(float x) {
+  const float v = clamp_unit(x);
+  int n = 0;
+  while (n < 255 && v >= kSrgbThreshold[n]) ++n;
+  return uint8_t(n);
+}
+
+float round_to_half(float x) {
+  uint32_t bits;
+  std::memcpy(&bits, &x, 4);
+  const uint32_t sign = bits & 0x80000000u, a = bits & 0x7FFFFFFFu;
+  uint32_t r;
+  if (a > 0x7F7FFFFFu) {
+    r = a;  // infinity or NaN
+  } else if (a < 0x38800000u) {
+    float f;
+    std::memcpy(&f, &a, 4);
+    f = (f + 0.5f) - 0.5f;  // the float step at 0.5 is 2^-24, the half's below 2^-14
+    std::memcpy(&r, &f, 4);
+  } else {
+    r = (a + 0xFFFu + ((a >> 13) & 1u)) & ~0x1FFFu;
+    if (r > 0x477FE000u) r = 0x7F800000u;
+  }
+  r |= sign;
+  float out;
+  std::memcpy(&out, &r, 4);
+  return out;
+}
+
+uint8_t quantize_unorm_bits(float x, int bits, float threshold) {
+  const float steps = bits == 6 ? 63.0f : 31.0f;
+  const uint32_t v = uint32_t(int32_t(clamp_unit(x) * steps + threshold));
+  return uint8_t(bits == 6 ? (v << 2) | (v >> 4) : (v << 3) | (v >> 2));
+}
+
+float unorm_bits_to_float(uint8_t replicated, int bits) {
+  return bits == 6 ? float(replicated >> 2) / 63.0f : float(replicated >> 3) / 31.0f;
+}
+
+uint32_t write_rgba8_reference(const BlendState& b, TargetEncoding e, bool logic, LogicOp op, const float src[4],
+                               const float src1[4], const float constant[4], uint32_t old, uint32_t lane) {
+  const bool srgb = e == TargetEncoding::kSRGB;
+  const bool rgb565 = e == TargetEncoding::kRGB565 || e == TargetEncoding::kRGB565Dither;
+  uint8_t byte[4];
+  float dst[4];
+  for (int c = 0; c < 4; ++c) {
+    byte[c] = uint8_t(old >> (8 * c));
+    dst[c] = unorm8_to_float(byte[c]);
+  }
+  if (srgb)
+    for (int c = 0; c < 3; ++c) dst[c] = srgb8_to_linear(byte[c]);
+  if (rgb565)
+    for (int c = 0; c < 3; ++c) dst[c] = unorm_bits_to_float(byte[c], c == 1 ? 6 : 5);
+  BlendState bs = b;
+  if (logic) bs.enable = false;  // a logic op replaces blending (and sRGB takes neither)
+  float r[4];
+  blend_reference(bs, true, src, src1, dst, constant, r);
+  uint32_t q[4];
+  for (int c = 0; c < 4; ++c) q[c] = float_to_unorm8(r[c]);
+  if (srgb)
+    for (int c = 0; c < 3; ++c) q[c] = linear_to_srgb8(r[c]);
+  if (rgb565) {
+    const float t = e == TargetEncoding::kRGB565Dither ? kDitherThreshold[lane & 15] : 0.5f;
+    for (int c = 0; c < 3; ++c) q[c] = quantize_unorm_bits(r[c], c == 1 ? 6 : 5, t);
+  }
+  uint32_t packed = q[0] | (q[1] << 8) | (q[2] << 16) | (q[3] << 24);
+  if (logic && !srgb) packed = logic_op_reference(op, packed, old);
+  uint32_t keep = 0;
+  for (int c = 0; c < 4; ++c)
+    if (b.write_mask & (1u << c)) keep |= 0xFFu << (8 * c);
+  packed = (packed & keep) | (old & ~keep);
+  if (rgb565) packed |= 0xFF000000u;
+  if (e == TargetEncoding::kRG8) packed = (packed & 0xFFFFu) | 0xFF000000u;
+  return packed;
+}
+
+void write_float_reference(const BlendState& b, TargetEncoding e, const float src[4], const float src1[4],
+                           const float constant[4], float pixel[4]) {
+  float r[4];
+  blend_reference(b, false, src, src1, pixel, constant, r);
+  for (int c = 0; c < 4; ++c)
+    if (b.write_mask & (1u << c)) pixel[c] = e == TargetEncoding::kRGBA16F ? round_to_half(r[c]) : r[c];
 }
 
 bool uses_dual_source(const BlendState& b) {

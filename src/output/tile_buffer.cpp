@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstring>
 
+#include "output/blend.hpp"
+#include "tessera/math.hpp"
+
 namespace tessera::detail {
 
 namespace {
@@ -108,10 +111,57 @@ void copy_float_tile(float* tile, const TargetPlane& plane, int32_t x0, int32_t 
   }
 }
 
-// Depth in [0, 1] to 24-bit unsigned as the fragment kernel does it.
-uint32_t quantize_d24(float d) { return std::min<uint32_t>(uint32_t(d * 16777215.0f + 0.5f), 16777215u); }
+// Calls f(tile element, target pixel bytes) for every pixel of the tile
+// inside the plane: the per-pixel path of formats that convert.
+template <class F>
+void for_each_pixel(const TargetPlane& plane, int32_t x0, int32_t y0, uint32_t size, F f) {
+  const uint32_t w = std::min<uint32_t>(size, plane.width - uint32_t(x0));
+  const uint32_t h = std::min<uint32_t>(size, plane.height - uint32_t(y0));
+  const uint32_t blocks_x = size / kBlockSize;
+  for (uint32_t y = 0; y < h; ++y) {
+    uint8_t* row = plane.data + ((size_t(y0) + y) * plane.width + uint32_t(x0)) * plane.bytes_per_pixel;
+    for (uint32_t x = 0; x < w; ++x) f(tile_index(x, y, blocks_x), row + size_t(x) * plane.bytes_per_pixel);
+  }
+}
+
+uint16_t load_u16(const uint8_t* p) {
+  uint16_t v;
+  std::memcpy(&v, p, 2);
+  return v;
+}
+void store_u16(uint8_t* p, uint32_t v) {
+  const auto u = uint16_t(v);
+  std::memcpy(p, &u, 2);
+}
+
+uint32_t swap_red_blue(uint32_t v) { return (v & 0xFF00FF00u) | ((v >> 16) & 0xFFu) | ((v & 0xFFu) << 16); }
+
+// RGB565 bits to the tile's bit-replicated bytes (alpha 255), and back.
+uint32_t expand_rgb565(uint32_t v) {
+  const uint32_t r = v >> 11, g = (v >> 5) & 63, b = v & 31;
+  return ((r << 3) | (r >> 2)) | (((g << 2) | (g >> 4)) << 8) | (((b << 3) | (b >> 2)) << 16) | 0xFF000000u;
+}
+uint32_t pack_rgb565(uint32_t v) { return ((v & 0xF8u) << 8) | ((v >> 5) & 0x7E0u) | ((v >> 19) & 0x1Fu); }
 
 }  // namespace
+
+uint32_t quantize_unorm_depth(float d, uint32_t max) {
+  return std::min<uint32_t>(uint32_t(d * float(max) + 0.5f), max);
+}
+
+uint32_t clear_value_rgba8(Format f, const float rgba[4]) {
+  switch (f) {
+    case Format::kRGBA8_SRGB:
+      return uint32_t(linear_to_srgb8(rgba[0])) | uint32_t(linear_to_srgb8(rgba[1])) << 8 |
+             uint32_t(linear_to_srgb8(rgba[2])) << 16 | uint32_t(float_to_unorm8(rgba[3])) << 24;
+    case Format::kRGB565_UNORM:
+      return uint32_t(quantize_unorm_bits(rgba[0], 5, 0.5f)) | uint32_t(quantize_unorm_bits(rgba[1], 6, 0.5f)) << 8 |
+             uint32_t(quantize_unorm_bits(rgba[2], 5, 0.5f)) << 16 | 0xFF000000u;
+    case Format::kRG8_UNORM:
+      return uint32_t(float_to_unorm8(rgba[0])) | uint32_t(float_to_unorm8(rgba[1])) << 8 | 0xFF000000u;
+    default: return pack_rgba8(rgba);
+  }
+}
 
 uint32_t pack_rgba8(const float rgba[4]) {
   uint32_t v = 0;
@@ -136,16 +186,18 @@ void TileStore::prepare(const TileLayout& layout) {
       hiz_max_.resize(blocks);
       hiz_min_.resize(blocks);
     }
-    if (layout.depth == DepthLayout::kD24S8 && stencil_.size() < pixels) stencil_.resize(pixels);
   }
+  stencil_on_ = layout.depth != DepthLayout::kNone &&
+                (layout.depth_format == Format::kUndefined ? layout.depth == DepthLayout::kD24S8
+                                                           : has_stencil(layout.depth_format));
+  depth_max_ = layout.depth_format == Format::kD16_UNORM ? 65535u : 16777215u;
+  if (stencil_on_ && stencil_.size() < pixels) stencil_.resize(pixels);
   buffers_ = TileBuffers{};
   buffers_.blocks_x = buffers_.blocks_y = layout.tile_size / kBlockSize;
   for (uint32_t t = 0; t < layout.color_count; ++t) buffers_.color[t] = color_[t].data();
   if (layout.depth == DepthLayout::kD32F) buffers_.depth32 = reinterpret_cast<float*>(depth_.data());
-  if (layout.depth == DepthLayout::kD24S8) {
-    buffers_.depth24 = depth_.data();
-    buffers_.stencil = stencil_.data();
-  }
+  if (layout.depth == DepthLayout::kD24S8) buffers_.depth24 = depth_.data();
+  if (stencil_on_) buffers_.stencil = stencil_.data();
   if (layout.depth != DepthLayout::kNone) {
     buffers_.hiz_max = hiz_max_.data();
     buffers_.hiz_min = hiz_min_.data();
@@ -157,14 +209,17 @@ void TileStore::begin_tile(int32_t x0, int32_t y0) {
   buffers_.y0 = y0;
 }
 
-void TileStore::clear_color(uint32_t target, const float rgba[4]) {
+void TileStore::clear_color(uint32_t target, const float rgba_in[4]) {
   const size_t pixels = size_t(layout_.tile_size) * layout_.tile_size;
+  float rgba[4];
+  for (int c = 0; c < 4; ++c)
+    rgba[c] = layout_.color_format[target] == Format::kRGBA16_FLOAT ? round_to_half(rgba_in[c]) : rgba_in[c];
   if (layout_.color_bytes == 16) {
     float* p = reinterpret_cast<float*>(color_[target].data());
     for (size_t b = 0; b < pixels / kBlockPixels; ++b)
       for (int ch = 0; ch < 4; ++ch) std::fill_n(p + b * 64 + ch * 16, 16, rgba[ch]);
   } else if (layout_.color_bytes == 4) {
-    std::fill_n(color_[target].data(), pixels, pack_rgba8(rgba));
+    std::fill_n(color_[target].data(), pixels, clear_value_rgba8(layout_.color_format[target], rgba));
   } else {
     std::memset(color_[target].data(), int(pack_rgba8(rgba) & 0xFF), pixels);
   }
@@ -177,19 +232,22 @@ void TileStore::clear_depth(float depth, uint8_t stencil) {
   if (layout_.depth == DepthLayout::kD32F) {
     std::fill_n(buffers_.depth32, pixels, d);
   } else if (layout_.depth == DepthLayout::kD24S8) {
-    const uint32_t q = quantize_d24(d);
+    const uint32_t q = quantize_unorm_depth(d, depth_max_);
     std::fill_n(buffers_.depth24, pixels, q);
-    std::memset(buffers_.stencil, stencil, pixels);
-    d = float(q) / 16777215.0f;
+    d = float(q) / float(depth_max_);
   }
+  if (stencil_on_) std::memset(buffers_.stencil, stencil, pixels);
   std::fill_n(hiz_max_.data(), blocks, d);
   std::fill_n(hiz_min_.data(), blocks, d);
 }
 
-void TileStore::clear_color_rect(uint32_t target, const float rgba[4], uint32_t x0, uint32_t y0, uint32_t x1,
+void TileStore::clear_color_rect(uint32_t target, const float rgba_in[4], uint32_t x0, uint32_t y0, uint32_t x1,
                                  uint32_t y1) {
   const uint32_t blocks_x = layout_.tile_size / kBlockSize;
-  const uint32_t packed = pack_rgba8(rgba);
+  float rgba[4];
+  for (int c = 0; c < 4; ++c)
+    rgba[c] = layout_.color_format[target] == Format::kRGBA16_FLOAT ? round_to_half(rgba_in[c]) : rgba_in[c];
+  const uint32_t packed = clear_value_rgba8(layout_.color_format[target], rgba);
   for (uint32_t y = y0; y < y1; ++y) {
     for (uint32_t x = x0; x < x1; ++x) {
       const size_t i = tile_index(x, y, blocks_x);
@@ -209,7 +267,7 @@ void TileStore::clear_depth_rect(float depth, uint8_t stencil, uint32_t x0, uint
                                  uint32_t y1) {
   const uint32_t blocks_x = layout_.tile_size / kBlockSize;
   const float d = std::clamp(depth, 0.0f, 1.0f);
-  const uint32_t q = quantize_d24(d);
+  const uint32_t q = quantize_unorm_depth(d, depth_max_);
   for (uint32_t y = y0; y < y1; ++y) {
     for (uint32_t x = x0; x < x1; ++x) {
       const size_t i = tile_index(x, y, blocks_x);
@@ -217,14 +275,37 @@ void TileStore::clear_depth_rect(float depth, uint8_t stencil, uint32_t x0, uint
         buffers_.depth32[i] = d;
       } else if (layout_.depth == DepthLayout::kD24S8) {
         buffers_.depth24[i] = q;
-        buffers_.stencil[i] = stencil;
       }
+      if (stencil_on_) buffers_.stencil[i] = stencil;
     }
   }
   refresh_hiz();
 }
 
 void TileStore::load_color(uint32_t target, const TargetPlane& plane) {
+  uint32_t* tile = color_[target].data();
+  auto* ftile = reinterpret_cast<float*>(tile);
+  switch (layout_.color_format[target]) {
+    case Format::kBGRA8_UNORM:
+      return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size, [&](size_t i, const uint8_t* p) {
+        uint32_t v;
+        std::memcpy(&v, p, 4);
+        tile[i] = swap_red_blue(v);
+      });
+    case Format::kRGB565_UNORM:
+      return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size,
+                            [&](size_t i, const uint8_t* p) { tile[i] = expand_rgb565(load_u16(p)); });
+    case Format::kRG8_UNORM:
+      return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size, [&](size_t i, const uint8_t* p) {
+        tile[i] = uint32_t(p[0]) | uint32_t(p[1]) << 8 | 0xFF000000u;
+      });
+    case Format::kRGBA16_FLOAT:
+      return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size, [&](size_t i, const uint8_t* p) {
+        float* t = ftile + (i & ~size_t(15)) * 4 + (i & 15);
+        for (int c = 0; c < 4; ++c) t[16 * c] = half_to_float(load_u16(p + 2 * c));
+      });
+    default: break;
+  }
   if (layout_.color_bytes == 16) {
     copy_float_tile<false>(reinterpret_cast<float*>(color_[target].data()), plane, buffers_.x0,
                            buffers_.y0, layout_.tile_size);
@@ -237,6 +318,29 @@ void TileStore::load_color(uint32_t target, const TargetPlane& plane) {
 }
 
 void TileStore::store_color(uint32_t target, const TargetPlane& plane, bool stream) const {
+  const uint32_t* tile = color_[target].data();
+  const auto* ftile = reinterpret_cast<const float*>(tile);
+  switch (layout_.color_format[target]) {
+    case Format::kBGRA8_UNORM:
+      return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size, [&](size_t i, uint8_t* p) {
+        const uint32_t v = swap_red_blue(tile[i]);
+        std::memcpy(p, &v, 4);
+      });
+    case Format::kRGB565_UNORM:
+      return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size,
+                            [&](size_t i, uint8_t* p) { store_u16(p, pack_rgb565(tile[i])); });
+    case Format::kRG8_UNORM:
+      return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size, [&](size_t i, uint8_t* p) {
+        p[0] = uint8_t(tile[i]);
+        p[1] = uint8_t(tile[i] >> 8);
+      });
+    case Format::kRGBA16_FLOAT:
+      return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size, [&](size_t i, uint8_t* p) {
+        const float* t = ftile + (i & ~size_t(15)) * 4 + (i & 15);
+        for (int c = 0; c < 4; ++c) store_u16(p + 2 * c, float_to_half(t[16 * c]));
+      });
+    default: break;
+  }
   if (layout_.color_bytes == 16) {
     copy_float_tile<true>(reinterpret_cast<float*>(const_cast<uint32_t*>(color_[target].data())), plane,
                           buffers_.x0, buffers_.y0, layout_.tile_size);
@@ -253,17 +357,29 @@ void TileStore::load_depth(const TargetPlane& depth, const TargetPlane* stencil)
   // Pixels of the tile beyond the target keep the far value, so they never
   // hold the hierarchical bounds back.
   const size_t pixels = size_t(layout_.tile_size) * layout_.tile_size;
-  std::fill_n(depth_.data(), pixels, layout_.depth == DepthLayout::kD32F ? 0x3F800000u : 0xFFFFFFu);
-  copy_tile<uint32_t, false>(depth_.data(), depth, buffers_.x0, buffers_.y0, layout_.tile_size);
-  if (stencil != nullptr && layout_.depth == DepthLayout::kD24S8)
+  std::fill_n(depth_.data(), pixels, layout_.depth == DepthLayout::kD32F ? 0x3F800000u : depth_max_);
+  if (layout_.depth_format == Format::kD16_UNORM) {
+    uint32_t* tile = depth_.data();
+    for_each_pixel(depth, buffers_.x0, buffers_.y0, layout_.tile_size,
+                   [&](size_t i, const uint8_t* p) { tile[i] = load_u16(p); });
+  } else {
+    copy_tile<uint32_t, false>(depth_.data(), depth, buffers_.x0, buffers_.y0, layout_.tile_size);
+  }
+  if (stencil != nullptr && stencil_on_)
     copy_tile<uint8_t, false>(stencil_.data(), *stencil, buffers_.x0, buffers_.y0, layout_.tile_size);
   refresh_hiz();
 }
 
 void TileStore::store_depth(const TargetPlane& depth, const TargetPlane* stencil, bool stream) const {
-  copy_tile<uint32_t, true>(const_cast<uint32_t*>(depth_.data()), depth, buffers_.x0, buffers_.y0,
-                            layout_.tile_size, layout_.store_blocks32, stream);
-  if (stencil != nullptr && layout_.depth == DepthLayout::kD24S8)
+  if (layout_.depth_format == Format::kD16_UNORM) {
+    const uint32_t* tile = depth_.data();
+    for_each_pixel(depth, buffers_.x0, buffers_.y0, layout_.tile_size,
+                   [&](size_t i, uint8_t* p) { store_u16(p, tile[i]); });
+  } else {
+    copy_tile<uint32_t, true>(const_cast<uint32_t*>(depth_.data()), depth, buffers_.x0, buffers_.y0,
+                              layout_.tile_size, layout_.store_blocks32, stream);
+  }
+  if (stencil != nullptr && stencil_on_)
     copy_tile<uint8_t, true>(const_cast<uint8_t*>(stencil_.data()), *stencil, buffers_.x0,
                              buffers_.y0, layout_.tile_size);
 }
@@ -275,7 +391,7 @@ void TileStore::refresh_hiz() {
     for (int l = 0; l < kBlockPixels; ++l) {
       float v = layout_.depth == DepthLayout::kD32F
                     ? buffers_.depth32[b * kBlockPixels + l]
-                    : float(buffers_.depth24[b * kBlockPixels + l]) / 16777215.0f;
+                    : float(buffers_.depth24[b * kBlockPixels + l]) / float(depth_max_);
       if (l == 0 || v < lo) lo = v;
       if (l == 0 || v > hi) hi = v;
     }

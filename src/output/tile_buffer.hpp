@@ -18,13 +18,20 @@ namespace tessera::detail {
 struct TargetPlane {
   uint8_t* data = nullptr;
   uint32_t width = 0, height = 0;
-  uint32_t bytes_per_pixel = 0;  // 1 or 4
+  uint32_t bytes_per_pixel = 0;  // as the format stores it: 1, 2, 4, 8 or 16
 };
 
+// Formats convert between the tile layout's values and the target's bytes
+// at load and store (and clears store what a write would): BGRA8 swaps red
+// and blue; RGB565 and RG8 pack and expand; RGBA16F holds halves in float
+// planes; D16 is 16-bit in the 24-bit layout's lanes; D32F_S8 is the D32F
+// layout with a stencil plane. kUndefined: the layout's own format.
 struct TileLayout {
   uint32_t color_count = 0;
   uint32_t color_bytes = 4;  // per pixel (1, 4 or 16), shared by all colour targets of a pass
+  Format color_format[kMaxColorTargets] = {};
   DepthLayout depth = DepthLayout::kNone;
+  Format depth_format = Format::kUndefined;
   uint32_t tile_size = 64;
   // Whole blocks of 32-bit planes go out through this (SIMD) when set.
   StoreBlocks32Fn store_blocks32 = nullptr;
@@ -55,6 +62,8 @@ class alignas(kCacheLine) TileStore {
   void refresh_hiz();
 
   TileLayout layout_;
+  bool stencil_on_ = false;           // the depth format has a stencil plane
+  uint32_t depth_max_ = 16777215u;    // 2^bits - 1 of the UNORM depth layout
   CacheAlignedVector<uint32_t> color_[kMaxColorTargets];  // sized in bytes / 4, rounded up
   CacheAlignedVector<uint32_t> depth_;
   CacheAlignedVector<uint8_t> stencil_;
@@ -64,5 +73,11 @@ class alignas(kCacheLine) TileStore {
 
 // Colour targets store RGBA8 as little-endian bytes R, G, B, A in one uint32.
 uint32_t pack_rgba8(const float rgba[4]);
+// A clear colour as a tile of format `f` (layout RGBA8 or R8) holds it: as a
+// write would store it, without blending or dither.
+uint32_t clear_value_rgba8(Format f, const float rgba[4]);
+// Depth in [0, 1] to UNORM depth with `max` = 2^bits - 1, as the fragment
+// kernel rounds it.
+uint32_t quantize_unorm_depth(float d, uint32_t max);
 
 }  // namespace tessera::detail

@@ -206,13 +206,13 @@ void point_quad(const WinVertex& p, float size, WinVertex tris[6]) {
   tris[3] = c[0], tris[4] = c[2], tris[5] = c[3];
 }
 
-double depth_bias_offset(const TriangleSetup& tri, const DepthBias& bias, bool float_depth) {
+double depth_bias_offset(const TriangleSetup& tri, const DepthBias& bias, uint32_t unorm_bits) {
   const double det = double(tri.dx1) * tri.dy2 - double(tri.dx2) * tri.dy1;
   const double dzdx = (double(tri.z.d1) * tri.dy2 - double(tri.z.d2) * tri.dy1) / det;
   const double dzdy = (double(tri.z.d2) * tri.dx1 - double(tri.z.d1) * tri.dx2) / det;
   const double m = std::max(std::fabs(dzdx), std::fabs(dzdy));
-  double r = std::ldexp(1.0, -24);
-  if (float_depth) {
+  double r = std::ldexp(1.0, -int(unorm_bits));
+  if (unorm_bits == 0) {
     const double z0 = tri.z.f0, z1 = double(tri.z.f0) + tri.z.d1, z2 = double(tri.z.f0) + tri.z.d2;
     const double zmax = std::max({std::fabs(z0), std::fabs(z1), std::fabs(z2)});
     int e = 0;
@@ -225,8 +225,8 @@ double depth_bias_offset(const TriangleSetup& tri, const DepthBias& bias, bool f
   return o;
 }
 
-void apply_depth_bias(TriangleSetup* tri, const DepthBias& bias, bool float_depth) {
-  tri->z.f0 = float(double(tri->z.f0) + depth_bias_offset(*tri, bias, float_depth));
+void apply_depth_bias(TriangleSetup* tri, const DepthBias& bias, uint32_t unorm_bits) {
+  tri->z.f0 = float(double(tri->z.f0) + depth_bias_offset(*tri, bias, unorm_bits));
 }
 
 }  // namespace tessera::detail

@@ -52,9 +52,9 @@ enum class SetupResult : uint8_t { kEmitted, kCulledFace, kCulledZeroArea, kCull
 
 // The offset types.hpp's DepthBias gives a set-up triangle, in double from
 // its plane: added to its depth at vertex 0, so every sample moves by it.
-// `float_depth`: the depth buffer is D32F (else D24).
-double depth_bias_offset(const TriangleSetup& tri, const DepthBias& bias, bool float_depth);
-void apply_depth_bias(TriangleSetup* tri, const DepthBias& bias, bool float_depth);
+// `unorm_bits`: the depth buffer's UNORM bits (24 or 16), 0 for float depth.
+double depth_bias_offset(const TriangleSetup& tri, const DepthBias& bias, uint32_t unorm_bits);
+void apply_depth_bias(TriangleSetup* tri, const DepthBias& bias, uint32_t unorm_bits);
 
 // Divide by w and apply the viewport: posClip must have w > 0 (clipping
 // guarantees it) and land inside the guard band.

@@ -4,9 +4,11 @@
 // Target-independent; nothing here depends on the SIMD width.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
+#include "tessera/detail/srgb_tables.hpp"
 #include "tessera/types.hpp"
 
 namespace tessera::detail {
@@ -40,6 +42,19 @@ enum class ColorLayout : uint8_t { kRGBA8, kR8, kRGBA32F, kCount };
 // rounds to 5/6/5 bits (with a 4 x 4 ordered dither), RG8 stores blue 0 and
 // alpha 1, RGBA16F rounds to half floats. kNone: stored as the layout is.
 enum class TargetEncoding : uint8_t { kNone, kSRGB, kRGB565, kRGB565Dither, kRG8, kRGBA16F };
+
+// The 4 x 4 ordered dither: a channel scaled to its 2^bits - 1 steps is
+// truncated after adding (M[y][x] + 0.5) / 16 instead of 0.5, M the Bayer
+// matrix below. Blocks sit on multiples of 4 pixels (tiles are multiples
+// of 16), so (x & 3, y & 3) of a window pixel is its lane's place in its
+// block: the thresholds are stored in block lane order, and the pattern
+// does not depend on the tile size.
+inline constexpr uint8_t kBayer4[4][4] = {{0, 8, 2, 10}, {12, 4, 14, 6}, {3, 11, 1, 9}, {15, 7, 13, 5}};
+alignas(64) inline constexpr std::array<float, 16> kDitherThreshold = [] {
+  std::array<float, 16> t{};
+  for (int l = 0; l < 16; ++l) t[size_t(l)] = (float(kBayer4[kBlockLaneY[l]][kBlockLaneX[l]]) + 0.5f) / 16.0f;
+  return t;
+}();
 enum class DepthLayout : uint8_t { kNone, kD32F, kD24S8, kCount };
 
 // What a shader declares, reflected from its types at registration.
@@ -142,8 +157,8 @@ struct TileBuffers {
   uint32_t blocks_x = 0, blocks_y = 0;
   void* color[kMaxColorTargets] = {};  // uint32_t RGBA8, uint8_t R8, or 4 float planes per block
   float* depth32 = nullptr;      // D32F
-  uint32_t* depth24 = nullptr;   // D24: 24-bit unsigned in a 32-bit lane
-  uint8_t* stencil = nullptr;
+  uint32_t* depth24 = nullptr;   // D24 or D16: unsigned in a 32-bit lane
+  uint8_t* stencil = nullptr;    // D24S8 or D32F_S8
   float* hiz_max = nullptr;      // per block, over its depth samples
   float* hiz_min = nullptr;
 };
@@ -164,7 +179,7 @@ struct FragmentState {
   LogicOp logic_op = LogicOp::kCopy;
   AlphaTest alpha_test{};
   ChromaKey chroma_key{};
-  StencilState stencil{};  // enable only with a D24S8 buffer
+  StencilState stencil{};  // enable only with a stencil buffer (D24S8, D32F_S8)
   Fog fog{};
   // Depth clamp: window depth is clamped to [z_min, z_max] (NaN to z_max);
   // otherwise to [0, 1].
