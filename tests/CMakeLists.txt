@@ -43,6 +43,7 @@ tessera_test(fog_test unit fog_test.cpp)
 tessera_test(accum_test "unit;badinput" accum_test.cpp)
 tessera_test(clear_test unit clear_test.cpp)
 tessera_test(depth_clamp_test unit depth_clamp_test.cpp)
+tessera_test(formats_test "unit;badinput" formats_test.cpp)
 # The determinism test renders the command's built-in scene too.
 if(TARGET tessera_scenes)
   target_link_libraries(determinism_test PRIVATE tessera_scenes)

@@ -3,13 +3,18 @@
 //
 // Blending: every colour factor x colour factor x op, with the alpha
 // factors, alpha op and write mask rotated through all their values, on
-// RGBA8, R8 and RGBA32F targets and every SIMD target this CPU runs. The
-// source is a flat colour per 4 x 4 cell (outside [0, 1] and NaN on UNORM
-// targets, to test the clamps), the destination random per pixel. The
-// reference gives the blended floats; UNORM results round as stated in
-// blend.hpp (clamp, x * 255 + 0.5, truncate) and must match exactly, as
-// must float results bit for bit. Also every logic op, two targets with
-// their own states, and the states a pipeline or draw must refuse.
+// every colour format (RGBA8, R8, RGBA32F, BGRA8, RGBA8_SRGB, RGB565 with
+// and without dither, RG8, RGBA16F) and every SIMD target this CPU runs.
+// The source is a flat colour per 4 x 4 cell (outside [0, 1] and NaN on
+// UNORM targets, to test the clamps), the destination random per pixel.
+// The reference gives the blended floats (blend.hpp, the kernel's float
+// operations in its order) and the stored value, which must match exactly:
+// UNORM bytes round as x * 255 + 0.5 truncated after the clamp; sRGB to
+// round(255 * encode(x)), correctly rounded; RGB565 as x * 31 (63) plus
+// 0.5 (or the dither threshold) truncated; float bit for bit, RGBA16F
+// after rounding to the nearest half, ties to even. Also every logic op,
+// two targets with their own states, and the states a pipeline or draw
+// must refuse.
 //
 // Alpha test and chroma key: every compare function against a reference,
 // NaN and out-of-range alphas included, and keys hit by rounding; a
@@ -28,6 +33,7 @@
 #include "support/rng.hpp"
 #include "support/test_shaders.hpp"
 #include "tessera/device.hpp"
+#include "tessera/math.hpp"
 
 namespace tessera::test {
 namespace {
@@ -35,6 +41,19 @@ namespace {
 using detail::blend_reference;
 using detail::float_to_unorm8;
 using detail::unorm8_to_float;
+
+// Formats blended through the tile conversions and write encodings.
+bool encoded(Format f) {
+  return f == Format::kBGRA8_UNORM || f == Format::kRGBA8_SRGB || f == Format::kRGB565_UNORM ||
+         f == Format::kRG8_UNORM || f == Format::kRGBA16_FLOAT;
+}
+struct Target {
+  Format format;
+  bool dither = false;  // PipelineDesc::dither (RGB565)
+};
+constexpr Target kBlendTargets[] = {{Format::kRGBA8_UNORM}, {Format::kR8_UNORM},     {Format::kRGBA32_FLOAT},
+                                    {Format::kBGRA8_UNORM}, {Format::kRGBA8_SRGB},   {Format::kRGB565_UNORM},
+                                    {Format::kRGB565_UNORM, true}, {Format::kRG8_UNORM}, {Format::kRGBA16_FLOAT}};
 
 constexpr uint32_t kSize = 16, kCell = 4, kCells = (kSize / kCell) * (kSize / kCell);
 constexpr uint32_t kFloatsPerVertex = 12;  // pos, color, color1
@@ -95,6 +114,11 @@ std::vector<std::byte> random_target(Rng& rng, Format f) {
       const float v = float(rng.uniform(-0.5, 1.5));
       std::memcpy(out.data() + 4 * i, &v, 4);
     }
+  } else if (f == Format::kRGBA16_FLOAT) {
+    for (size_t i = 0; i < out.size() / 2; ++i) {
+      const uint16_t h = float_to_half(float(rng.uniform(-0.5, 1.5)));
+      std::memcpy(out.data() + 2 * i, &h, 2);
+    }
   } else {
     for (auto& b : out) b = std::byte(rng.next() & 0xFF);
   }
@@ -113,9 +137,41 @@ Color dst_of(const std::vector<std::byte>& target, Format f, size_t i) {
   return c;
 }
 
+// The bytes pixel i must hold afterwards, for the formats with encodings:
+// through the tile's value, as the kernel sees it (render_helpers.hpp).
+void expected_encoded(const BlendState& b, Target t, const Color& src, const Color& src1,
+                      const std::vector<std::byte>& before, size_t i, const Color& constant, const LogicOp* logic,
+                      std::byte* out) {
+  const Format f = t.format;
+  const uint32_t bpp = bytes_per_pixel(f);
+  const auto enc = encoding_of(f, t.dither);
+  if (f == Format::kRGBA16_FLOAT) {  // logic ops do not apply to float formats
+    float pixel[4];
+    for (int c = 0; c < 4; ++c) {
+      uint16_t h;
+      std::memcpy(&h, before.data() + bpp * i + 2 * size_t(c), 2);
+      pixel[c] = half_to_float(h);
+    }
+    detail::write_float_reference(b, enc, src.data(), src1.data(), constant.data(), pixel);
+    for (int c = 0; c < 4; ++c) {
+      const uint16_t h = float_to_half(pixel[c]);
+      std::memcpy(out + 2 * c, &h, 2);
+    }
+    return;
+  }
+  const uint32_t old = tile_word_of(f, before.data() + bpp * i);
+  const uint32_t x = uint32_t(i % kSize), y = uint32_t(i / kSize);
+  const uint32_t word =
+      detail::write_rgba8_reference(b, enc, logic != nullptr, logic != nullptr ? *logic : LogicOp::kCopy, src.data(),
+                                    src1.data(), constant.data(), old, block_lane(x, y));
+  texel_of_tile_word(f, word, out);
+}
+
 // The bytes pixel i must hold afterwards.
-void expected_pixel(const BlendState& b, Format f, const Color& src, const Color& src1,
+void expected_pixel(const BlendState& b, Target t, const Color& src, const Color& src1,
                     const std::vector<std::byte>& before, size_t i, const Color& constant, std::byte* out) {
+  const Format f = t.format;
+  if (encoded(f)) return expected_encoded(b, t, src, src1, before, i, constant, nullptr, out);
   const Color dst = dst_of(before, f, i);
   float r[4];
   blend_reference(b, f != Format::kRGBA32_FLOAT, src.data(), src1.data(), dst.data(), constant.data(), r);
@@ -138,11 +194,12 @@ struct Blender {
   Format format;
   Buffer vertices;
   uint32_t vertex_count = 0;
+  bool dither = false;
 
-  static Blender make(SimdTarget simd, Format f, const Cells& cells) {
+  static Blender make(SimdTarget simd, Format f, const Cells& cells, bool dither = false) {
     auto dev = Device::create({.threads = 1, .simd = simd});
     EXPECT_TRUE(dev.ok());
-    Blender b{std::move(*dev), {}, f, {}, 0};
+    Blender b{std::move(*dev), {}, f, {}, 0, dither};
     b.target = must(b.device.create_texture({.width = kSize, .height = kSize, .format = f}));
     b.vertices = must(b.device.create_buffer({.data = std::as_bytes(std::span(cells.vertices))}));
     b.vertex_count = uint32_t(cells.vertices.size() / kFloatsPerVertex);
@@ -156,6 +213,7 @@ struct Blender {
     PipelineDesc pd;
     pd.blend[0] = bs;
     pd.blend_constant = constant;
+    pd.dither = dither;
     if (logic != nullptr) {
       pd.logic_op_enable = true;
       pd.logic_op = *logic;
@@ -184,16 +242,17 @@ struct Blender {
 TEST(Blend, EveryFactorAndOpMatchesTheReference) {
   const auto targets = runnable_targets();
   ASSERT_FALSE(targets.empty());
-  for (Format f : {Format::kRGBA8_UNORM, Format::kR8_UNORM, Format::kRGBA32_FLOAT}) {
-    const uint64_t seed = 0xB1E9D + uint64_t(f);
+  for (Target target : kBlendTargets) {
+    const Format f = target.format;
+    const uint64_t seed = 0xB1E9D + uint64_t(f) + (target.dither ? 100 : 0);
     Rng rng(seed);
-    const Cells cells = make_cells(rng, f != Format::kRGBA32_FLOAT);
+    const Cells cells = make_cells(rng, !is_float_format(f));
     const Color constant = {float(rng.uniform(-0.2, 1.2)), float(rng.uniform(-0.2, 1.2)),
                             float(rng.uniform(-0.2, 1.2)), float(rng.uniform(-0.2, 1.2))};
     const std::vector<std::byte> before = random_target(rng, f);
     const uint32_t bpp = bytes_per_pixel(f);
     for (SimdTarget simd : targets) {
-      Blender blender = Blender::make(simd, f, cells);
+      Blender blender = Blender::make(simd, f, cells, target.dither);
       for (uint32_t sf = 0; sf < kBlendFactorCount; ++sf) {
         for (uint32_t df = 0; df < kBlendFactorCount; ++df) {
           for (uint32_t op = 0; op < kBlendOpCount; ++op) {
@@ -214,9 +273,10 @@ TEST(Blend, EveryFactorAndOpMatchesTheReference) {
                 const size_t i = size_t(y) * kSize + x;
                 const uint32_t cell = cell_of(x, y);
                 std::byte want[16];
-                expected_pixel(bs, f, cells.src[cell], cells.src1[cell], before, i, constant, want);
+                expected_pixel(bs, target, cells.src[cell], cells.src1[cell], before, i, constant, want);
                 ASSERT_EQ(std::memcmp(got.data() + bpp * i, want, bpp), 0)
-                    << to_string(f) << " " << to_string(simd) << " seed " << seed << " colour "
+                    << to_string(f) << (target.dither ? " dithered " : " ") << to_string(simd) << " seed " << seed
+                    << " colour "
                     << to_string(bs.src_color) << " " << to_string(bs.color_op) << " " << to_string(bs.dst_color)
                     << ", alpha " << to_string(bs.src_alpha) << " " << to_string(bs.alpha_op) << " "
                     << to_string(bs.dst_alpha) << ", mask " << int(bs.write_mask) << ", pixel " << x << "," << y;
@@ -231,17 +291,20 @@ TEST(Blend, EveryFactorAndOpMatchesTheReference) {
 
 // Every logic op on the UNORM targets, on the bytes a store would write and
 // the old ones, with write masks; float targets ignore logic ops (and
-// blend as the state says, here not at all).
+// blend as the state says, here not at all). RGB565 and RG8 take them on
+// their own bits, BGRA8 on its channels; sRGB targets take neither the op
+// nor blending (Vulkan): the shader's colour is stored encoded.
 TEST(Blend, EveryLogicOpOnUnormTargets) {
   const auto targets = runnable_targets();
-  for (Format f : {Format::kRGBA8_UNORM, Format::kR8_UNORM, Format::kRGBA32_FLOAT}) {
-    const uint64_t seed = 0x10610 + uint64_t(f);
+  for (Target target : kBlendTargets) {
+    const Format f = target.format;
+    const uint64_t seed = 0x10610 + uint64_t(f) + (target.dither ? 100 : 0);
     Rng rng(seed);
-    const Cells cells = make_cells(rng, f != Format::kRGBA32_FLOAT);
+    const Cells cells = make_cells(rng, !is_float_format(f));
     const std::vector<std::byte> before = random_target(rng, f);
     const uint32_t bpp = bytes_per_pixel(f);
     for (SimdTarget simd : targets) {
-      Blender blender = Blender::make(simd, f, cells);
+      Blender blender = Blender::make(simd, f, cells, target.dither);
       for (uint32_t o = 0; o < kLogicOpCount; ++o) {
         const LogicOp op = LogicOp(o);
         BlendState bs;
@@ -251,8 +314,19 @@ TEST(Blend, EveryLogicOpOnUnormTargets) {
         for (size_t i = 0; i < size_t(kSize) * kSize; ++i) {
           const uint32_t cell = cell_of(uint32_t(i % kSize), uint32_t(i / kSize));
           std::byte want[16];
-          if (f == Format::kRGBA32_FLOAT) {
-            expected_pixel(bs, f, cells.src[cell], cells.src1[cell], before, i, {0, 0, 0, 0}, want);
+          if (encoded(f)) {
+            expected_encoded(bs, target, cells.src[cell], cells.src1[cell], before, i, {0, 0, 0, 0}, &op, want);
+            if (f == Format::kRGBA8_SRGB) {
+              // The check of the reference itself: the encoded source, blending off.
+              BlendState off = bs;
+              off.enable = false;
+              std::byte plain[4];
+              expected_encoded(off, target, cells.src[cell], cells.src1[cell], before, i, {0, 0, 0, 0}, nullptr,
+                               plain);
+              ASSERT_EQ(std::memcmp(plain, want, 4), 0);
+            }
+          } else if (f == Format::kRGBA32_FLOAT) {
+            expected_pixel(bs, target, cells.src[cell], cells.src1[cell], before, i, {0, 0, 0, 0}, want);
           } else {
             std::memcpy(want, before.data() + bpp * i, bpp);
             const int channels = f == Format::kR8_UNORM ? 1 : 4;
@@ -360,7 +434,7 @@ TEST(Blend, EachTargetHasItsOwnState) {
       const uint32_t cell = cell_of(uint32_t(i % kSize), uint32_t(i / kSize));
       const Color& src = k == 0 ? cells.src[cell] : cells.src1[cell];
       std::byte want[4];
-      expected_pixel(pd.blend[size_t(k)], Format::kRGBA8_UNORM, src, src, before[k], i, {0, 0, 0, 0}, want);
+      expected_pixel(pd.blend[size_t(k)], Target{Format::kRGBA8_UNORM}, src, src, before[k], i, {0, 0, 0, 0}, want);
       ASSERT_EQ(std::memcmp(got.data() + 4 * i, want, 4), 0) << "target " << k << " pixel " << i;
     }
   }

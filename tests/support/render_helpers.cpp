@@ -35,6 +35,44 @@ float rgba32f_at(const std::vector<std::byte>& pixels, uint32_t width, uint32_t 
   return v;
 }
 
+uint32_t tile_word_of(Format f, const std::byte* texel) {
+  const auto* b = reinterpret_cast<const uint8_t*>(texel);
+  switch (f) {
+    case Format::kBGRA8_UNORM: return uint32_t(b[2]) | uint32_t(b[1]) << 8 | uint32_t(b[0]) << 16 | uint32_t(b[3]) << 24;
+    case Format::kRGB565_UNORM: {
+      const uint32_t v = uint32_t(b[0]) | uint32_t(b[1]) << 8, r = v >> 11, g = (v >> 5) & 63, bl = v & 31;
+      return ((r << 3) | (r >> 2)) | ((g << 2) | (g >> 4)) << 8 | ((bl << 3) | (bl >> 2)) << 16 | 0xFF000000u;
+    }
+    case Format::kRG8_UNORM: return uint32_t(b[0]) | uint32_t(b[1]) << 8 | 0xFF000000u;
+    default: return uint32_t(b[0]) | uint32_t(b[1]) << 8 | uint32_t(b[2]) << 16 | uint32_t(b[3]) << 24;
+  }
+}
+
+void texel_of_tile_word(Format f, uint32_t word, std::byte* texel) {
+  auto* b = reinterpret_cast<uint8_t*>(texel);
+  const uint8_t r = uint8_t(word), g = uint8_t(word >> 8), bl = uint8_t(word >> 16), a = uint8_t(word >> 24);
+  switch (f) {
+    case Format::kBGRA8_UNORM: b[0] = bl, b[1] = g, b[2] = r, b[3] = a; break;
+    case Format::kRGB565_UNORM: {
+      const auto v = uint16_t((r >> 3) << 11 | (g >> 2) << 5 | (bl >> 3));
+      std::memcpy(b, &v, 2);
+      break;
+    }
+    case Format::kRG8_UNORM: b[0] = r, b[1] = g; break;
+    default: b[0] = r, b[1] = g, b[2] = bl, b[3] = a; break;
+  }
+}
+
+detail::TargetEncoding encoding_of(Format f, bool dither) {
+  switch (f) {
+    case Format::kRGBA8_SRGB: return detail::TargetEncoding::kSRGB;
+    case Format::kRGB565_UNORM: return dither ? detail::TargetEncoding::kRGB565Dither : detail::TargetEncoding::kRGB565;
+    case Format::kRG8_UNORM: return detail::TargetEncoding::kRG8;
+    case Format::kRGBA16_FLOAT: return detail::TargetEncoding::kRGBA16F;
+    default: return detail::TargetEncoding::kNone;
+  }
+}
+
 Rendered render(Device& device, const TargetSpec& target, std::span<const DrawSpec> draws) {
   Rendered out;
   std::vector<Texture> colors;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "support/test_shaders.hpp"
+#include "tessera/detail/contract.hpp"
 #include "tessera/device.hpp"
 
 namespace tessera::test {
@@ -63,5 +64,16 @@ std::vector<float> depth_ramp_quad(float z_left, float z_right);
 uint32_t rgba8_at(const std::vector<std::byte>& pixels, uint32_t width, uint32_t x, uint32_t y);
 // RGBA32F pixel (x, y) channel c.
 float rgba32f_at(const std::vector<std::byte>& pixels, uint32_t width, uint32_t x, uint32_t y, int c);
+
+// Formats on the RGBA8 tile layout, by their definitions (types.hpp): a
+// read-back texel as the tile's word (bytes R, G, B, A; RGB565 bit-
+// replicated to 8 bits with alpha 255, RG8 with blue 0 and alpha 255), and
+// the word back to the texel.
+uint32_t tile_word_of(Format f, const std::byte* texel);
+void texel_of_tile_word(Format f, uint32_t word, std::byte* texel);
+// What the kernel applies on writes to a target of format f.
+detail::TargetEncoding encoding_of(Format f, bool dither);
+// The lane of pixel (x, y) in its 4 x 4 block (contract.hpp's layout).
+inline uint32_t block_lane(uint32_t x, uint32_t y) { return (y & 2) * 4 + (x & 2) * 2 + (y & 1) * 2 + (x & 1); }
 
 }  // namespace tessera::test

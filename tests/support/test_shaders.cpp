@@ -227,6 +227,33 @@ struct DualColor {
   }
 };
 
+// Eight outputs, each a different mix of the colour, so a target that got
+// another's output shows it.
+struct EightColor {
+  using Uniforms = TestUniforms;
+  static constexpr ShaderFeatures kFeatures{.color_outputs = 8};
+  template <class D>
+  using Attributes = PosColor<D>;
+  template <class D>
+  struct Varyings {
+    Flat<Vec4<D>> color;
+  };
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
+    out.color = in.color;
+    return u.mvp * in.pos;
+  }
+  template <class D>
+  static FragmentOut<D, 8> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
+    FragmentOut<D, 8> out;
+    for (int t = 0; t < 8; ++t) {
+      out.color[t] = Vec4<D>(in.color[t % 4], in.color[(t + 1) % 4], Float<D>(float(t) / 7.0f),
+                             Float<D>(float(8 - t) / 8.0f));
+    }
+    return out;
+  }
+};
+
 }  // namespace tessera::test::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -242,3 +269,4 @@ TESSERA_REGISTER_SHADER(tessera::test, Funcs)
 TESSERA_REGISTER_SHADER(tessera::test, SampleMask)
 TESSERA_REGISTER_SHADER(tessera::test, Solid)
 TESSERA_REGISTER_SHADER(tessera::test, DualColor)
+TESSERA_REGISTER_SHADER(tessera::test, EightColor)

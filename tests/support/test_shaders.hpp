@@ -43,5 +43,8 @@ Program Solid_program();
 // Attributes {Vec4 pos, Vec4 color, Vec4 color1}; two outputs, both flat:
 // color and color1.
 Program DualColor_program();
+// Attributes {Vec4 pos, Vec4 color}; eight outputs, flat: output t is
+// (color[t % 4], color[(t + 1) % 4], t / 7, (8 - t) / 8).
+Program EightColor_program();
 
 }  // namespace tessera::test
