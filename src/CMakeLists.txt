@@ -33,7 +33,7 @@ target_include_directories(tessera PUBLIC
 target_link_libraries(tessera PUBLIC PkgConfig::HWY Threads::Threads
   tessera_image_flags)
 
-add_library(tessera_present STATIC present/png.cpp)
+add_library(tessera_present STATIC present/png.cpp present/image16.cpp)
 add_library(tessera::present ALIAS tessera_present)
 target_include_directories(tessera_present PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

@@ -115,7 +115,8 @@ std::vector<uint8_t> png_header_only(uint32_t width, uint32_t height) {
   return png;
 }
 
-void expect_error(const Result<Image>& result, ErrorCode code, const std::string& what) {
+template <class T>
+void expect_error(const Result<T>& result, ErrorCode code, const std::string& what) {
   ASSERT_FALSE(result.ok()) << what << ": loaded instead of failing";
   EXPECT_EQ(result.error().code, code) << what << ": " << result.error().message;
   EXPECT_FALSE(result.error().message.empty()) << what;
@@ -240,6 +241,82 @@ TEST_F(ImageFiles, SaveRejectsBadImagesWithoutWritingAFile) {
     EXPECT_FALSE(fs::exists(file)) << c.what;
   }
   EXPECT_TRUE(fs::is_empty(dir_)) << "a temporary file was left behind";
+}
+
+// ---- 16-bit files ----
+
+// Every sample value, with distinct high and low bytes, survives a save
+// and a load exactly, in 1, 3 and 4 channels; the file holds the samples
+// big-endian, as PNG requires (read here from the raw IDAT-free header
+// and from an 8-bit load, which keeps the high byte).
+TEST_F(ImageFiles, SixteenBitRoundTripIsExact) {
+  for (uint32_t channels : {4u, 3u, 1u}) {
+    Image16 image;
+    image.width = 256, image.height = 257;
+    image.channels = channels;
+    image.pixels.resize(size_t(image.width) * image.height * channels);
+    for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = uint16_t(i * 40503u);  // all 65536 values
+    const std::string file = path("wide.png");
+    ASSERT_TRUE(save_png16(image, file).ok());
+    std::ifstream in(file, std::ios::binary);
+    std::vector<char> head(26);
+    in.read(head.data(), 26);
+    EXPECT_EQ(head[24], 16) << "IHDR bit depth";
+    Result<Image16> back = load_png16(file);
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    ASSERT_EQ(back->channels, 4u);
+    ASSERT_EQ(back->width, image.width);
+    for (size_t p = 0; p < size_t(image.width) * image.height; ++p) {
+      for (uint32_t c = 0; c < 4; ++c) {
+        const uint16_t want = c < channels ? image.pixels[p * channels + c]
+                              : c == 3     ? uint16_t(0xFFFF)
+                                           : image.pixels[p * channels];  // grey spreads to RGB
+        ASSERT_EQ(back->pixels[p * 4 + c], want) << channels << " channels, pixel " << p << " channel " << c;
+      }
+    }
+    Result<Image> narrow = load_png(file);
+    ASSERT_TRUE(narrow.ok()) << narrow.error().message;
+    EXPECT_EQ(narrow->pixels[4 * 1], uint8_t(image.pixels[channels] >> 8)) << "the high byte comes first";
+  }
+  // An 8-bit file loads into 16 bits scaled by 257.
+  const std::string file = path("narrow.png");
+  ASSERT_TRUE(save_png(make_noise_image(5, 4, 4, 3), file).ok());
+  Result<Image16> wide = load_png16(file);
+  ASSERT_TRUE(wide.ok()) << wide.error().message;
+  const Image narrow = make_noise_image(5, 4, 4, 3);
+  for (size_t i = 0; i < narrow.pixels.size(); ++i) ASSERT_EQ(wide->pixels[i], narrow.pixels[i] * 257u);
+}
+
+TEST_F(ImageFiles, SixteenBitSaveRejectsBadImages) {
+  Image16 image;
+  image.width = 3, image.height = 2, image.channels = 4;
+  image.pixels.resize(23);
+  expect_error(save_png16(image, path("bad.png")), ErrorCode::kInvalidSize, "short samples");
+  image.pixels.resize(24);
+  image.channels = 2;
+  expect_error(save_png16(image, path("bad.png")), ErrorCode::kInvalidArgument, "2 channels");
+  EXPECT_TRUE(fs::is_empty(dir_));
+  expect_error(load_png16(path("absent.png")), ErrorCode::kIo, "missing file");
+}
+
+// Float texels to 16 bits: clamped to [0, 1] (NaN to 0), round(x * 65535)
+// half up; half-float texels decoded first.
+TEST(Image16FromTexels, ClampsAndRounds) {
+  const float values[8] = {0.0f, 1.0f, 0.5f, -3.0f, 7.0f, std::numeric_limits<float>::quiet_NaN(), 3.0f / 65535.0f,
+                           0.25f};
+  const uint16_t want[8] = {0, 65535, 32768, 0, 65535, 0, 3, 16384};
+  auto from32 = image16_from_texels(Format::kRGBA32_FLOAT, 2, 1, std::as_bytes(std::span(values)));
+  ASSERT_TRUE(from32.ok()) << from32.error().message;
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(from32->pixels[size_t(i)], want[i]) << values[i];
+  // Halves of 0, 1, 0.5, -2, 65504, NaN, 2^-24 and 0.25.
+  const uint16_t halves[8] = {0x0000, 0x3C00, 0x3800, 0xC000, 0x7BFF, 0x7E00, 0x0001, 0x3400};
+  const uint16_t want16[8] = {0, 65535, 32768, 0, 65535, 0, 0, 16384};
+  auto from16 = image16_from_texels(Format::kRGBA16_FLOAT, 2, 1, std::as_bytes(std::span(halves)));
+  ASSERT_TRUE(from16.ok()) << from16.error().message;
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(from16->pixels[size_t(i)], want16[i]) << i;
+  EXPECT_FALSE(image16_from_texels(Format::kRGBA16_FLOAT, 3, 1, std::as_bytes(std::span(halves))).ok());
+  EXPECT_FALSE(image16_from_texels(Format::kRGBA8_UNORM, 2, 1, std::as_bytes(std::span(halves))).ok());
+  EXPECT_FALSE(image16_from_texels(Format::kRGBA16_FLOAT, 0, 1, {}).ok());
 }
 
 // ---- Loading bad input ----

@@ -120,6 +120,8 @@ struct DefaultScene::State {
   };
   Device* device = nullptr;
   Texture color{}, depth{};
+  uint32_t width = 0, height = 0;
+  Format format = Format::kRGBA8_UNORM;
   Pipeline pipe{}, glass{};
   std::array<float, 4> sky{};
   std::vector<Draw> draws;
@@ -145,10 +147,14 @@ DefaultScene::~DefaultScene() = default;
 Result<DefaultScene> DefaultScene::create(Device& device, const DefaultSceneOptions& options) {
   auto st = std::make_unique<State>();
   st->device = &device;
+  if (!is_color_format(options.color_format) || options.color_format == Format::kR8_UNORM)
+    return make_error(ErrorCode::kInvalidArgument, std::string("the default scene renders to RGBA colour, not ") +
+                                                       to_string(options.color_format));
   auto color = device.create_texture({.width = options.width, .height = options.height,
-                                      .format = Format::kRGBA8_UNORM});
+                                      .format = options.color_format});
   if (!color) return color.error();
   st->color = *color;
+  st->width = options.width, st->height = options.height, st->format = options.color_format;
   auto depth = device.create_texture({.width = options.width, .height = options.height,
                                       .format = Format::kD32_FLOAT});
   if (!depth) return depth.error();
@@ -241,6 +247,12 @@ Status DefaultScene::render() {
 }
 
 Result<Image> DefaultScene::image() const { return state_->device->read_image(state_->color); }
+
+Result<std::vector<std::byte>> DefaultScene::texels() const {
+  std::vector<std::byte> out(size_t(state_->width) * state_->height * bytes_per_pixel(state_->format));
+  if (Status s = state_->device->read_texture(state_->color, out); !s) return s.error();
+  return out;
+}
 
 Result<Image> render_default_scene(Device& device, const DefaultSceneOptions& options) {
   auto scene = DefaultScene::create(device, options);

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "tessera/device.hpp"
 
@@ -14,6 +15,7 @@ namespace tessera::app {
 struct DefaultSceneOptions {
   uint32_t width = 1920;
   uint32_t height = 1080;
+  Format color_format = Format::kRGBA8_UNORM;  // any colour format of the RGBA8 or float layouts
 };
 
 // The scene's resources on a device: built once, then drawn any number of
@@ -27,7 +29,9 @@ class DefaultScene {
 
   // One frame: clear, every draw, the pass run to completion.
   Status render();
-  Result<Image> image() const;
+  Result<Image> image() const;  // 8-bit colour formats
+  // The colour target as Device::read_texture gives it, in its format.
+  Result<std::vector<std::byte>> texels() const;
 
  private:
   struct State;

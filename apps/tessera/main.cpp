@@ -53,8 +53,8 @@ constexpr const char* kBenchUsage =
     "  -h, --help       show this help\n";
 
 constexpr const char* kRenderUsage =
-    "usage: tessera render [-o FILE] [--size WxH] [--threads N] [--simd TARGET] [--tile N]\n"
-    "                      [--frames N] [--stats]\n"
+    "usage: tessera render [-o FILE] [--size WxH] [--format FORMAT] [--threads N] [--simd TARGET]\n"
+    "                      [--tile N] [--frames N] [--stats]\n"
     "\n"
     "Renders the built-in default scene (a lit floor, cube, spheres and a torus\n"
     "in perspective) to a PNG file.\n"
@@ -62,6 +62,9 @@ constexpr const char* kRenderUsage =
     "options:\n"
     "  -o, --output FILE  where to write the PNG (default: tessera.png)\n"
     "  --size WxH         image size in pixels, 1..16384 each (default: 1920x1080)\n"
+    "  --format FORMAT    the colour target: rgba8, bgra8, srgb, rgb565 (8-bit PNG)\n"
+    "                     or rgba16f, rgba32f (16-bit PNG, clamped to [0, 1])\n"
+    "                     (default: rgba8)\n"
     "  --threads N        threads doing rendering work in total, the calling\n"
     "                     thread included; 0 means one per core (default: 0)\n"
     "  --simd TARGET      best, avx512, avx2, sse4 or neon (default: best); the\n"
@@ -285,6 +288,23 @@ int cmd_render(int argc, char** argv) {
           !parse_uint(v.substr(x + 1).c_str(), 16384, &h) || w == 0 || h == 0)
         fail("--size takes WxH with each between 1 and 16384, not '" + v + "'");
       scene.width = w, scene.height = h;
+    } else if (a == "--format") {
+      const std::string v = value();
+      struct Name {
+        const char* name;
+        tessera::Format format;
+      };
+      static constexpr Name kFormats[] = {{"rgba8", tessera::Format::kRGBA8_UNORM},
+                                          {"bgra8", tessera::Format::kBGRA8_UNORM},
+                                          {"srgb", tessera::Format::kRGBA8_SRGB},
+                                          {"rgb565", tessera::Format::kRGB565_UNORM},
+                                          {"rgba16f", tessera::Format::kRGBA16_FLOAT},
+                                          {"rgba32f", tessera::Format::kRGBA32_FLOAT}};
+      const Name* found = nullptr;
+      for (const Name& n : kFormats)
+        if (v == n.name) found = &n;
+      if (found == nullptr) fail("--format takes rgba8, bgra8, srgb, rgb565, rgba16f or rgba32f, not '" + v + "'");
+      scene.color_format = found->format;
     } else if (a == "--threads") {
       const char* v = value();
       if (!parse_uint(v, 256, &dev_desc.threads))
@@ -319,12 +339,21 @@ int cmd_render(int argc, char** argv) {
   }
   std::sort(times.begin(), times.end());
   const double ms = times[times.size() / 2];
-  auto image = prepared->image();
-  if (!image) fail(image.error().message);
-  if (tessera::Status s = tessera::save_png(*image, output); !s) fail(s.error().message);
-  std::printf("wrote %s (%ux%u, %u threads, %s, %.2f ms a frame%s)\n", output.c_str(), scene.width,
-              scene.height, device->thread_count(), tessera::to_string(device->simd_target()), ms,
-              frames > 1 ? ", median" : "");
+  const bool wide = tessera::is_float_format(scene.color_format);
+  if (wide) {
+    auto texels = prepared->texels();
+    if (!texels) fail(texels.error().message);
+    auto image = tessera::image16_from_texels(scene.color_format, scene.width, scene.height, *texels);
+    if (!image) fail(image.error().message);
+    if (tessera::Status s = tessera::save_png16(*image, output); !s) fail(s.error().message);
+  } else {
+    auto image = prepared->image();
+    if (!image) fail(image.error().message);
+    if (tessera::Status s = tessera::save_png(*image, output); !s) fail(s.error().message);
+  }
+  std::printf("wrote %s (%ux%u %s, %u-bit PNG, %u threads, %s, %.2f ms a frame%s)\n", output.c_str(), scene.width,
+              scene.height, tessera::to_string(scene.color_format), wide ? 16u : 8u, device->thread_count(),
+              tessera::to_string(device->simd_target()), ms, frames > 1 ? ", median" : "");
   if (stats) {
     const tessera::FrameStats st = device->stats();
     std::printf("primitives in %llu, culled %llu, clipped %llu; vertices shaded %llu\n"

@@ -3,11 +3,14 @@
 // the present library, never in the pipeline stages.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "tessera/result.hpp"
+#include "tessera/types.hpp"
 
 namespace tessera {
 
@@ -28,5 +31,28 @@ Status save_png(const Image& image, const std::string& path);
 
 // Reads any PNG libspng decodes, converted to 8-bit RGBA.
 Result<Image> load_png(const std::string& path);
+
+// 16 bits per channel, samples in native byte order, rows tightly packed.
+struct Image16 {
+  uint32_t width = 0;
+  uint32_t height = 0;
+  uint32_t channels = 4;  // 1 (grey), 3 (RGB) or 4 (RGBA)
+  std::vector<uint16_t> pixels;
+
+  uint16_t* row(uint32_t y) { return pixels.data() + size_t(y) * width * channels; }
+  const uint16_t* row(uint32_t y) const { return pixels.data() + size_t(y) * width * channels; }
+};
+
+// Writes a 16-bit PNG, replacing an existing file as save_png does.
+Status save_png16(const Image16& image, const std::string& path);
+// Reads any PNG as 16-bit RGBA: a 16-bit file's samples exactly, 8-bit
+// ones scaled (v * 257). At most 1 GiB decoded (8192 x 8192 and a bit).
+Result<Image16> load_png16(const std::string& path);
+
+// A float colour texture as Device::read_texture gives it (RGBA32_FLOAT or
+// RGBA16_FLOAT texels) as 16-bit RGBA: each channel clamped to [0, 1] (NaN
+// to 0) and scaled to round(x * 65535), half up.
+Result<Image16> image16_from_texels(Format format, uint32_t width, uint32_t height,
+                                    std::span<const std::byte> texels);
 
 }  // namespace tessera

@@ -1,6 +1,8 @@
 // PNG files through libspng: save_png writes an 8-bit grey, RGB or RGBA
-// Image, load_png reads any PNG into 8-bit RGBA. Used by `tessera render`
-// and by the golden-image tests; the pipeline itself never calls this.
+// Image, load_png reads any PNG into 8-bit RGBA; save_png16 and load_png16
+// do the same at 16 bits per sample (big-endian in the file, as PNG has
+// it; native in memory, as libspng takes and gives them). Used by `tessera render` and by the golden-image
+// tests; the pipeline itself never calls this.
 // Every failure, including any malformed or hostile file, becomes an Error.
 #include <spng.h>
 #include <unistd.h>
@@ -49,7 +51,8 @@ Error io_error(const std::string& what, const std::string& path, int err) {
   return make_error(ErrorCode::kIo, what + " '" + path + "': " + errno_text(err));
 }
 
-Status validate_for_save(const Image& image) {
+template <class Img>
+Status validate_for_save(const Img& image) {
   if (image.width == 0 || image.height == 0) {
     return make_error(ErrorCode::kInvalidSize,
                       "cannot save a PNG of " + std::to_string(image.width) + " x " +
@@ -72,7 +75,7 @@ Status validate_for_save(const Image& image) {
     return make_error(ErrorCode::kInvalidSize,
                       "image of " + std::to_string(image.width) + " x " +
                           std::to_string(image.height) + " x " + std::to_string(image.channels) +
-                          " needs " + std::to_string(expected) + " bytes of pixels but holds " +
+                          " needs " + std::to_string(expected) + " samples but holds " +
                           std::to_string(image.pixels.size()));
   }
   return {};
@@ -89,23 +92,31 @@ uint8_t color_type_for(uint32_t channels) {
   }
 }
 
+// Samples as libspng's SPNG_FMT_PNG takes them: the PNG's channels, 16-bit
+// samples in host byte order.
+struct Encoded {
+  uint32_t width = 0, height = 0, channels = 0;
+  uint8_t bit_depth = 8;
+  const void* data = nullptr;
+  size_t bytes = 0;
+};
+
 // Encodes into an already opened file; the caller owns closing and renaming.
-Status encode_to(std::FILE* file, const Image& image, const std::string& tmp_path) {
+Status encode_to(std::FILE* file, const Encoded& image, const std::string& tmp_path) {
   CtxPtr ctx(spng_ctx_new(SPNG_CTX_ENCODER));
   if (!ctx) return make_error(ErrorCode::kOutOfMemory, "cannot create a PNG encoder");
 
   spng_ihdr ihdr{};
   ihdr.width = image.width;
   ihdr.height = image.height;
-  ihdr.bit_depth = 8;
+  ihdr.bit_depth = image.bit_depth;
   ihdr.color_type = color_type_for(image.channels);
 
   int err = spng_set_png_file(ctx.get(), file);
   if (!err) err = spng_set_ihdr(ctx.get(), &ihdr);
   if (!err) err = spng_set_option(ctx.get(), SPNG_IMG_COMPRESSION_LEVEL, kCompressionLevel);
   if (!err) {
-    err = spng_encode_image(ctx.get(), image.pixels.data(), image.pixels.size(), SPNG_FMT_PNG,
-                            SPNG_ENCODE_FINALIZE);
+    err = spng_encode_image(ctx.get(), image.data, image.bytes, SPNG_FMT_PNG, SPNG_ENCODE_FINALIZE);
   }
   if (err) {
     const ErrorCode code = (err == SPNG_IO_ERROR || std::ferror(file)) ? ErrorCode::kIo
@@ -140,11 +151,8 @@ bool ihdr_crc_matches(std::FILE* file) {
   return crc32(head + 12, 17) == stored;
 }
 
-}  // namespace
-
-Status save_png(const Image& image, const std::string& path) {
-  if (Status valid = validate_for_save(image); !valid) return valid;
-
+// Writes `image` to `path` through a temporary beside it.
+Status save_encoded(const Encoded& image, const std::string& path) {
   // Written beside the target and renamed over it, so a reader never sees a
   // half-written file and a failure leaves an existing file untouched. The
   // pid keeps two processes saving the same path from sharing a temporary.
@@ -169,7 +177,11 @@ Status save_png(const Image& image, const std::string& path) {
   return {};
 }
 
-Result<Image> load_png(const std::string& path) {
+// Decodes the PNG at `path` as `fmt` (SPNG_FMT_RGBA8 or SPNG_FMT_RGBA16,
+// host-endian) into `pixels`, whose samples are T.
+template <class T>
+Status decode_file(const std::string& path, spng_format fmt, uint32_t* width, uint32_t* height,
+                   std::vector<T>* pixels) {
   std::FILE* raw = std::fopen(path.c_str(), "rb");
   if (!raw) return io_error("cannot open", path, errno);
   FilePtr file(raw);
@@ -212,7 +224,7 @@ Result<Image> load_png(const std::string& path) {
                           std::to_string(kMaxDimension) + " in each direction");
   }
   size_t decoded_bytes = 0;
-  err = spng_decoded_image_size(ctx.get(), SPNG_FMT_RGBA8, &decoded_bytes);
+  err = spng_decoded_image_size(ctx.get(), fmt, &decoded_bytes);
   if (err) return decode_error("header", err);
   if (decoded_bytes > kMaxDecodedBytes) {
     return make_error(ErrorCode::kInvalidSize, "'" + path + "' would decode to " +
@@ -220,20 +232,17 @@ Result<Image> load_png(const std::string& path) {
                                                    " bytes, above the 1 GiB limit");
   }
 
-  Image image;
-  image.width = ihdr.width;
-  image.height = ihdr.height;
-  image.channels = 4;
+  *width = ihdr.width;
+  *height = ihdr.height;
   try {
-    image.pixels.resize(decoded_bytes);
+    pixels->resize(decoded_bytes / sizeof(T));
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kOutOfMemory, "cannot allocate " + std::to_string(decoded_bytes) +
                                                    " bytes to decode '" + path + "'");
   }
   // SPNG_DECODE_TRNS turns a tRNS chunk (palette or colour-key transparency)
   // into alpha, as RGBA output means; without it such pixels would be opaque.
-  err = spng_decode_image(ctx.get(), image.pixels.data(), image.pixels.size(), SPNG_FMT_RGBA8,
-                          SPNG_DECODE_TRNS);
+  err = spng_decode_image(ctx.get(), pixels->data(), pixels->size() * sizeof(T), fmt, SPNG_DECODE_TRNS);
   if (err) return decode_error("image data", err);
   // libspng stops reading once the zlib stream ends, which would accept a
   // file cut inside the last IDAT's CRC or inside IEND; reading on to IEND
@@ -241,6 +250,38 @@ Result<Image> load_png(const std::string& path) {
   // after a chunk with no data, goes unread.
   err = spng_decode_chunks(ctx.get());
   if (err) return decode_error("after the image data", err);
+  return {};
+}
+
+}  // namespace
+
+Status save_png(const Image& image, const std::string& path) {
+  if (Status valid = validate_for_save(image); !valid) return valid;
+  return save_encoded({image.width, image.height, image.channels, 8, image.pixels.data(), image.pixels.size()},
+                      path);
+}
+
+Status save_png16(const Image16& image, const std::string& path) {
+  if (Status valid = validate_for_save(image); !valid) return valid;
+  // libspng takes 16-bit samples host-endian with SPNG_FMT_PNG and writes
+  // them big-endian (tested by reading the file's bytes).
+  return save_encoded(
+      {image.width, image.height, image.channels, 16, image.pixels.data(), image.pixels.size() * sizeof(uint16_t)},
+      path);
+}
+
+Result<Image> load_png(const std::string& path) {
+  Image image;
+  image.channels = 4;
+  if (Status s = decode_file(path, SPNG_FMT_RGBA8, &image.width, &image.height, &image.pixels); !s) return s.error();
+  return image;
+}
+
+Result<Image16> load_png16(const std::string& path) {
+  Image16 image;
+  image.channels = 4;
+  if (Status s = decode_file(path, SPNG_FMT_RGBA16, &image.width, &image.height, &image.pixels); !s)
+    return s.error();
   return image;
 }
 
