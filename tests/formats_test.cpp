@@ -903,6 +903,44 @@ TEST(Formats, EightMixedTargetsInOnePass) {
   EXPECT_EQ(u16_at(out.color[1], 4 * 17), float_to_half(cells[cell_of(1, 1)].color[1]));
 }
 
+// ---- The accumulation buffer -----------------------------------------------------
+
+// accumulate reads every colour format as a shader would (sRGB decoded,
+// BGRA8 reordered, RGB565 as v / 31 and v / 63, RG8 with blue 0 and alpha
+// 1, halves widened) and kReturn stores as a draw without blending does.
+TEST(Formats, AccumulateReadsAndWritesEveryColourFormat) {
+  auto dev = Device::create({.threads = 1});
+  ASSERT_TRUE(dev.ok());
+  const Texture accum = must(dev->create_texture({.width = 1, .height = 1, .format = Format::kRGBA32_FLOAT}));
+  struct Case {
+    Format f;
+    std::vector<uint8_t> texel;
+    Color seen;  // as accumulate loads it
+  };
+  const float third = half_to_float(0x3555);  // the half nearest 1/3
+  const Case cases[] = {
+      {Format::kBGRA8_UNORM, {51, 102, 153, 204}, {0.6f, 0.4f, 0.2f, 0.8f}},
+      {Format::kRGBA8_SRGB, {188, 0, 255, 51}, {detail::kSrgbDecode[188], 0.0f, 1.0f, 0.2f}},
+      {Format::kRGB565_UNORM, {uint8_t(pack565(10, 21, 31)), uint8_t(pack565(10, 21, 31) >> 8)},
+       {10.0f / 31, 21.0f / 63, 1.0f, 1.0f}},
+      {Format::kRG8_UNORM, {255, 51}, {1.0f, 0.2f, 0.0f, 1.0f}},
+      {Format::kRGBA16_FLOAT, {0x55, 0x35, 0x00, 0x3C, 0x00, 0xC0, 0x00, 0x00}, {third, 1.0f, -2.0f, 0.0f}},
+  };
+  for (const Case& c : cases) {
+    const Texture t = must(dev->create_texture({.width = 1, .height = 1, .format = c.f}));
+    ASSERT_TRUE(dev->write_texture(t, std::as_bytes(std::span(c.texel))).ok());
+    ASSERT_TRUE(dev->accumulate(AccumOp::kLoad, accum, t, 1.0f).ok());
+    std::vector<std::byte> a(16);
+    ASSERT_TRUE(dev->read_texture(accum, a).ok());
+    for (int k = 0; k < 4; ++k) EXPECT_FLOAT_EQ(f32_at(a, size_t(k)), c.seen[size_t(k)]) << to_string(c.f) << " " << k;
+    // Returned unchanged, every texel comes back as it was.
+    ASSERT_TRUE(dev->accumulate(AccumOp::kReturn, accum, t, 1.0f).ok());
+    std::vector<std::byte> back(c.texel.size());
+    ASSERT_TRUE(dev->read_texture(t, back).ok());
+    EXPECT_EQ(std::memcmp(back.data(), c.texel.data(), back.size()), 0) << to_string(c.f);
+  }
+}
+
 // ---- What must be refused -------------------------------------------------------
 
 TEST(Formats, BadStateIsRefused) {
