@@ -70,49 +70,55 @@ INSTANTIATE_TEST_SUITE_P(Sizes, TileRoundTrip,
 // through each target's SIMD store, into buffers whose untouched bytes are
 // a marker, and compares them whole. `offset` shifts the plane's start by
 // that many pixels from a 64-byte boundary, so rows lose 16-byte alignment.
+// BGRA8 targets go through the same stores with red and blue swapped at
+// load and store: a round trip gives the bytes back either way.
 TEST(TileStoreSimd, MatchesTheScalarCopyOnEveryTarget) {
   const Case cases[] = {{64, 64, 64, 4}, {130, 67, 64, 4}, {37, 23, 16, 4}, {5, 3, 16, 4}, {1920, 72, 64, 4},
                         {67, 130, 128, 4}, {3, 3, 16, 4}};
-  for (const Case& c : cases) {
-    for (uint32_t offset : {0u, 1u, 2u, 4u}) {
-      test::Rng rng(c.width * 977 + c.height * 13 + offset);
-      std::vector<uint32_t> src(size_t(c.width) * c.height);
-      for (auto& v : src) v = rng.next();
-      const TargetPlane in{reinterpret_cast<uint8_t*>(src.data()), c.width, c.height, 4};
-      const size_t words = size_t(c.width) * c.height + offset + 16;
-      CacheAlignedVector<uint32_t> want(words, 0xA5A5A5A5u);
-      const TargetPlane want_plane{reinterpret_cast<uint8_t*>(want.data() + offset), c.width, c.height, 4};
+  for (const Format format : {Format::kRGBA8_UNORM, Format::kBGRA8_UNORM}) {
+    for (const Case& c : cases) {
+      for (uint32_t offset : {0u, 1u, 2u, 4u}) {
+        test::Rng rng(c.width * 977 + c.height * 13 + offset);
+        std::vector<uint32_t> src(size_t(c.width) * c.height);
+        for (auto& v : src) v = rng.next();
+        const TargetPlane in{reinterpret_cast<uint8_t*>(src.data()), c.width, c.height, 4};
+        const size_t words = size_t(c.width) * c.height + offset + 16;
+        CacheAlignedVector<uint32_t> want(words, 0xA5A5A5A5u);
+        const TargetPlane want_plane{reinterpret_cast<uint8_t*>(want.data() + offset), c.width, c.height, 4};
 
-      TileLayout layout;
-      layout.color_count = 1;
-      layout.color_bytes = 4;
-      layout.tile_size = c.tile;
-      auto store_all = [&](TileStore& ts, const TargetPlane& out, bool stream) {
-        for (uint32_t y0 = 0; y0 < c.height; y0 += c.tile) {
-          for (uint32_t x0 = 0; x0 < c.width; x0 += c.tile) {
-            ts.begin_tile(int32_t(x0), int32_t(y0));
-            ts.load_color(0, in);
-            ts.store_color(0, out, stream);
+        TileLayout layout;
+        layout.color_count = 1;
+        layout.color_bytes = 4;
+        layout.color_format[0] = format;
+        layout.tile_size = c.tile;
+        auto store_all = [&](TileStore& ts, const TargetPlane& out, bool stream) {
+          for (uint32_t y0 = 0; y0 < c.height; y0 += c.tile) {
+            for (uint32_t x0 = 0; x0 < c.width; x0 += c.tile) {
+              ts.begin_tile(int32_t(x0), int32_t(y0));
+              ts.load_color(0, in);
+              ts.store_color(0, out, stream);
+            }
           }
-        }
-      };
-      TileStore scalar;
-      scalar.prepare(layout);
-      store_all(scalar, want_plane, false);
-      ASSERT_EQ(std::memcmp(want.data() + offset, src.data(), src.size() * 4), 0) << "scalar copy";
+        };
+        TileStore scalar;
+        scalar.prepare(layout);
+        store_all(scalar, want_plane, false);
+        ASSERT_EQ(std::memcmp(want.data() + offset, src.data(), src.size() * 4), 0) << "scalar copy";
 
-      for (int64_t target : runnable_targets()) {
-        for (bool stream : {false, true}) {
-          SCOPED_TRACE(::testing::Message() << "target " << target << " size " << c.width << "x" << c.height
-                                            << " tile " << c.tile << " offset " << offset << " stream " << stream);
-          layout.store_blocks32 = store_blocks32_for(target);
-          ASSERT_NE(layout.store_blocks32, nullptr);
-          TileStore ts;
-          ts.prepare(layout);
-          CacheAlignedVector<uint32_t> got(words, 0xA5A5A5A5u);
-          store_all(ts, TargetPlane{reinterpret_cast<uint8_t*>(got.data() + offset), c.width, c.height, 4},
-                    stream);
-          ASSERT_EQ(got, want);
+        for (int64_t target : runnable_targets()) {
+          for (bool stream : {false, true}) {
+            SCOPED_TRACE(::testing::Message() << to_string(format) << " target " << target << " size " << c.width
+                                              << "x" << c.height
+                                              << " tile " << c.tile << " offset " << offset << " stream " << stream);
+            layout.store_blocks32 = store_blocks32_for(target);
+            ASSERT_NE(layout.store_blocks32, nullptr);
+            TileStore ts;
+            ts.prepare(layout);
+            CacheAlignedVector<uint32_t> got(words, 0xA5A5A5A5u);
+            store_all(ts, TargetPlane{reinterpret_cast<uint8_t*>(got.data() + offset), c.width, c.height, 4},
+                      stream);
+            ASSERT_EQ(got, want);
+          }
         }
       }
     }

@@ -19,9 +19,21 @@ inline size_t tile_index(uint32_t x, uint32_t y, uint32_t blocks_x) {
   return block * kBlockPixels + kLane[y % kBlockSize][x % kBlockSize];
 }
 
+uint32_t swap_red_blue(uint32_t v) { return (v & 0xFF00FF00u) | ((v >> 16) & 0xFFu) | ((v & 0xFFu) << 16); }
+
+// With kSwap (BGRA8 targets), the n pixels just copied to p swap red and
+// blue, so the tile holds RGBA and the target BGRA.
+template <bool kSwap, class T>
+inline void swizzle(T* p, int n) {
+  if constexpr (kSwap) {
+    static_assert(sizeof(T) == 4);
+    for (int i = 0; i < n; ++i) p[i] = swap_red_blue(p[i]);
+  }
+}
+
 // The part of a tile copy outside the whole blocks, pixel pairs at a time:
 // the columns right of them, and the rows below them.
-template <class T, bool Store>
+template <class T, bool Store, bool kSwap = false>
 void copy_rest(T* tile, T* rows, uint32_t width, int32_t x0, int32_t y0, uint32_t w, uint32_t h, uint32_t full_w,
                uint32_t full_h, uint32_t blocks_x) {
   for (uint32_t y = 0; y < h; ++y) {
@@ -31,16 +43,20 @@ void copy_rest(T* tile, T* rows, uint32_t width, int32_t x0, int32_t y0, uint32_
       T* t = tile + tile_index(x, y, blocks_x);  // lanes of x and x + 1 are adjacent
       if constexpr (Store) {
         std::memcpy(row + x, t, 2 * sizeof(T));
+        swizzle<kSwap>(row + x, 2);
       } else {
         std::memcpy(t, row + x, 2 * sizeof(T));
+        swizzle<kSwap>(t, 2);
       }
     }
     for (; x < w; ++x) {
       T* t = tile + tile_index(x, y, blocks_x);
       if constexpr (Store) {
         row[x] = *t;
+        swizzle<kSwap>(row + x, 1);
       } else {
         *t = row[x];
+        swizzle<kSwap>(t, 1);
       }
     }
   }
@@ -49,8 +65,8 @@ void copy_rest(T* tile, T* rows, uint32_t width, int32_t x0, int32_t y0, uint32_
 // Copies a tile of T elements to (Store) or from (!Store) linear rows,
 // clipped to the plane. Whole 4 x 4 blocks move as pairs of adjacent lanes
 // (a quad row is two adjacent pixels); a store of 32-bit pixels may hand
-// them to `simd` instead (tile_store_simd.hpp).
-template <class T, bool Store>
+// them to `simd` instead (tile_store_simd.hpp). kSwap: BGRA8 (swizzle).
+template <class T, bool Store, bool kSwap = false>
 void copy_tile(T* tile, const TargetPlane& plane, int32_t x0, int32_t y0, uint32_t size,
                StoreBlocks32Fn simd = nullptr, bool stream = false) {
   const uint32_t w = std::min<uint32_t>(size, plane.width - uint32_t(x0));
@@ -64,8 +80,8 @@ void copy_tile(T* tile, const TargetPlane& plane, int32_t x0, int32_t y0, uint32
   if constexpr (Store && sizeof(T) == 4) {
     if (simd != nullptr && full_w > 0 && full_h > 0) {
       simd(reinterpret_cast<const uint32_t*>(tile), blocks_x, full_w / kBlockSize, full_h / kBlockSize,
-           reinterpret_cast<uint32_t*>(rows + size_t(y0) * plane.width + x0), plane.width, stream);
-      return copy_rest<T, Store>(tile, rows, plane.width, x0, y0, w, h, full_w, full_h, blocks_x);
+           reinterpret_cast<uint32_t*>(rows + size_t(y0) * plane.width + x0), plane.width, kSwap, stream);
+      return copy_rest<T, Store, kSwap>(tile, rows, plane.width, x0, y0, w, h, full_w, full_h, blocks_x);
     }
   }
   for (uint32_t by = 0; by < full_h; by += kBlockSize) {
@@ -77,14 +93,17 @@ void copy_tile(T* tile, const TargetPlane& plane, int32_t x0, int32_t y0, uint32
         if constexpr (Store) {
           std::memcpy(row + x, b + kRowPairs[r][0], 2 * sizeof(T));
           std::memcpy(row + x + 2, b + kRowPairs[r][1], 2 * sizeof(T));
+          swizzle<kSwap>(row + x, 4);
         } else {
           std::memcpy(b + kRowPairs[r][0], row + x, 2 * sizeof(T));
           std::memcpy(b + kRowPairs[r][1], row + x + 2, 2 * sizeof(T));
+          swizzle<kSwap>(b + kRowPairs[r][0], 2);
+          swizzle<kSwap>(b + kRowPairs[r][1], 2);
         }
       }
     }
   }
-  copy_rest<T, Store>(tile, rows, plane.width, x0, y0, w, h, full_w, full_h, blocks_x);
+  copy_rest<T, Store, kSwap>(tile, rows, plane.width, x0, y0, w, h, full_w, full_h, blocks_x);
 }
 
 // RGBA32F: pixel (x, y) of the tile has channel c at
@@ -133,8 +152,6 @@ void store_u16(uint8_t* p, uint32_t v) {
   const auto u = uint16_t(v);
   std::memcpy(p, &u, 2);
 }
-
-uint32_t swap_red_blue(uint32_t v) { return (v & 0xFF00FF00u) | ((v >> 16) & 0xFFu) | ((v & 0xFFu) << 16); }
 
 // RGB565 bits to the tile's bit-replicated bytes (alpha 255), and back.
 uint32_t expand_rgb565(uint32_t v) {
@@ -287,11 +304,7 @@ void TileStore::load_color(uint32_t target, const TargetPlane& plane) {
   auto* ftile = reinterpret_cast<float*>(tile);
   switch (layout_.color_format[target]) {
     case Format::kBGRA8_UNORM:
-      return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size, [&](size_t i, const uint8_t* p) {
-        uint32_t v;
-        std::memcpy(&v, p, 4);
-        tile[i] = swap_red_blue(v);
-      });
+      return copy_tile<uint32_t, false, true>(tile, plane, buffers_.x0, buffers_.y0, layout_.tile_size);
     case Format::kRGB565_UNORM:
       return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size,
                             [&](size_t i, const uint8_t* p) { tile[i] = expand_rgb565(load_u16(p)); });
@@ -322,10 +335,8 @@ void TileStore::store_color(uint32_t target, const TargetPlane& plane, bool stre
   const auto* ftile = reinterpret_cast<const float*>(tile);
   switch (layout_.color_format[target]) {
     case Format::kBGRA8_UNORM:
-      return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size, [&](size_t i, uint8_t* p) {
-        const uint32_t v = swap_red_blue(tile[i]);
-        std::memcpy(p, &v, 4);
-      });
+      return copy_tile<uint32_t, true, true>(const_cast<uint32_t*>(tile), plane, buffers_.x0, buffers_.y0,
+                                             layout_.tile_size, layout_.store_blocks32, stream);
     case Format::kRGB565_UNORM:
       return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size,
                             [&](size_t i, uint8_t* p) { store_u16(p, pack_rgb565(tile[i])); });

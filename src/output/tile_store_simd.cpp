@@ -16,7 +16,7 @@ namespace tessera::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 void StoreBlocks32(const uint32_t* tile, uint32_t blocks_x, uint32_t blocks_w, uint32_t blocks_h, uint32_t* rows,
-                   size_t pitch, bool stream) {
+                   size_t pitch, bool swap_rb, bool stream) {
   const hn::FixedTag<uint64_t, 2> d64;
   const hn::Repartition<uint32_t, decltype(d64)> d32;
   static constexpr uint8_t kRowPairs[4][2] = {{0, 4}, {2, 6}, {8, 12}, {10, 14}};
@@ -33,7 +33,13 @@ void StoreBlocks32(const uint32_t* tile, uint32_t blocks_x, uint32_t blocks_w, u
         const uint64_t* q = reinterpret_cast<const uint64_t*>(b + size_t(bx) * 16);
         const auto lo = hn::LoadU(hn::FixedTag<uint64_t, 1>(), q + p0 / 2);
         const auto hi = hn::LoadU(hn::FixedTag<uint64_t, 1>(), q + p1 / 2);
-        return hn::BitCast(d32, hn::Combine(d64, hi, lo));
+        const auto v = hn::BitCast(d32, hn::Combine(d64, hi, lo));
+        if (!swap_rb) return v;
+        // (v & 0xFF00FF00) | (v >> 16 & 0xFF) | (v & 0xFF) << 16
+        const auto keep = hn::And(v, hn::Set(d32, 0xFF00FF00u));
+        const auto byte0 = hn::And(v, hn::Set(d32, 0xFFu));
+        const auto byte2 = hn::And(hn::ShiftRight<16>(v), hn::Set(d32, 0xFFu));
+        return hn::Or(keep, hn::Or(byte2, hn::ShiftLeft<16>(byte0)));
       };
       if (stream && (reinterpret_cast<uintptr_t>(row) & 15) == 0) {
         for (uint32_t bx = 0; bx < blocks_w; ++bx) hn::Stream(pixels(bx), d32, row + size_t(bx) * 4);

@@ -1,5 +1,5 @@
 // Stage 12's store on SIMD lanes: the whole 4 x 4 blocks of a tile of 32-bit
-// pixels (RGBA8 colour, D32F or D24 depth) to the target's linear rows, a
+// pixels (RGBA8 or BGRA8 colour, D32F or D24 depth) to the target's linear rows, a
 // block row (4 pixels, 16 bytes) per vector. With `stream`, rows that start
 // on 16 bytes go out as non-temporal stores: a finished frame is not read
 // again soon, and a store that does not first read the line it writes halves
@@ -14,11 +14,12 @@ namespace tessera::detail {
 
 // Copies blocks_w x blocks_h whole blocks of `tile` (block layout of
 // contract.hpp, blocks_x blocks per tile row) to `rows`, whose pixel (x, y)
-// is rows[y * pitch + x], tile pixel (0, 0) at rows[0]. Ends with a store
-// fence when streaming, so the pixels are visible to whoever the worker
-// signals next.
+// is rows[y * pitch + x], tile pixel (0, 0) at rows[0]. With `swap_rb`
+// each pixel's bytes 0 and 2 trade places (RGBA tiles to BGRA8 targets).
+// Ends with a store fence when streaming, so the pixels are visible to
+// whoever the worker signals next.
 using StoreBlocks32Fn = void (*)(const uint32_t* tile, uint32_t blocks_x, uint32_t blocks_w, uint32_t blocks_h,
-                                 uint32_t* rows, size_t pitch, bool stream);
+                                 uint32_t* rows, size_t pitch, bool swap_rb, bool stream);
 
 // The implementation compiled for a Highway target bit (nullptr if none).
 StoreBlocks32Fn store_blocks32_for(int64_t target);
