@@ -45,17 +45,22 @@ class Device {
   Status draw(Pipeline pipeline, const DrawDesc& desc);
   Status end_pass();
 
-  // Texture contents as stored: RGBA8 4 bytes, R8 1, D32F a float, D24S8 a
-  // uint32 (depth << 8 | stencil) per pixel, rows top to bottom.
+  // Texture contents, bytes_per_pixel(format) a pixel in the layout
+  // types.hpp gives each format (RGBA8 4 bytes, R8 1, RGBA16F four halves,
+  // D32F a float, D16 a uint16, D24S8 a uint32 depth << 8 | stencil,
+  // D32F_S8 a float then a uint32 stencil), rows top to bottom.
   Status read_texture(Texture texture, std::span<std::byte> out) const;
   // Replaces a texture's contents, in read_texture's layout (not while a
-  // pass is open; D32F values must lie in [0, 1]).
+  // pass is open; D32F and D32F_S8 depths must lie in [0, 1]).
   Status write_texture(Texture texture, std::span<const std::byte> data);
   // The accumulation buffer (types.hpp's AccumOp): `accum` is RGBA32F, the
   // same size as the colour texture `color`; `value` must be finite. Not
   // while a pass is open.
   Status accumulate(AccumOp op, Texture accum, Texture color, float value);
-  // A colour texture as an image (RGBA8: 4 channels, R8: 1).
+  // An 8-bit colour texture as an image: R8 1 channel, the others RGBA
+  // (BGRA8 reordered, sRGB bytes as stored, RGB565 and RG8 expanded to 8
+  // bits, blue 0 and alpha 255 where the format has none). Float formats:
+  // read_texture and image16_from_texels (image.hpp).
   Result<Image> read_image(Texture texture) const;
 
   // Statistics since the last reset_stats(), summed over all workers.
