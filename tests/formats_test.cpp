@@ -120,6 +120,7 @@ struct PassSpec {
   uint8_t clear_stencil = 0;
   uint32_t width = kSize, height = kSize;
   Viewport viewport{};
+  Scissor clear_rect{};  // set: the `before` contents are loaded and cleared inside it
 };
 
 struct Output {
@@ -145,7 +146,8 @@ Output run(const PassSpec& spec, const std::vector<DrawItem>& draws, SimdTarget 
     if (keep) {
       EXPECT_TRUE(dev->write_texture(colors.back(), spec.before[i]).ok());
     }
-    pass.color[i] = {.texture = colors.back(), .clear = !keep, .clear_color = spec.clear_color};
+    pass.color[i] = {.texture = colors.back(), .clear = !keep || spec.clear_rect.width != 0,
+                     .clear_color = spec.clear_color};
   }
   Texture depth{};
   if (spec.depth != Format::kUndefined) {
@@ -154,11 +156,12 @@ Output run(const PassSpec& spec, const std::vector<DrawItem>& draws, SimdTarget 
       EXPECT_TRUE(dev->write_texture(depth, spec.depth_before).ok());
     }
     pass.depth = {.texture = depth,
-                  .clear = spec.depth_before.empty(),
+                  .clear = spec.depth_before.empty() || spec.clear_rect.width != 0,
                   .clear_depth = spec.clear_depth,
                   .clear_stencil = spec.clear_stencil};
   }
   pass.viewport = spec.viewport;
+  pass.clear_rect = spec.clear_rect;
   if (Status s = dev->begin_pass(pass); !s) {
     out.error = s.error().message;
     return out;
@@ -362,6 +365,50 @@ TEST(Formats, ClearsStoreWhatTheFormatHolds) {
   ASSERT_TRUE(d32s8.error.empty()) << d32s8.error;
   EXPECT_EQ(f32_at(d32s8.depth, 2 * 9), 0.3f);
   EXPECT_EQ(u32_at(d32s8.depth, 2 * 9 + 1), 0xA5u);
+}
+
+// A clear limited to a rectangle stores the same converted values inside
+// it and keeps every byte outside, in every format.
+TEST(Formats, ClearRectangleConvertsInsideAndKeepsOutside) {
+  Rng rng(0xC1EA);
+  const uint32_t w = 37, h = 21;
+  const Scissor rect{.x = 5, .y = 3, .width = 20, .height = 9};
+  for (Format f : kAllFormats) {
+    PassSpec spec;
+    spec.width = w, spec.height = h;
+    spec.clear_rect = rect;
+    spec.clear_color = {0.5f, 0.25f, 1.0f, 0.2f};
+    spec.clear_depth = 0.3f;
+    spec.clear_stencil = 0x5A;
+    if (is_color_format(f)) {
+      spec.colors = {f};
+      spec.before = {random_texels(rng, f, size_t(w) * h)};
+    } else {
+      spec.before = {random_texels(rng, Format::kRGBA8_UNORM, size_t(w) * h)};
+      spec.depth = f;
+      spec.depth_before = random_texels(rng, f, size_t(w) * h);
+    }
+    const Output out = run(spec, {});
+    ASSERT_TRUE(out.error.empty()) << out.error;
+    // The whole-target clear of the same values, for what inside must hold.
+    PassSpec whole = spec;
+    whole.clear_rect = {};
+    whole.before = {};
+    whole.depth_before = {};
+    const Output cleared = run(whole, {});
+    const std::vector<std::byte>& got = is_color_format(f) ? out.color[0] : out.depth;
+    const std::vector<std::byte>& before = is_color_format(f) ? spec.before[0] : spec.depth_before;
+    const std::vector<std::byte>& inside = is_color_format(f) ? cleared.color[0] : cleared.depth;
+    const uint32_t bpp = bytes_per_pixel(f);
+    for (uint32_t y = 0; y < h; ++y) {
+      for (uint32_t x = 0; x < w; ++x) {
+        const size_t i = size_t(y) * w + x;
+        const bool in = x >= 5 && x < 25 && y >= 3 && y < 12;
+        ASSERT_EQ(std::memcmp(got.data() + bpp * i, (in ? inside : before).data() + bpp * i, bpp), 0)
+            << to_string(f) << " pixel " << x << "," << y << (in ? " inside" : " outside");
+      }
+    }
+  }
 }
 
 // ---- sRGB -----------------------------------------------------------------------
