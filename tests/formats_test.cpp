@@ -950,6 +950,38 @@ TEST(Formats, EightMixedTargetsInOnePass) {
   EXPECT_EQ(u16_at(out.color[1], 4 * 17), float_to_half(cells[cell_of(1, 1)].color[1]));
 }
 
+// Eight targets of one plain format (the kernel without fixed-function
+// state), each with its own output: RGBA8 bytes and RGBA32F floats.
+TEST(Formats, EightPlainTargetsInOnePass) {
+  Rng rng(0x8008);
+  std::vector<Cell> cells(kCells);
+  for (auto& c : cells)
+    c.color = {float(rng.uniform(0, 1)), float(rng.uniform(0, 1)), float(rng.uniform(0, 1)), float(rng.uniform(0, 1))};
+  for (Format f : {Format::kRGBA8_UNORM, Format::kRGBA32_FLOAT}) {
+    for (SimdTarget simd : runnable_targets()) {
+      PassSpec spec;
+      spec.colors.assign(8, f);
+      const Output out = run(spec, {DrawItem{EightColor_program(), {}, cell_vertices(cells)}}, simd);
+      ASSERT_TRUE(out.error.empty()) << out.error;
+      for (int t = 0; t < 8; ++t) {
+        for (size_t i = 0; i < size_t(kSize) * kSize; ++i) {
+          const Color& in = cells[cell_of(uint32_t(i % kSize), uint32_t(i / kSize))].color;
+          const float want[4] = {in[size_t(t % 4)], in[size_t((t + 1) % 4)], float(t) / 7.0f, float(8 - t) / 8.0f};
+          for (int c = 0; c < 4; ++c) {
+            if (f == Format::kRGBA8_UNORM) {
+              ASSERT_EQ(uint8_t(out.color[size_t(t)][4 * i + size_t(c)]), detail::float_to_unorm8(want[c]))
+                  << to_string(simd) << " target " << t << " pixel " << i;
+            } else {
+              ASSERT_EQ(f32_at(out.color[size_t(t)], 4 * i + size_t(c)), want[c])
+                  << to_string(simd) << " target " << t << " pixel " << i;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 // ---- The accumulation buffer -----------------------------------------------------
 
 // accumulate reads every colour format as a shader would (sRGB decoded,
