@@ -424,6 +424,17 @@ TEST(Srgb, TablesAreTheCurveInDouble) {
     EXPECT_GE(double(t), mid) << n;
     EXPECT_LT(double(std::nextafter(t, 0.0f)), mid) << n;
   }
+  // The kernel's first guess: bucket k's count is that of its least float,
+  // and the bucket holds at most one more threshold.
+  for (int32_t k = 0; k < detail::kSrgbBuckets; ++k) {
+    const float lo = float_of(uint32_t(k + detail::kSrgbBucketBase) << 15);
+    const float hi = float_of((uint32_t(k + detail::kSrgbBucketBase + 1) << 15) - 1);
+    const int32_t n = detail::kSrgbBucket[size_t(k)];
+    ASSERT_TRUE(n == 0 || detail::kSrgbThreshold[n - 1] <= lo) << k;
+    ASSERT_TRUE(n == 255 || detail::kSrgbThreshold[n] > lo) << k;
+    ASSERT_TRUE(n >= 254 || detail::kSrgbThreshold[n + 1] > hi) << "bucket " << k << " holds two thresholds";
+  }
+  EXPECT_GT(detail::kSrgbThreshold[0], 0x1p-14f) << "below the first bucket every value encodes to 0";
 }
 
 // Every byte written (write_texture) and blended with dst * 1 + src * 0

@@ -1043,17 +1043,16 @@ HWY_INLINE hn::Vec<Lanes> round_to_half(hn::Vec<Lanes> x) {
 
 // Linear [0, 1] (clamped, NaN as 0) to the sRGB byte round(255 *
 // encode(v)): the count of kSrgbThreshold entries <= v (srgb_tables.hpp),
-// found by binary search, one gather per step of 128, 64, ..., 1.
+// which is v's bucket's count plus one if v reaches the next threshold (a
+// bucket holds at most one): two gathers, the same bits on every target.
 HWY_INLINE hn::Vec<hn::RebindToSigned<Lanes>> linear_to_srgb8(hn::Vec<Lanes> v) {
   const Lanes d;
   const hn::RebindToSigned<Lanes> di;
-  auto b = hn::Zero(di);
-  for (int32_t step = 128; step >= 1; step >>= 1) {
-    const auto next = hn::Add(b, hn::Set(di, step));
-    const auto t = hn::GatherIndex(d, kSrgbThreshold, hn::Sub(next, hn::Set(di, 1)));
-    b = hn::IfThenElse(hn::RebindMask(di, hn::Ge(v, t)), next, b);
-  }
-  return b;
+  auto k = hn::Sub(hn::ShiftRight<15>(hn::BitCast(di, v)), hn::Set(di, kSrgbBucketBase));
+  k = hn::Max(k, hn::Zero(di));  // below 2^-14: bucket 0, whose count is 0 and v below its threshold
+  const auto n = hn::GatherIndex(di, kSrgbBucket.data(), k);
+  const auto t = hn::GatherIndex(d, kSrgbThreshold, n);  // n <= 255: the padding entry is above 1
+  return hn::Sub(n, hn::VecFromMask(di, hn::RebindMask(di, hn::Ge(v, t))));
 }
 
 // Blending and colour write masks (types.hpp's BlendState) for N lanes of

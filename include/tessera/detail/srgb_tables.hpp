@@ -4,6 +4,10 @@
 // (IEC 61966-2-1), evaluated in 60-digit decimal and rounded once to float.
 #pragma once
 
+#include <array>
+#include <bit>
+#include <cstdint>
+
 namespace tessera::detail {
 
 // kSrgbDecode[n]: the linear value of sRGB byte n, correctly rounded.
@@ -144,5 +148,33 @@ alignas(64) inline constexpr float kSrgbThreshold[256] = {
     0x1.e2cfa40000000p-1f, 0x1.e73c9a0000000p-1f, 0x1.ebaf980000000p-1f, 0x1.f028a20000000p-1f,
     0x1.f4a7ba0000000p-1f, 0x1.f92ce20000000p-1f, 0x1.fdb81c0000000p-1f, 0x1.0000000000000p+1f,
 };
+
+// The encode's first guess: kSrgbBucket[k] is the number of thresholds
+// at or below the least float of bucket k, the floats of [2^-14, 1] that
+// share their top 8 mantissa bits (k = (bits >> 15) - kSrgbBucketBase).
+// A bucket spans at most 2^-8 of its values and consecutive thresholds
+// differ by more than 2^-7 (0.89% at 1, more below), so a bucket holds at
+// most one threshold and the byte of v is kSrgbBucket[k] + (v >= the next
+// threshold). Below 2^-14 every value encodes to 0 (kSrgbThreshold[0] is
+// 1.5e-4). Built here from kSrgbThreshold, so the two cannot disagree.
+inline constexpr int32_t kSrgbBucketBase = 0x38800000 >> 15;  // 2^-14
+inline constexpr int32_t kSrgbBuckets = (0x3F800000 >> 15) - kSrgbBucketBase + 1;  // up to 1.0
+alignas(64) inline constexpr std::array<int32_t, kSrgbBuckets> kSrgbBucket = [] {
+  std::array<int32_t, kSrgbBuckets> t{};
+  for (int32_t k = 0; k < kSrgbBuckets; ++k) {
+    const float lo = std::bit_cast<float>(uint32_t(k + kSrgbBucketBase) << 15);
+    int32_t n = 0, end = 255;  // thresholds [0, n) are <= lo, [end, 255) above it
+    while (n < end) {
+      const int32_t mid = (n + end) / 2;
+      if (kSrgbThreshold[mid] <= lo) {
+        n = mid + 1;
+      } else {
+        end = mid;
+      }
+    }
+    t[size_t(k)] = n;
+  }
+  return t;
+}();
 
 }  // namespace tessera::detail
