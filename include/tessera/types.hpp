@@ -19,10 +19,10 @@ inline constexpr uint32_t kMaxVertexAttributes = 16;
 inline constexpr uint32_t kMaxUserClipPlanes = 8;
 inline constexpr uint32_t kMaxVaryingComponents = 32;
 
-// Render target formats. Colour formats of one pass must share a tile
-// layout (RGBA8-like: R8 alone; RGBA8, BGRA8, sRGB, RGB565, RG8; float:
-// RGBA32F, RGBA16F). Read-back (Device::read_texture) bytes are listed
-// per format, little-endian.
+// Render target formats. The colour attachments of one pass must share a
+// tile layout, in any mix of its formats: R8 alone; RGBA8, BGRA8,
+// RGBA8_SRGB, RGB565 and RG8; RGBA32F and RGBA16F. Each format's bytes as
+// Device::read_texture gives them are listed beside it (little-endian).
 enum class Format : uint8_t {
   kUndefined,
   kR8_UNORM,
