@@ -2,6 +2,7 @@
 #include "output/tile_buffer.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 
@@ -159,6 +160,22 @@ uint32_t expand_rgb565(uint32_t v) {
   return ((r << 3) | (r >> 2)) | (((g << 2) | (g >> 4)) << 8) | (((b << 3) | (b >> 2)) << 16) | 0xFF000000u;
 }
 uint32_t pack_rgb565(uint32_t v) { return ((v & 0xF8u) << 8) | ((v >> 5) & 0x7E0u) | ((v >> 19) & 0x1Fu); }
+
+// The half bits of an RGBA16F tile value. Every write, clear and load
+// rounds to a half (blend_color, clear_color, load_color), so the value is
+// one exactly and the conversion needs no rounding: normal halves rebias
+// the exponent, subnormals are |x| * 2^24 (an integer below 1024),
+// infinities and NaN keep the top of the payload (NaN stays quiet). What
+// float_to_half gives for such values, with fewer branches, inline.
+inline uint16_t half_of_tile_value(float x) {
+  assert(round_to_half(x) == x || x != x);
+  uint32_t bits;
+  std::memcpy(&bits, &x, 4);
+  const uint32_t sign = (bits >> 16) & 0x8000u, a = bits & 0x7FFFFFFFu;
+  if (a >= 0x7F800000u) return uint16_t(sign | 0x7C00u | ((a >> 13) & 0x3FFu) | (a > 0x7F800000u ? 0x200u : 0u));
+  if (a >= 0x38800000u) return uint16_t(sign | ((a - 0x38000000u) >> 13));
+  return uint16_t(sign | uint32_t(std::fabs(x) * 16777216.0f));
+}
 
 }  // namespace
 
@@ -348,7 +365,7 @@ void TileStore::store_color(uint32_t target, const TargetPlane& plane, bool stre
     case Format::kRGBA16_FLOAT:
       return for_each_pixel(plane, buffers_.x0, buffers_.y0, layout_.tile_size, [&](size_t i, uint8_t* p) {
         const float* t = ftile + (i & ~size_t(15)) * 4 + (i & 15);
-        for (int c = 0; c < 4; ++c) store_u16(p + 2 * c, float_to_half(t[16 * c]));
+        for (int c = 0; c < 4; ++c) store_u16(p + 2 * c, half_of_tile_value(t[16 * c]));
       });
     default: break;
   }
