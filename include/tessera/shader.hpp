@@ -1111,13 +1111,18 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
     const V inv = hn::Set(d, 255.0f);
     hn::Vec<decltype(di)> byte[4];
     for (int c = 0; c < 4; ++c) byte[c] = hn::And(hn::ShiftRightSame(old_packed, 8 * c), hn::Set(di, 0xFF));
-    for (int c = 0; c < 4; ++c) dst[c] = hn::Div(hn::ConvertTo(d, byte[c]), inv);
-    if (srgb) {
-      for (int c = 0; c < 3; ++c) dst[c] = hn::GatherIndex(d, kSrgbDecode, byte[c]);
-    } else if (rgb565) {
-      dst[0] = hn::Div(hn::ConvertTo(d, hn::ShiftRight<3>(byte[0])), hn::Set(d, 31.0f));
-      dst[1] = hn::Div(hn::ConvertTo(d, hn::ShiftRight<2>(byte[1])), hn::Set(d, 63.0f));
-      dst[2] = hn::Div(hn::ConvertTo(d, hn::ShiftRight<3>(byte[2])), hn::Set(d, 31.0f));
+    // Only blending reads dst as colour; a plain write (an encoding's
+    // store, or a write mask) needs the old bits alone.
+    for (int c = 0; c < 4; ++c) dst[c] = zero;
+    if (blending) {
+      for (int c = 0; c < 4; ++c) dst[c] = hn::Div(hn::ConvertTo(d, byte[c]), inv);
+      if (srgb) {
+        for (int c = 0; c < 3; ++c) dst[c] = hn::GatherIndex(d, kSrgbDecode, byte[c]);
+      } else if (rgb565) {
+        dst[0] = hn::Div(hn::ConvertTo(d, hn::ShiftRight<3>(byte[0])), hn::Set(d, 31.0f));
+        dst[1] = hn::Div(hn::ConvertTo(d, hn::ShiftRight<2>(byte[1])), hn::Set(d, 63.0f));
+        dst[2] = hn::Div(hn::ConvertTo(d, hn::ShiftRight<3>(byte[2])), hn::Set(d, 31.0f));
+      }
     }
   } else if constexpr (CL == ColorLayout::kR8) {
     constexpr size_t N = hn::MaxLanes(d);
