@@ -1078,7 +1078,10 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<Lanes>> linear_to_srgb8(hn::Vec<Lanes> v) 
 //     logic ops on replicated bits equal those on the 5/6-bit values.
 //   kRG8: blue 0 and alpha 255 after everything else.
 //   kRGBA16F: each written channel is rounded by round_to_half.
-// The dither's lane is index & 15: N lanes from the step's first pixel.
+// The dither needs no pixel position: index is the block's element plus
+// the step (plus whole planes of tile pixels, which are whole blocks), so
+// index & 15 is the step's first lane, and blocks sit on multiples of 4 in
+// the window (contract.hpp's kDitherThreshold).
 template <ColorLayout CL>
 HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAMESPACE::Vec4<Lanes>& src_in,
                               const tessera::HWY_NAMESPACE::Vec4<Lanes>& src1_in, hn::Mask<Lanes> live,
