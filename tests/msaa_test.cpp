@@ -16,6 +16,7 @@
 #include "support/render_helpers.hpp"
 #include "support/test_shaders.hpp"
 #include "tessera/device.hpp"
+#include "tessera/math.hpp"
 
 namespace tessera::test {
 namespace {
@@ -436,6 +437,53 @@ TEST(Msaa, TilesShrinkAsSamplesGrow) {
     EXPECT_LE(size_t(tile) * tile * 9 * samples, size_t(64) << 10) << samples;
     if (last != 0) EXPECT_LE(tile, last);
     last = tile;
+  }
+}
+
+// Resolve in each colour format: two samples a pixel written directly,
+// one black and one white (or 0 and 1), averaged as the format says.
+TEST(Msaa, ResolveAveragesEachFormatAsItsValuesMean) {
+  auto dev = Device::create({.threads = 1});
+  ASSERT_TRUE(dev.ok());
+  struct Case {
+    Format format;
+    std::vector<uint8_t> low, high, want;  // one pixel's bytes
+  };
+  const uint16_t h0 = float_to_half(0.0f), h1 = float_to_half(1.0f), hmid = float_to_half(0.5f);
+  auto halves = [](uint16_t a, uint16_t b, uint16_t c, uint16_t d) {
+    return std::vector<uint8_t>{uint8_t(a), uint8_t(a >> 8), uint8_t(b), uint8_t(b >> 8),
+                                uint8_t(c), uint8_t(c >> 8), uint8_t(d), uint8_t(d >> 8)};
+  };
+  const Case cases[] = {
+      {Format::kRGBA8_UNORM, {0, 0, 0, 0}, {255, 255, 255, 255}, {128, 128, 128, 128}},
+      {Format::kBGRA8_UNORM, {0, 10, 20, 30}, {255, 11, 21, 31}, {128, 11, 21, 31}},
+      {Format::kR8_UNORM, {3}, {4}, {4}},
+      {Format::kRG8_UNORM, {0, 200}, {255, 201}, {128, 201}},
+      // sRGB: linear 0 and 1 average to 0.5, which encodes as 188.
+      {Format::kRGBA8_SRGB, {0, 0, 0, 0}, {255, 255, 255, 255}, {188, 188, 188, 128}},
+      // RGB565: fields 0 and 31 (63) average to 16 (32); little-endian words.
+      {Format::kRGB565_UNORM, {0x00, 0x00}, {0xFF, 0xFF}, {uint8_t((16 << 11 | 32 << 5 | 16) & 0xFF),
+                                                            uint8_t((16 << 11 | 32 << 5 | 16) >> 8)}},
+      {Format::kRGBA16_FLOAT, halves(h0, h0, h1, h0), halves(h1, h1, h1, h0), halves(hmid, hmid, h1, h0)},
+  };
+  for (const Case& c : cases) {
+    const uint32_t bpp = bytes_per_pixel(c.format);
+    ASSERT_EQ(c.low.size(), bpp) << to_string(c.format);
+    auto ms = dev->create_texture({.width = 4, .height = 4, .format = c.format, .samples = 2});
+    auto one = dev->create_texture({.width = 4, .height = 4, .format = c.format});
+    ASSERT_TRUE(ms.ok() && one.ok()) << to_string(c.format);
+    std::vector<std::byte> data(16 * 2 * bpp);
+    for (size_t i = 0; i < 16; ++i) {
+      std::memcpy(data.data() + i * bpp, c.low.data(), bpp);              // sample 0
+      std::memcpy(data.data() + (16 + i) * bpp, c.high.data(), bpp);      // sample 1
+    }
+    ASSERT_TRUE(dev->write_texture(*ms, data)) << to_string(c.format);
+    ASSERT_TRUE(dev->resolve(*ms, *one)) << to_string(c.format);
+    std::vector<std::byte> got(16 * bpp);
+    ASSERT_TRUE(dev->read_texture(*one, got));
+    for (size_t i = 0; i < 16; ++i)
+      for (uint32_t k = 0; k < bpp; ++k)
+        ASSERT_EQ(uint8_t(got[i * bpp + k]), c.want[k]) << to_string(c.format) << " byte " << k;
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "tessera/device.hpp"
 
@@ -16,6 +17,7 @@ struct DefaultSceneOptions {
   uint32_t height = 1080;
   // 1, or 2, 4 or 8 for multisampled targets resolved into the image.
   uint32_t samples = 1;
+  Format color_format = Format::kRGBA8_UNORM;  // any colour format of the RGBA8 or float layouts
 };
 
 // The scene's resources on a device: built once, then drawn any number of
@@ -30,7 +32,9 @@ class DefaultScene {
   // One frame: clear, every draw, the pass run to completion (and the
   // multisampled colour resolved).
   Status render();
-  Result<Image> image() const;
+  Result<Image> image() const;  // 8-bit colour formats
+  // The colour target as Device::read_texture gives it, in its format.
+  Result<std::vector<std::byte>> texels() const;
 
  private:
   struct State;

@@ -53,8 +53,8 @@ constexpr const char* kBenchUsage =
     "  -h, --help       show this help\n";
 
 constexpr const char* kRenderUsage =
-    "usage: tessera render [-o FILE] [--size WxH] [--msaa N] [--threads N] [--simd TARGET]\n"
-    "                      [--tile N] [--frames N] [--stats]\n"
+    "usage: tessera render [-o FILE] [--size WxH] [--format FORMAT] [--msaa N] [--threads N]\n"
+    "                      [--simd TARGET] [--tile N] [--frames N] [--stats]\n"
     "\n"
     "Renders the built-in default scene (a lit floor, cube, spheres and a torus\n"
     "in perspective) to a PNG file.\n"
@@ -62,6 +62,9 @@ constexpr const char* kRenderUsage =
     "options:\n"
     "  -o, --output FILE  where to write the PNG (default: tessera.png)\n"
     "  --size WxH         image size in pixels, 1..16384 each (default: 1920x1080)\n"
+    "  --format FORMAT    the colour target: rgba8, bgra8, srgb, rgb565 (8-bit PNG)\n"
+    "                     or rgba16f, rgba32f (16-bit PNG, clamped to [0, 1])\n"
+    "                     (default: rgba8)\n"
     "  --msaa N           samples per pixel: 1, 2, 4 or 8, resolved into the\n"
     "                     image (default: 1)\n"
     "  --threads N        threads doing rendering work in total, the calling\n"
@@ -292,6 +295,23 @@ int cmd_render(int argc, char** argv) {
       if (!parse_uint(v, 8, &scene.samples) ||
           (scene.samples != 1 && scene.samples != 2 && scene.samples != 4 && scene.samples != 8))
         fail(std::string("--msaa takes 1, 2, 4 or 8 samples per pixel, not '") + v + "'");
+    } else if (a == "--format") {
+      const std::string v = value();
+      struct Name {
+        const char* name;
+        tessera::Format format;
+      };
+      static constexpr Name kFormats[] = {{"rgba8", tessera::Format::kRGBA8_UNORM},
+                                          {"bgra8", tessera::Format::kBGRA8_UNORM},
+                                          {"srgb", tessera::Format::kRGBA8_SRGB},
+                                          {"rgb565", tessera::Format::kRGB565_UNORM},
+                                          {"rgba16f", tessera::Format::kRGBA16_FLOAT},
+                                          {"rgba32f", tessera::Format::kRGBA32_FLOAT}};
+      const Name* found = nullptr;
+      for (const Name& n : kFormats)
+        if (v == n.name) found = &n;
+      if (found == nullptr) fail("--format takes rgba8, bgra8, srgb, rgb565, rgba16f or rgba32f, not '" + v + "'");
+      scene.color_format = found->format;
     } else if (a == "--threads") {
       const char* v = value();
       if (!parse_uint(v, 256, &dev_desc.threads))
@@ -326,11 +346,21 @@ int cmd_render(int argc, char** argv) {
   }
   std::sort(times.begin(), times.end());
   const double ms = times[times.size() / 2];
-  auto image = prepared->image();
-  if (!image) fail(image.error().message);
-  if (tessera::Status s = tessera::save_png(*image, output); !s) fail(s.error().message);
-  std::printf("wrote %s (%ux%u, %u sample%s, %u threads, %s, %.2f ms a frame%s)\n", output.c_str(),
-              scene.width, scene.height, scene.samples, scene.samples > 1 ? "s" : "", device->thread_count(),
+  const bool wide = tessera::is_float_format(scene.color_format);
+  if (wide) {
+    auto texels = prepared->texels();
+    if (!texels) fail(texels.error().message);
+    auto image = tessera::image16_from_texels(scene.color_format, scene.width, scene.height, *texels);
+    if (!image) fail(image.error().message);
+    if (tessera::Status s = tessera::save_png16(*image, output); !s) fail(s.error().message);
+  } else {
+    auto image = prepared->image();
+    if (!image) fail(image.error().message);
+    if (tessera::Status s = tessera::save_png(*image, output); !s) fail(s.error().message);
+  }
+  std::printf("wrote %s (%ux%u %s, %u sample%s, %u-bit PNG, %u threads, %s, %.2f ms a frame%s)\n",
+              output.c_str(), scene.width, scene.height, tessera::to_string(scene.color_format), scene.samples,
+              scene.samples > 1 ? "s" : "", wide ? 16u : 8u, device->thread_count(),
               tessera::to_string(device->simd_target()), ms, frames > 1 ? ", median" : "");
   if (stats) {
     const tessera::FrameStats st = device->stats();

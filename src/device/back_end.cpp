@@ -63,7 +63,7 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
     }
     if (p.depth != nullptr) {
       TargetPlane stencil = sample_plane(p.depth->stencil_plane(), s);
-      const TargetPlane* sp = p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr;
+      const TargetPlane* sp = p.depth->has_stencil_plane() ? &stencil : nullptr;
       const bool clear = first_chunk && clear_any && p.desc.depth.clear;
       if (clear && clear_all) {
         ts.clear_depth(p.desc.depth.clear_depth, p.desc.depth.clear_stencil);
@@ -120,7 +120,7 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
     if (p.depth != nullptr) {
       TargetPlane stencil = sample_plane(p.depth->stencil_plane(), s);
       ts.store_depth(sample_plane(p.depth->target_plane(), s),
-                     p.depth_layout == DepthLayout::kD24S8 ? &stencil : nullptr, last_chunk);
+                     p.depth->has_stencil_plane() ? &stencil : nullptr, last_chunk);
     }
   }
 }

@@ -50,5 +50,8 @@ Program CentroidProbe_program();
 Program FragCoord_program();
 // Attributes {Vec4 pos}; uniform colour, sample mask int(params.x).
 Program SampleBits_program();
+// Attributes {Vec4 pos, Vec4 color}; eight outputs, flat: output t is
+// (color[t % 4], color[(t + 1) % 4], t / 7, (8 - t) / 8).
+Program EightColor_program();
 
 }  // namespace tessera::test
