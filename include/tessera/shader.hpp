@@ -1466,7 +1466,7 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
   }
   const uint32_t passes = per_sample ? samples : 1;
   const bool late_write = kLateWrite || alpha_on || chroma_on || a2c;
-  // Stencil (D24S8 only) is tested with depth: early, with its writes, when
+  // Stencil (D24S8 and D32F_S8) is tested with depth: early, with its writes, when
   // nothing after shading can drop the fragment; else both after shading,
   // where a dropped fragment changes no stencil either.
   const bool stencil_on = kFixedFunction && DL != DepthLayout::kNone && tile.stencil != nullptr && st.stencil.enable;

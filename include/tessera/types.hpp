@@ -458,7 +458,11 @@ std::span<const std::byte> as_bytes(const T& value) {
 // jittered frames, accumulate each with value 1 / N, return.
 enum class AccumOp : uint8_t { kAccumulate, kLoad, kAdd, kMultiply, kReturn };
 
-// Per-frame pipeline statistics, summed over the workers.
+// Per-frame pipeline statistics, summed over the workers. With several
+// samples per pixel, fragments_shaded and the alpha-test and chroma-key
+// counts count shader invocations (pixels, or samples with sample
+// shading); fragments_tested, the depth and stencil counts, blended and
+// written count samples.
 struct FrameStats {
   uint64_t primitives_in = 0;
   uint64_t primitives_culled = 0;   // by facing, zero area or outside the view
