@@ -145,14 +145,18 @@ void expected_encoded(const BlendState& b, Target t, const Color& src, const Col
   const Format f = t.format;
   const uint32_t bpp = bytes_per_pixel(f);
   const auto enc = encoding_of(f, t.dither);
-  if (f == Format::kRGBA16_FLOAT) {  // logic ops do not apply to float formats
+  if (f == Format::kRGBA16_FLOAT) {
+    // Logic ops do not apply to float formats, and with them on nothing
+    // blends (Vulkan): the shader's colour passes through.
+    BlendState eff = b;
+    if (logic != nullptr) eff.enable = false;
     float pixel[4];
     for (int c = 0; c < 4; ++c) {
       uint16_t h;
       std::memcpy(&h, before.data() + bpp * i + 2 * size_t(c), 2);
       pixel[c] = half_to_float(h);
     }
-    detail::write_float_reference(b, enc, src.data(), src1.data(), constant.data(), pixel);
+    detail::write_float_reference(eff, enc, src.data(), src1.data(), constant.data(), pixel);
     for (int c = 0; c < 4; ++c) {
       const uint16_t h = float_to_half(pixel[c]);
       std::memcpy(out + 2 * c, &h, 2);
@@ -324,8 +328,9 @@ TEST(Blend, StraightLineFormsMatchTheReference) {
 }
 
 // Every logic op on the UNORM targets, on the bytes a store would write and
-// the old ones, with write masks; float targets ignore logic ops (and
-// blend as the state says, here not at all). RGB565 and RG8 take them on
+// the old ones, with write masks; float targets ignore logic ops and, as
+// every target does while they are on, do not blend (Vulkan): they take the
+// shader's colour unmodified, write mask applied. RGB565 and RG8 take them on
 // their own bits, BGRA8 on its channels; sRGB targets take neither the op
 // nor blending (Vulkan): the shader's colour is stored encoded.
 TEST(Blend, EveryLogicOpOnUnormTargets) {
@@ -360,7 +365,9 @@ TEST(Blend, EveryLogicOpOnUnormTargets) {
               ASSERT_EQ(std::memcmp(plain, want, 4), 0);
             }
           } else if (f == Format::kRGBA32_FLOAT) {
-            expected_pixel(bs, target, cells.src[cell], cells.src1[cell], before, i, {0, 0, 0, 0}, want);
+            BlendState off = bs;
+            off.enable = false;
+            expected_pixel(off, target, cells.src[cell], cells.src1[cell], before, i, {0, 0, 0, 0}, want);
           } else {
             std::memcpy(want, before.data() + bpp * i, bpp);
             const int channels = f == Format::kR8_UNORM ? 1 : 4;

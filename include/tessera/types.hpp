@@ -377,7 +377,9 @@ struct PipelineDesc {
   // Per colour target.
   std::array<BlendState, kMaxColorTargets> blend{};
   std::array<float, 4> blend_constant{0, 0, 0, 0};
-  bool logic_op_enable = false;  // all colour targets; write masks still apply
+  // All colour targets; write masks still apply, blending does not (float
+  // and sRGB targets take the shader's colour unmodified, as in Vulkan).
+  bool logic_op_enable = false;
   LogicOp logic_op = LogicOp::kCopy;
   // RGB565 targets: a 4 x 4 ordered (Bayer) dither before each channel is
   // rounded to 5 or 6 bits, indexed by window pixel (x & 3, y & 3), so the

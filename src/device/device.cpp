@@ -516,8 +516,11 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   for (uint32_t t = 0; t < kMaxColorTargets; ++t) fs.blend[t] = pipe->desc.blend[t];
   for (int i = 0; i < 4; ++i) fs.blend_constant[i] = pipe->desc.blend_constant[i];
   // Logic ops apply to UNORM targets only, as in Vulkan (blend_color
-  // passes sRGB targets through).
+  // passes sRGB targets through). With them on, blending is off for every
+  // target: float targets take the shader's colour unmodified.
   fs.logic_op_enable = pipe->desc.logic_op_enable && pass.color_layout != detail::ColorLayout::kRGBA32F;
+  if (pipe->desc.logic_op_enable)
+    for (BlendState& b : fs.blend) b.enable = false;
   bool encodes = false;
   for (uint32_t t = 0; t < pass.desc.color_count; ++t) {
     fs.encoding[t] = encoding_of(pass.color[t]->desc.format, pipe->desc.dither);
