@@ -24,4 +24,11 @@ target_compile_options(tessera_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsha
 if(TESSERA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Instrumented, each shader's fixed-function fragment kernels are large
+  # enough that GCC's regional register allocator dominates the build (a
+  # one-shader file: 75 s, 26 s with these); the faster allocator costs the
+  # sanitizer build some speed, not correctness.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-fira-region=one -fira-algorithm=priority)
+  endif()
 endif()

@@ -3,7 +3,7 @@
 find_package(GTest REQUIRED)
 
 add_library(tessera_test_support STATIC
-  support/image_compare.cpp support/reference_raster.cpp support/test_shaders.cpp
+  support/image_compare.cpp support/reference_raster.cpp support/test_shaders.cpp support/test_shaders_b.cpp
   support/render_helpers.cpp)
 target_include_directories(tessera_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/src)

@@ -435,7 +435,9 @@ TEST(Msaa, TilesShrinkAsSamplesGrow) {
     const uint32_t tile = dev->last_tile_size();
     // Colour and depth of a tile stay within 64 KiB (9 bytes a sample).
     EXPECT_LE(size_t(tile) * tile * 9 * samples, size_t(64) << 10) << samples;
-    if (last != 0) EXPECT_LE(tile, last);
+    if (last != 0) {
+      EXPECT_LE(tile, last);
+    }
     last = tile;
   }
 }

@@ -1512,22 +1512,22 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
     if (msaa)
       for (uint32_t s = 0; s < samples; ++s) smask[s] = job.sample_masks[size_t(bi) * samples + s];
     for (size_t step = 0; step < 16; step += N)
-    for (uint32_t pass = 0; pass < passes; ++pass) {
-      // Sample shading: this pass is sample `pass`, in its own plane.
-      const size_t index = block_index * kBlockPixels + step + (per_sample ? pass * sstride : 0);
-      const uint16_t pass_mask = per_sample ? smask[pass] : blk.mask;
+    for (uint32_t sample_pass = 0; sample_pass < passes; ++sample_pass) {
+      // Sample shading: this pass is sample `sample_pass`, in its own plane.
+      const size_t index = block_index * kBlockPixels + step + (per_sample ? sample_pass * sstride : 0);
+      const uint16_t pass_mask = per_sample ? smask[sample_pass] : blk.mask;
       auto covered = hn::RebindMask(
           d, hn::TestBit(hn::Set(di, int32_t(pass_mask)), hn::Load(di, lanes::bit + step)));
       if (hn::AllFalse(d, covered)) continue;
       Float<Lanes> lx(hn::Load(d, lanes::x + step)), ly(hn::Load(d, lanes::y + step));
-      if (per_sample) lx = lx + sox[pass], ly = ly + soy[pass];
+      if (per_sample) lx = lx + sox[sample_pass], ly = ly + soy[sample_pass];
       Float<Lanes> P = lx + region_bx, Q = ly + region_by;
       hn::Vec<decltype(di)> e0, e2;
       if (bary) {
         const auto ix = hn::Load(di, lanes::ix + step), iy = hn::Load(di, lanes::iy + step);
         e0 = hn::Add(hn::Set(di, e0_origin), hn::Add(hn::Mul(hn::Set(di, step_a0), ix), hn::Mul(hn::Set(di, step_b0), iy)));
         e2 = hn::Add(hn::Set(di, e2_origin), hn::Add(hn::Mul(hn::Set(di, step_a2), ix), hn::Mul(hn::Set(di, step_b2), iy)));
-        if (per_sample) e0 = hn::Add(e0, hn::Set(di, sde0[pass])), e2 = hn::Add(e2, hn::Set(di, sde2[pass]));
+        if (per_sample) e0 = hn::Add(e0, hn::Set(di, sde0[sample_pass])), e2 = hn::Add(e2, hn::Set(di, sde2[sample_pass]));
         P = Float<Lanes>(hn::ConvertTo(d, e2)) * tri.inv_area2;  // vertex 1
         Q = Float<Lanes>(hn::ConvertTo(d, e0)) * tri.inv_area2;  // vertex 2
       }
@@ -1744,7 +1744,7 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
           for (uint32_t s = 0; s < samples; ++s)
             slive[s] = hn::And(slive[s], hn::RebindMask(d, hn::TestBit(out.sample_mask.v, hn::Set(di, 1 << s))));
         } else {
-          const int32_t bit = per_sample ? 1 << pass : 1;
+          const int32_t bit = per_sample ? 1 << sample_pass : 1;
           live = hn::And(live, hn::RebindMask(d, hn::TestBit(out.sample_mask.v, hn::Set(di, bit))));
         }
       }
@@ -1787,7 +1787,7 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
           for (uint32_t s = 0; s < samples; ++s)
             slive[s] = hn::And(slive[s], hn::RebindMask(d, hn::Gt(kept, hn::Set(di, int32_t(s)))));
         } else {
-          live = hn::And(live, hn::RebindMask(d, hn::Gt(kept, hn::Set(di, int32_t(per_sample ? pass : 0)))));
+          live = hn::And(live, hn::RebindMask(d, hn::Gt(kept, hn::Set(di, int32_t(per_sample ? sample_pass : 0)))));
         }
       }
       if (multi) {
