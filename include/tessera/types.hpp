@@ -18,6 +18,10 @@ inline constexpr uint32_t kMaxVertexBindings = 8;
 inline constexpr uint32_t kMaxVertexAttributes = 16;
 inline constexpr uint32_t kMaxUserClipPlanes = 8;
 inline constexpr uint32_t kMaxVaryingComponents = 32;
+inline constexpr uint32_t kMaxTextureSize = 16384;
+inline constexpr uint32_t kMaxMipLevels = 15;  // 16384 down to 1
+inline constexpr uint32_t kMaxTextureLayers = 2048;
+inline constexpr uint32_t kMaxTextureBindings = 16;  // textures, and samplers, a draw binds
 
 // Render target formats. The colour attachments of one pass must share a
 // tile layout, in any mix of its formats: R8 alone; RGBA8, BGRA8,
@@ -117,9 +121,11 @@ struct Handle {
 };
 struct BufferTag;
 struct TextureTag;
+struct SamplerTag;
 struct PipelineTag;
 using Buffer = Handle<BufferTag>;
 using Texture = Handle<TextureTag>;
+using Sampler = Handle<SamplerTag>;
 using Pipeline = Handle<PipelineTag>;
 
 struct DeviceDesc {
@@ -138,6 +144,11 @@ struct BufferDesc {
   std::span<const std::byte> data;  // copied; size of the buffer
 };
 
+// k2D with layers > 1 is a 2D array (sampled with a layer coordinate); a
+// cube has six square layers, the faces +X, -X, +Y, -Y, +Z, -Z in that
+// order, sampled by direction.
+enum class TextureType : uint8_t { k2D, kCube };
+
 struct TextureDesc {
   uint32_t width = 0;
   uint32_t height = 0;
@@ -145,7 +156,74 @@ struct TextureDesc {
   // Samples per pixel: 1, or 2, 4 or 8 for a multisampled render target
   // (Vulkan's standard sample locations). All attachments of a pass share
   // it; Device::resolve averages a multisampled texture into a plain one.
+  // A multisampled texture has one level and one layer.
   uint32_t samples = 1;
+  TextureType type = TextureType::k2D;
+  // Mip levels: level l is max(1, floor(width / 2^l)) x max(1, floor(height
+  // / 2^l)), as in GL and Vulkan; 0 asks for the full chain down to 1 x 1.
+  uint32_t mip_levels = 1;
+  uint32_t layers = 1;  // kCube: 6
+};
+
+// The levels of a full chain for a width x height level 0.
+constexpr uint32_t full_mip_count(uint32_t width, uint32_t height) {
+  uint32_t n = 1;
+  for (uint32_t s = width > height ? width : height; s > 1; s >>= 1) ++n;
+  return n;
+}
+constexpr uint32_t mip_extent(uint32_t size, uint32_t level) {
+  return level >= 32 || (size >> level) == 0 ? 1u : size >> level;
+}
+
+// A rectangle of one level of one layer, for uploads and read-back; width
+// or height 0 means the rest of the level from x or y.
+struct TextureRegion {
+  uint32_t level = 0;
+  uint32_t layer = 0;
+  uint32_t x = 0, y = 0;
+  uint32_t width = 0, height = 0;
+};
+
+// Sampler state, as Vulkan's (texel filtering chapter of its
+// specification). A texel coordinate is (u * width, v * height) of the
+// level sampled; the level of detail lambda is log2 of the larger of the
+// footprint's two axes in level-0 texels (from the quad's derivatives, or
+// given), plus lod_bias and the shader's bias, clamped to [min_lod,
+// max_lod]. lambda <= 0 magnifies (mag_filter, level 0); above it
+// min_filter applies at the level mipmap_mode picks: kNone level 0,
+// kNearest the nearest level, kLinear a blend of the two around lambda.
+enum class Filter : uint8_t { kNearest, kLinear };
+enum class MipmapMode : uint8_t { kNone, kNearest, kLinear };
+// Per axis, what a texel index outside the level reads (cubes ignore it:
+// filtering crosses into the neighbouring face).
+enum class AddressMode : uint8_t {
+  kRepeat,
+  kMirroredRepeat,
+  kClampToEdge,
+  kClampToBorder,  // border_color
+  kMirrorClampToEdge,
+};
+
+struct SamplerDesc {
+  Filter mag_filter = Filter::kLinear;
+  Filter min_filter = Filter::kLinear;
+  MipmapMode mipmap_mode = MipmapMode::kLinear;
+  AddressMode address_u = AddressMode::kRepeat;
+  AddressMode address_v = AddressMode::kRepeat;
+  std::array<float, 4> border_color{0, 0, 0, 0};  // RGBA as sampled (linear); depth in [0]
+  float lod_bias = 0.0f;  // -16 .. 16
+  float min_lod = 0.0f;
+  float max_lod = 1000.0f;
+  // 1: isotropic. Above 1: anisotropic as the specification's example:
+  // eta = min(rho_max / rho_min, max_anisotropy), lambda from rho_max / eta,
+  // and ceil(eta) probes of the min and mip filters spaced along the
+  // footprint's longer screen axis, averaged. Up to 16.
+  float max_anisotropy = 1.0f;
+  // Depth textures: sample_compare returns, filtered, 1 where `reference
+  // OP texel depth` holds and 0 elsewhere (linear filtering: 2 x 2
+  // percentage-closer filtering).
+  bool compare_enable = false;
+  Compare compare = Compare::kLessEqual;
 };
 
 struct VertexBinding {
@@ -400,14 +478,20 @@ struct PipelineDesc {
   bool alpha_to_coverage = false;
 };
 
+// An attachment renders into one level of one layer (a cube face) of its
+// texture.
 struct ColorAttachment {
   Texture texture;
+  uint32_t level = 0;
+  uint32_t layer = 0;
   bool clear = true;
   std::array<float, 4> clear_color{0, 0, 0, 1};
 };
 
 struct DepthAttachment {
   Texture texture;
+  uint32_t level = 0;
+  uint32_t layer = 0;
   bool clear = true;
   float clear_depth = 1.0f;
   uint8_t clear_stencil = 0;
@@ -440,6 +524,11 @@ struct DrawDesc {
   uint32_t instance_count = 1;
   uint32_t first_instance = 0;
   std::span<const std::byte> uniforms;  // must be sizeof(Shader::Uniforms); copied
+  // What the fragment shader samples: FragmentIn::textures[i] and
+  // ::samplers[i]. An empty slot samples as zero. A texture may not be an
+  // attachment of the pass that samples it.
+  std::array<Texture, kMaxTextureBindings> textures{};
+  std::array<Sampler, kMaxTextureBindings> samplers{};
 };
 
 // Reinterprets a uniforms struct for DrawDesc::uniforms.

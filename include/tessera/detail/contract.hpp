@@ -258,6 +258,63 @@ struct alignas(64) WorkerStats {
   uint64_t texels_fetched = 0;
 };
 
+// ---- Textures, as the sampling kernels (src/texture) read them -------------
+// One level of a texture: layer k's row y starts at data + k * layer_bytes +
+// y * row_bytes, texels in the read_texture layout of the format (D24S8's
+// depth plane: 24-bit depth in a uint32; D32F_S8's: a float).
+struct TextureLevelView {
+  const uint8_t* data = nullptr;
+  uint32_t width = 0, height = 0;
+  size_t row_bytes = 0;
+  size_t layer_bytes = 0;
+};
+
+// What a texture function asks of a sampling kernel, for `lanes` lanes (a
+// multiple of 4: whole 2 x 2 quads, lanes 0 1 / 2 3 of each quad, whose
+// differences give the implicit derivatives).
+enum class SampleOp : uint8_t {
+  kImplicit,  // lambda from the quad's derivatives of coord
+  kLod,       // lambda = lod[i]
+  kBias,      // from the derivatives, plus lod[i]
+  kGrad,      // from grad
+  kGather,    // component `component` of the 2 x 2 texels of level 0 (lambda 0)
+  kFetch,     // texel icoord at level `level` unfiltered; outside it: zero
+};
+struct SampleArgs {
+  SampleOp op = SampleOp::kImplicit;
+  uint8_t component = 0;  // kGather
+  bool compare = false;   // reference given: result is the filtered comparison, in out[0]
+  uint32_t lanes = 0;
+  // u, v, then the layer of a 2D array, or a cube's direction x, y, z.
+  const float* coord[3] = {};
+  const float* lod = nullptr;       // kLod, kBias
+  const float* grad[6] = {};        // kGrad: d/dx of coord[0..2], then d/dy
+  const float* reference = nullptr;
+  const int32_t* icoord[3] = {};    // kFetch: x, y, layer
+  int32_t level = 0;                // kFetch
+  uint64_t* texels = nullptr;       // where to count texels read (the worker's stats)
+};
+
+struct TextureBinding;
+struct SamplerBinding;
+// out[c * lanes + i]: channel c of lane i (RGBA; depth formats give (d, 0,
+// 0, 1), a comparison its result in channel 0).
+using SampleFn = void (*)(const TextureBinding&, const SamplerBinding&, const SampleArgs&, float* out);
+
+struct TextureBinding {
+  SampleFn sample = nullptr;  // never null; an empty slot's writes zeros
+  Format format = Format::kUndefined;
+  TextureType type = TextureType::k2D;
+  uint32_t levels = 0;  // 0: empty slot
+  uint32_t layers = 0;
+  TextureLevelView level[kMaxMipLevels] = {};
+};
+
+struct SamplerBinding {
+  SamplerDesc desc{};
+  bool valid = false;  // an empty slot samples zero
+};
+
 struct FragmentJob {
   const TriangleSetup* tri = nullptr;
   const Block* blocks = nullptr;
@@ -270,6 +327,9 @@ struct FragmentJob {
   const std::byte* uniforms = nullptr;
   const FragmentState* state = nullptr;
   WorkerStats* stats = nullptr;
+  // kMaxTextureBindings of each, the draw's.
+  const TextureBinding* textures = nullptr;
+  const SamplerBinding* samplers = nullptr;
 };
 
 using VertexKernel = void (*)(const VertexJob&);
