@@ -32,10 +32,14 @@ class Device {
 
   Result<Buffer> create_buffer(const BufferDesc& desc);
   Result<Texture> create_texture(const TextureDesc& desc);
+  // Fails for a state outside SamplerDesc's ranges (NaN, lod_bias beyond
+  // +-16, max_anisotropy outside 1..16, max_lod < min_lod, an unknown enum).
+  Result<Sampler> create_sampler(const SamplerDesc& desc);
   // The program's Attributes fields must match desc's vertex attributes.
   Result<Pipeline> create_pipeline(const Program& program, const PipelineDesc& desc);
   Status destroy(Buffer buffer);
   Status destroy(Texture texture);
+  Status destroy(Sampler sampler);
   Status destroy(Pipeline pipeline);
   // Replaces a buffer's contents; the size must stay within the buffer.
   Status update_buffer(Buffer buffer, size_t offset, std::span<const std::byte> data);
@@ -55,6 +59,17 @@ class Device {
   // Replaces a texture's contents, in read_texture's layout (not while a
   // pass is open; D32F and D32F_S8 depths must lie in [0, 1]).
   Status write_texture(Texture texture, std::span<const std::byte> data);
+  // The same for a region of one level of one layer, rows tightly packed
+  // (single-sample textures; not while a pass is open).
+  Status write_texture(Texture texture, const TextureRegion& region, std::span<const std::byte> data);
+  Status read_texture(Texture texture, const TextureRegion& region, std::span<std::byte> out) const;
+  // Levels 1 .. mip_levels - 1 of every layer from level 0, each from the
+  // one above: a 2 x 2 box where both sides halve exactly, and where a
+  // side is odd, the box of the exact footprint (three texels weighted by
+  // how much of each the smaller texel covers). sRGB is filtered in linear;
+  // 8-bit UNORM channels round half up, (a + b + c + d + 2) / 4 for a 2 x 2
+  // box. Colour formats only; run again after rendering into level 0.
+  Status generate_mipmaps(Texture texture);
   // The accumulation buffer (types.hpp's AccumOp): `accum` is RGBA32F, the
   // same size as the colour texture `color`; `value` must be finite. Not
   // while a pass is open.
