@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "bench_shaders.hpp"
+#include "crate.hpp"
 
 namespace tessera::app {
 
@@ -170,23 +171,149 @@ class ManyTris : public GeometryScene {
   }
 };
 
+// The crate of SCENES.md as a texture, its chain (where asked) made by
+// generate_mipmaps, whose 2 x 2 box rounds as SCENES.md's does.
+Result<Texture> make_crate(Device& device, bool mipmaps) {
+  const glref::TextureLevel crate = glref::make_crate();
+  auto t = device.create_texture({.width = uint32_t(crate.width), .height = uint32_t(crate.height),
+                                  .format = Format::kRGBA8_UNORM, .mip_levels = mipmaps ? 0u : 1u});
+  if (!t) return t.error();
+  if (Status s = device.write_texture(*t, std::as_bytes(std::span(crate.rgba))); !s) return s.error();
+  if (mipmaps)
+    if (Status s = device.generate_mipmaps(*t); !s) return s.error();
+  return *t;
+}
+
+struct TexVertex {
+  float x, y, z;
+  float r, g, b, a;
+  float u, v;
+};
+
+// The crate through TexturedColor: the fill-rate quads (texel x c_k) and
+// the landscape floor.
+class TexturedScene : public BenchScene {
+ public:
+  Status prepare(Device& device) override {
+    auto c = device.create_texture({.width = kWidth, .height = kHeight, .format = Format::kRGBA8_UNORM});
+    if (!c) return c.error();
+    color_ = *c;
+    if (pipeline_.depth.test) {
+      auto d = device.create_texture({.width = kWidth, .height = kHeight, .format = Format::kD32_FLOAT});
+      if (!d) return d.error();
+      depth_ = *d;
+    }
+    auto t = make_crate(device, sampler_.mipmap_mode != MipmapMode::kNone);
+    if (!t) return t.error();
+    texture_ = *t;
+    auto smp = device.create_sampler(sampler_);
+    if (!smp) return smp.error();
+    sampler_handle_ = *smp;
+    auto vb = device.create_buffer({std::as_bytes(std::span(vertices_))});
+    if (!vb) return vb.error();
+    vb_ = *vb;
+    auto ib = device.create_buffer({std::as_bytes(std::span(indices_))});
+    if (!ib) return ib.error();
+    ib_ = *ib;
+    auto p = device.create_pipeline(TexturedColor_program(), pipeline_);
+    if (!p) return p.error();
+    pipe_ = *p;
+    return {};
+  }
+
+  Status frame(Device& device) override {
+    PassDesc pass;
+    pass.color[0] = {.texture = color_, .clear = true, .clear_color = {0, 0, 0, 1}};
+    if (pipeline_.depth.test) pass.depth = {.texture = depth_, .clear = true, .clear_depth = 1.0f};
+    if (Status s = device.begin_pass(pass); !s) return s;
+    DrawDesc d;
+    d.vertex_buffers[0] = {vb_, 0};
+    d.index_buffer = ib_;
+    d.index_type = IndexType::kUint32;
+    d.count = uint32_t(indices_.size());
+    d.uniforms = as_bytes(uniforms_);
+    d.textures[0] = texture_;
+    d.samplers[0] = sampler_handle_;
+    if (Status s = device.draw(pipe_, d); !s) return s;
+    return device.end_pass();
+  }
+
+  Texture color() const override { return color_; }
+
+ protected:
+  void add_vertex(const TexVertex& v) { vertices_.push_back(v); }
+  std::vector<TexVertex> vertices_;
+  std::vector<uint32_t> indices_;
+  PipelineDesc pipeline_;
+  SamplerDesc sampler_;
+  BenchUniforms uniforms_;
+
+ private:
+  Texture color_{}, depth_{}, texture_{};
+  Sampler sampler_handle_{};
+  Buffer vb_{}, ib_{};
+  Pipeline pipe_{};
+};
+
+// fill_tex_nearest, fill_tex_bilinear and fill_blend: 8 full-screen quads,
+// uv (0,0) .. (7.5, 4.21875) so a texel is a pixel, colour c_k.
+class FillTextured : public TexturedScene {
+ public:
+  FillTextured(Filter filter, bool blend) {
+    static constexpr float kCorner[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    static constexpr float kUv[4][2] = {{0, 0}, {7.5f, 0}, {7.5f, 4.21875f}, {0, 4.21875f}};
+    for (int k = 0; k < 8; ++k) {
+      const float z = 0.5f - 0.05f * float(k);
+      const uint32_t base = uint32_t(vertices_.size());
+      for (int c = 0; c < 4; ++c) {
+        const Vertex col = colored(kCorner[c][0], kCorner[c][1], z, k);
+        add_vertex({col.x, col.y, col.z, col.r, col.g, col.b, blend ? 128.0f / 255.0f : 1.0f, kUv[c][0], kUv[c][1]});
+      }
+      for (uint32_t i : {0u, 1u, 2u, 0u, 2u, 3u}) indices_.push_back(base + i);
+    }
+    sampler_ = {.mag_filter = filter, .min_filter = filter, .mipmap_mode = MipmapMode::kNone};
+    if (blend) pipeline_.blend[0] = kBlendAlpha;
+  }
+};
+
+// The floor y = 0 from x = -1000 to 1000 and z = 10 to -2000, uv = (x / 2,
+// z / 2), seen from (0, 1.5, 0) 12 degrees below the horizon.
+class Landscape : public TexturedScene {
+ public:
+  Landscape(Filter filter, MipmapMode mips, float anisotropy) {
+    static constexpr float kCorner[4][2] = {{-1000, 10}, {1000, 10}, {1000, -2000}, {-1000, -2000}};
+    for (const auto& c : kCorner) add_vertex({c[0], 0, c[1], 1, 1, 1, 1, c[0] / 2, c[1] / 2});
+    indices_ = {0, 1, 2, 0, 2, 3};
+    sampler_ = {.mag_filter = filter, .min_filter = filter, .mipmap_mode = mips, .max_anisotropy = anisotropy};
+    pipeline_.depth = {.test = true, .write = true, .compare = Compare::kLess};
+    uniforms_.mvp = landscape_mvp();
+  }
+};
+
 constexpr double kFillFragments = 8.0 * kWidth * kHeight;
 
 }  // namespace
+
+Mat4f landscape_mvp() {
+  const float pitch = radians(12.0f);
+  const Mat4f view = look_at(Vec3f{0, 1.5f, 0}, Vec3f{0, 1.5f - std::sin(pitch), -std::cos(pitch)},
+                             Vec3f{0, std::cos(pitch), -std::sin(pitch)});
+  return perspective(radians(60.0f), 16.0f / 9.0f, 0.1f, 3000.0f) * view;
+}
 
 const std::vector<BenchSceneInfo>& bench_scenes() {
   static const std::vector<BenchSceneInfo> scenes = {
       {"fill_flat", RateUnit::kMpixels, true, "", kFillFragments},
       {"fill_gouraud", RateUnit::kMpixels, true, "", kFillFragments},
-      {"fill_tex_nearest", RateUnit::kMpixels, false, "textures", kFillFragments},
-      {"fill_tex_bilinear", RateUnit::kMpixels, false, "textures", kFillFragments},
-      {"fill_blend", RateUnit::kMpixels, false, "textures and blending", kFillFragments},
+      {"fill_tex_nearest", RateUnit::kMpixels, true, "", kFillFragments},
+      {"fill_tex_bilinear", RateUnit::kMpixels, true, "", kFillFragments},
+      {"fill_blend", RateUnit::kMpixels, true, "", kFillFragments},
       {"fill_blend_flat", RateUnit::kMpixels, true, "", kFillFragments},
       {"depth_complexity", RateUnit::kFrames, true, "", 0},
-      {"landscape_nearest", RateUnit::kFrames, false, "textures", 0},
-      {"landscape_bilinear", RateUnit::kFrames, false, "textures", 0},
-      {"landscape_trilinear", RateUnit::kFrames, false, "textures and mipmaps", 0},
-      {"landscape_aniso16", RateUnit::kFrames, false, "anisotropic filtering", 0},
+      {"landscape_nearest", RateUnit::kFrames, true, "", 0},
+      {"landscape_bilinear", RateUnit::kFrames, true, "", 0},
+      {"landscape_trilinear", RateUnit::kFrames, true, "", 0},
+      {"landscape_aniso16", RateUnit::kFrames, true, "", 0},
       {"many_tris", RateUnit::kMtriangles, true, "", 1e6},
   };
   return scenes;
@@ -198,6 +325,15 @@ std::unique_ptr<BenchScene> make_bench_scene(const std::string& name) {
   if (name == "fill_blend_flat") return std::make_unique<FillBlendFlat>();
   if (name == "depth_complexity") return std::make_unique<DepthComplexity>();
   if (name == "many_tris") return std::make_unique<ManyTris>();
+  if (name == "fill_tex_nearest") return std::make_unique<FillTextured>(Filter::kNearest, false);
+  if (name == "fill_tex_bilinear") return std::make_unique<FillTextured>(Filter::kLinear, false);
+  if (name == "fill_blend") return std::make_unique<FillTextured>(Filter::kLinear, true);
+  if (name == "landscape_nearest") return std::make_unique<Landscape>(Filter::kNearest, MipmapMode::kNone, 1.0f);
+  if (name == "landscape_bilinear") return std::make_unique<Landscape>(Filter::kLinear, MipmapMode::kNone, 1.0f);
+  if (name == "landscape_trilinear")
+    return std::make_unique<Landscape>(Filter::kLinear, MipmapMode::kLinear, 1.0f);
+  if (name == "landscape_aniso16")
+    return std::make_unique<Landscape>(Filter::kLinear, MipmapMode::kLinear, 16.0f);
   return nullptr;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tessera/device.hpp"
+#include "tessera/math.hpp"
 
 namespace tessera::app {
 
@@ -33,6 +34,9 @@ struct BenchSceneInfo {
 };
 
 const std::vector<BenchSceneInfo>& bench_scenes();
+// The landscape_* camera: (0, 1.5, 0), 12 degrees below the horizon, fovy
+// 60, 16:9, near 0.1, far 3000.
+Mat4f landscape_mvp();
 // The scene named, or nullptr for an unknown or unavailable one.
 std::unique_ptr<BenchScene> make_bench_scene(const std::string& name);
 

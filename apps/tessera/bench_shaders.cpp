@@ -34,7 +34,35 @@ struct VertexColor {
   }
 };
 
+struct TexturedColor {
+  using Uniforms = BenchUniforms;
+  template <class D>
+  struct Attributes {
+    Vec3<D> pos;
+    Vec4<D> color;
+    Vec2<D> uv;
+  };
+  template <class D>
+  struct Varyings {
+    Vec4<D> color;
+    Vec2<D> uv;
+  };
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
+    out.color = in.color;
+    out.uv = in.uv;
+    return u.mvp * Vec4<D>(in.pos, 1.0f);
+  }
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>& frag, const Varyings<D>& in, const Uniforms&) {
+    FragmentOut<D> out;
+    out.color[0] = sample(frag.textures[0], frag.samplers[0], in.uv) * in.color;
+    return out;
+  }
+};
+
 }  // namespace tessera::app::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
 TESSERA_REGISTER_SHADER(tessera::app, VertexColor)
+TESSERA_REGISTER_SHADER(tessera::app, TexturedColor)

@@ -1,5 +1,6 @@
 // Shaders of the benchmark scenes (bench_shaders.cpp): vertex colours,
-// interpolated, with positions through one matrix.
+// interpolated, optionally times a texture, with positions through one
+// matrix.
 #pragma once
 
 #include "tessera/math.hpp"
@@ -13,5 +14,8 @@ struct BenchUniforms {
 
 // Attributes {Vec3 pos, Vec4 color}; colour smooth, position mvp * (pos, 1).
 Program VertexColor_program();
+// Attributes {Vec3 pos, Vec4 color, Vec2 uv}: the colour times texture 0
+// at uv through sampler 0.
+Program TexturedColor_program();
 
 }  // namespace tessera::app

@@ -788,6 +788,147 @@ struct Centroid : T {
   static constexpr tessera::detail::Interp kInterp = tessera::detail::Interp::kCentroid;
 };
 
+// ---- Textures --------------------------------------------------------------------
+// A bound texture and a bound sampler, as FragmentIn gives them
+// (DrawDesc::textures[i] and ::samplers[i]); the filtering is SamplerDesc's
+// (types.hpp). Each function samples all lanes in one call of the
+// texture's kernel (src/texture); implicit levels of detail come from the
+// 2 x 2 quads' differences, as dFdx and dFdy give them.
+using TextureRef = tessera::detail::TextureBinding;
+using SamplerRef = tessera::detail::SamplerBinding;
+
+namespace detail_tex {
+template <class D>
+struct Call {
+  static constexpr size_t kMax = 16;
+  HWY_ALIGN float c[3][kMax];
+  HWY_ALIGN float extra[6][kMax];
+  HWY_ALIGN float out[4 * kMax];
+  tessera::detail::SampleArgs args;
+  uint64_t* texels = nullptr;
+  void coords(const Float<D>* v, int n) {
+    for (int i = 0; i < n; ++i) {
+      hn::Store(v[i].v, D(), c[i]);
+      args.coord[i] = c[i];
+    }
+  }
+  void extra_at(int slot, Float<D> v) { hn::Store(v.v, D(), extra[slot]); }
+  Vec4<D> run(const TextureRef& t, const SamplerRef& s) {
+    const D d;
+    args.lanes = uint32_t(hn::Lanes(d));
+    args.texels = texels;
+    t.sample(t, s, args, out);
+    const size_t n = hn::Lanes(d);
+    return Vec4<D>(Float<D>(hn::Load(d, out)), Float<D>(hn::Load(d, out + n)), Float<D>(hn::Load(d, out + 2 * n)),
+                   Float<D>(hn::Load(d, out + 3 * n)));
+  }
+};
+}  // namespace detail_tex
+
+// Coordinates: Vec2 (u, v) for 2D textures; Vec3 for 2D arrays (u, v,
+// layer) and cubes (a direction).
+template <class D, class V>
+Vec4<D> sample_impl(const TextureRef& t, const SamplerRef& s, const V& coord, tessera::detail::SampleOp op,
+                    const Float<D>* lod, const std::type_identity_t<V>* ddx, const std::type_identity_t<V>* ddy,
+                    const Float<D>* reference) {
+  detail_tex::Call<D> call;
+  constexpr int n = V::kComponents;
+  Float<D> cs[3];
+  for (int i = 0; i < n; ++i) cs[i] = coord[i];
+  call.coords(cs, n);
+  call.args.op = op;
+  if (lod != nullptr) {
+    call.extra_at(0, *lod);
+    call.args.lod = call.extra[0];
+  }
+  if (ddx != nullptr) {
+    for (int i = 0; i < n; ++i) {
+      call.extra_at(i, (*ddx)[i]);
+      call.extra_at(3 + i, (*ddy)[i]);
+    }
+    for (int i = 0; i < 6; ++i) call.args.grad[i] = call.extra[i];
+  }
+  if (reference != nullptr) {
+    hn::Store(reference->v, D(), call.out);  // out is free until the call
+    call.args.reference = call.out;
+    call.args.compare = true;
+  }
+  return call.run(t, s);
+}
+
+// The texture at coord, its level of detail from the quad's derivatives.
+template <class D>
+Vec4<D> sample(const TextureRef& t, const SamplerRef& s, const Vec2<D>& uv) {
+  return sample_impl<D>(t, s, uv, tessera::detail::SampleOp::kImplicit, nullptr, nullptr, nullptr, nullptr);
+}
+template <class D>
+Vec4<D> sample(const TextureRef& t, const SamplerRef& s, const Vec3<D>& uvw) {
+  return sample_impl<D>(t, s, uvw, tessera::detail::SampleOp::kImplicit, nullptr, nullptr, nullptr, nullptr);
+}
+// At an explicit level of detail (lambda before the sampler's bias and clamps).
+template <class D, class V>
+Vec4<D> sample_lod(const TextureRef& t, const SamplerRef& s, const V& coord, Float<D> lod) {
+  return sample_impl<D>(t, s, coord, tessera::detail::SampleOp::kLod, &lod, nullptr, nullptr, nullptr);
+}
+// The implicit level of detail plus a bias.
+template <class D, class V>
+Vec4<D> sample_bias(const TextureRef& t, const SamplerRef& s, const V& coord, Float<D> bias) {
+  return sample_impl<D>(t, s, coord, tessera::detail::SampleOp::kBias, &bias, nullptr, nullptr, nullptr);
+}
+// With the derivatives given (per pixel, of coord along x and y).
+template <class D, class V>
+Vec4<D> sample_grad(const TextureRef& t, const SamplerRef& s, const V& coord, const V& ddx, const V& ddy) {
+  return sample_impl<D>(t, s, coord, tessera::detail::SampleOp::kGrad, nullptr, &ddx, &ddy, nullptr);
+}
+// Depth textures with a compare sampler: the filtered fraction of texels
+// for which `reference OP depth` holds (2 x 2 PCF with linear filtering).
+template <class D, class V>
+Float<D> sample_compare(const TextureRef& t, const SamplerRef& s, const V& coord, Float<D> reference) {
+  return sample_impl<D>(t, s, coord, tessera::detail::SampleOp::kImplicit, nullptr, nullptr, nullptr, &reference).x;
+}
+template <class D, class V>
+Float<D> sample_compare_lod(const TextureRef& t, const SamplerRef& s, const V& coord, Float<D> reference,
+                            Float<D> lod) {
+  return sample_impl<D>(t, s, coord, tessera::detail::SampleOp::kLod, &lod, nullptr, nullptr, &reference).x;
+}
+// Component `component` of the four texels a bilinear sample of level 0
+// would read, in Vulkan's order: (i0, j1), (i1, j1), (i1, j0), (i0, j0).
+template <class D, class V>
+Vec4<D> gather(const TextureRef& t, const SamplerRef& s, const V& coord, int component = 0) {
+  detail_tex::Call<D> call;
+  constexpr int n = V::kComponents;
+  Float<D> cs[3];
+  for (int i = 0; i < n; ++i) cs[i] = coord[i];
+  call.coords(cs, n);
+  call.args.op = tessera::detail::SampleOp::kGather;
+  call.args.component = uint8_t(component & 3);
+  return call.run(t, s);
+}
+// Texel (x, y) of `layer` at `level`, unfiltered; outside the texture: zero.
+template <class D>
+Vec4<D> texel_fetch(const TextureRef& t, Int<D> x, Int<D> y, int level = 0, Int<D> layer = Int<D>(0)) {
+  detail_tex::Call<D> call;
+  const hn::RebindToSigned<D> di;
+  HWY_ALIGN int32_t ix[16], iy[16], il[16];
+  hn::Store(x.v, di, ix);
+  hn::Store(y.v, di, iy);
+  hn::Store(layer.v, di, il);
+  call.args.op = tessera::detail::SampleOp::kFetch;
+  call.args.icoord[0] = ix, call.args.icoord[1] = iy, call.args.icoord[2] = il;
+  call.args.level = level;
+  static const SamplerRef kNone{};
+  return call.run(t, kNone);
+}
+// Size of a level, its count of layers, and of levels (0 for an empty slot).
+struct TextureSize {
+  uint32_t width = 0, height = 0, layers = 0;
+};
+inline TextureSize texture_size(const TextureRef& t, uint32_t level = 0) {
+  if (level >= t.levels) return {};
+  return {t.level[level].width, t.level[level].height, t.layers};
+}
+inline uint32_t texture_levels(const TextureRef& t) { return t.levels; }
+
 // What the fragment function sees besides its varyings.
 template <class D>
 struct FragmentIn {
@@ -795,6 +936,9 @@ struct FragmentIn {
   // shading), window z, 1 / w_clip, all at that point.
   Vec4<D> frag_coord;
   Mask<D> front_facing;
+  // The draw's textures and samplers, kMaxTextureBindings of each.
+  const TextureRef* textures = nullptr;
+  const SamplerRef* samplers = nullptr;
 };
 
 // What it returns: colours for up to eight targets, and what kFeatures
@@ -1734,6 +1878,8 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
       FragmentIn<Lanes> in;
       in.frag_coord = Vec4<Lanes>(lx + Float<Lanes>(bx + tri.x0), ly + Float<Lanes>(by + tri.y0), z, inv_w);
       in.front_facing = front;
+      in.textures = job.textures;
+      in.samplers = job.samplers;
       auto out = S::fragment(in, vars, uniforms);
       shaded += hn::CountTrue(d, live);
 

@@ -44,17 +44,17 @@ enum class Format : uint8_t {
 };
 const char* to_string(Format f);
 uint32_t bytes_per_pixel(Format f);  // as read back by Device::read_texture
-inline bool is_depth_format(Format f) {
+constexpr bool is_depth_format(Format f) {
   return f == Format::kD32_FLOAT || f == Format::kD24_UNORM_S8_UINT || f == Format::kD16_UNORM ||
          f == Format::kD32_FLOAT_S8_UINT;
 }
-inline bool has_stencil(Format f) { return f == Format::kD24_UNORM_S8_UINT || f == Format::kD32_FLOAT_S8_UINT; }
-inline bool is_color_format(Format f) {
+constexpr bool has_stencil(Format f) { return f == Format::kD24_UNORM_S8_UINT || f == Format::kD32_FLOAT_S8_UINT; }
+constexpr bool is_color_format(Format f) {
   return f == Format::kR8_UNORM || f == Format::kRGBA8_UNORM || f == Format::kRGBA32_FLOAT ||
          f == Format::kBGRA8_UNORM || f == Format::kRGBA8_SRGB || f == Format::kRGB565_UNORM ||
          f == Format::kRG8_UNORM || f == Format::kRGBA16_FLOAT;
 }
-inline bool is_float_format(Format f) { return f == Format::kRGBA32_FLOAT || f == Format::kRGBA16_FLOAT; }
+constexpr bool is_float_format(Format f) { return f == Format::kRGBA32_FLOAT || f == Format::kRGBA16_FLOAT; }
 
 enum class VertexFormat : uint8_t {
   kFloat32x1,

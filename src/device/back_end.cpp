@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "device/device_impl.hpp"
+#include "texture/sampler.hpp"
 
 namespace tessera::detail {
 
@@ -57,18 +58,18 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
       if (clear && clear_all) {
         ts.clear_color(i, p.desc.color[i].clear_color.data());
       } else {
-        ts.load_color(i, sample_plane(p.color[i]->target_plane(), s));
+        ts.load_color(i, sample_plane(p.color_plane[i], s));
         if (clear) ts.clear_color_rect(i, p.desc.color[i].clear_color.data(), rx0, ry0, rx1, ry1);
       }
     }
     if (p.depth != nullptr) {
-      TargetPlane stencil = sample_plane(p.depth->stencil_plane(), s);
+      TargetPlane stencil = sample_plane(p.stencil_plane, s);
       const TargetPlane* sp = p.depth->has_stencil_plane() ? &stencil : nullptr;
       const bool clear = first_chunk && clear_any && p.desc.depth.clear;
       if (clear && clear_all) {
         ts.clear_depth(p.desc.depth.clear_depth, p.desc.depth.clear_stencil);
       } else {
-        ts.load_depth(sample_plane(p.depth->target_plane(), s), sp);
+        ts.load_depth(sample_plane(p.depth_plane, s), sp);
         if (clear) ts.clear_depth_rect(p.desc.depth.clear_depth, p.desc.depth.clear_stencil, rx0, ry0, rx1, ry1);
       }
     }
@@ -97,6 +98,8 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
     job.uniforms = p.uniforms.data() + rec.uniform_offset;
     job.state = &rec.fragment_state;
     job.stats = &stats;
+    job.textures = p.textures.data() + rec.binding_offset;
+    job.samplers = p.samplers.data() + rec.binding_offset;
     for (uint32_t e = begin; e < end; ++e) {
       const TriangleSetup& tri = batch.triangle(batch.entries[e]);
       const uint32_t n = p.samples == 1 ? rasterize_tile_(tri, rect, hiz, blocks, &counters)
@@ -110,16 +113,17 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
     }
   }
   stats.fragments_depth_rejected += counters.hiz_rejected_samples;
+  stats.texels_fetched += take_texel_count();
 
   // The last chunk's stores bypass the caches: nothing reads the tile again
   // this pass, while an earlier chunk's tile is loaded again by the next.
   for (uint32_t s = 0; s < p.samples; ++s) {
     ts.select_sample(s);
     for (uint32_t i = 0; i < p.desc.color_count; ++i)
-      ts.store_color(i, sample_plane(p.color[i]->target_plane(), s), last_chunk);
+      ts.store_color(i, sample_plane(p.color_plane[i], s), last_chunk);
     if (p.depth != nullptr) {
-      TargetPlane stencil = sample_plane(p.depth->stencil_plane(), s);
-      ts.store_depth(sample_plane(p.depth->target_plane(), s),
+      TargetPlane stencil = sample_plane(p.stencil_plane, s);
+      ts.store_depth(sample_plane(p.depth_plane, s),
                      p.depth->has_stencil_plane() ? &stencil : nullptr, last_chunk);
     }
   }

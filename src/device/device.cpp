@@ -10,6 +10,7 @@
 #include "core/simd_targets.hpp"
 #include "device/device_impl.hpp"
 #include "output/blend.hpp"
+#include "texture/sampler.hpp"
 #include "tessera/math.hpp"
 
 namespace tessera {
@@ -129,6 +130,7 @@ detail::DeviceImpl::DeviceImpl(const DeviceDesc& d, uint32_t threads, int64_t t)
       pool(threads),
       buffers(next_device_tag()),
       textures(buffers.tag()),
+      samplers(buffers.tag()),
       pipelines(buffers.tag()),
       setup_group_(setup_group_for(t)),
       rasterize_tile_(rasterize_tile_for(t)),
@@ -197,8 +199,7 @@ Status Device::update_buffer(Buffer buffer, size_t offset, std::span<const std::
 }
 
 Result<Texture> Device::create_texture(const TextureDesc& desc) {
-  if (desc.width == 0 || desc.height == 0 || desc.width > kMaxRenderTargetSize ||
-      desc.height > kMaxRenderTargetSize)
+  if (desc.width == 0 || desc.height == 0 || desc.width > kMaxTextureSize || desc.height > kMaxTextureSize)
     return invalid(ErrorCode::kInvalidSize, "texture size " + size_text(desc.width, desc.height) +
                                                 " is outside 1x1 .. 16384x16384");
   if (desc.format == Format::kUndefined)
@@ -208,17 +209,63 @@ Result<Texture> Device::create_texture(const TextureDesc& desc) {
   if (!detail::valid_sample_count(desc.samples))
     return invalid(ErrorCode::kUnsupported, "texture sample count " + std::to_string(desc.samples) +
                                                 " is not supported (1, 2, 4 or 8)");
+  if (uint8_t(desc.type) > uint8_t(TextureType::kCube))
+    return invalid(ErrorCode::kInvalidArgument, "texture type holds an unknown value");
+  const uint32_t full = full_mip_count(desc.width, desc.height);
+  TextureDesc d = desc;
+  if (d.mip_levels == 0) d.mip_levels = full;
+  if (d.mip_levels > full)
+    return invalid(ErrorCode::kInvalidArgument, std::to_string(desc.mip_levels) + " mip levels asked of a " +
+                                                    size_text(desc.width, desc.height) + " texture, whose chain has " +
+                                                    std::to_string(full));
+  if (d.layers == 0 || d.layers > kMaxTextureLayers)
+    return invalid(ErrorCode::kInvalidSize, "texture layer count " + std::to_string(d.layers) +
+                                                " is outside 1 .. 2048");
+  if (d.type == TextureType::kCube && (d.layers != 6 || d.width != d.height))
+    return invalid(ErrorCode::kInvalidArgument, "a cube texture has 6 square layers; asked " +
+                                                    std::to_string(d.layers) + " of " + size_text(d.width, d.height));
+  if (d.samples > 1 && (d.mip_levels != 1 || d.layers != 1 || d.type != TextureType::k2D))
+    return invalid(ErrorCode::kUnsupported, "a multisampled texture has one mip level and one layer");
   detail::TextureResource t;
-  t.desc = desc;
-  const size_t pixels = size_t(desc.width) * desc.height * desc.samples;
+  t.desc = d;
+  size_t layer_pixels = 0;
+  for (uint32_t l = 0; l < d.mip_levels; ++l) {
+    t.level_offset[l] = layer_pixels;
+    layer_pixels += size_t(mip_extent(d.width, l)) * mip_extent(d.height, l) * d.samples;
+  }
+  t.layer_pixels = layer_pixels;
+  const size_t pixels = layer_pixels * d.layers;
+  const size_t bytes = pixels * detail::plane_bytes_per_pixel(d.format);
+  if (bytes > (size_t(1) << 36))
+    return invalid(ErrorCode::kInvalidSize, "a " + size_text(d.width, d.height) + " texture of " +
+                                                std::to_string(d.layers) + " layers needs " +
+                                                std::to_string(bytes >> 20) + " MiB, over the 64 GiB limit");
   try {
-    t.plane.assign(pixels * detail::plane_bytes_per_pixel(desc.format), 0);
-    if (has_stencil(desc.format)) t.stencil.assign(pixels, 0);
+    t.plane.assign(bytes + detail::kTexelPadding, 0);  // see kTexelPadding
+    if (has_stencil(d.format)) t.stencil.assign(pixels, 0);
   } catch (const std::bad_alloc&) {
     return invalid(ErrorCode::kOutOfMemory, "not enough memory for a " + size_text(desc.width, desc.height) +
                                                 " " + to_string(desc.format) + " texture");
   }
   return impl_->textures.add(std::move(t));
+}
+
+Result<Sampler> Device::create_sampler(const SamplerDesc& desc) {
+  if (uint8_t(desc.mag_filter) > uint8_t(Filter::kLinear) || uint8_t(desc.min_filter) > uint8_t(Filter::kLinear) ||
+      uint8_t(desc.mipmap_mode) > uint8_t(MipmapMode::kLinear) ||
+      uint8_t(desc.address_u) > uint8_t(AddressMode::kMirrorClampToEdge) ||
+      uint8_t(desc.address_v) > uint8_t(AddressMode::kMirrorClampToEdge) ||
+      uint8_t(desc.compare) > uint8_t(Compare::kAlways))
+    return invalid(ErrorCode::kInvalidArgument, "sampler state holds an unknown filter, address mode or compare");
+  if (!(desc.lod_bias >= -16.0f && desc.lod_bias <= 16.0f))
+    return invalid(ErrorCode::kInvalidArgument, "sampler lod_bias must be within -16 .. 16");
+  if (!(desc.max_anisotropy >= 1.0f && desc.max_anisotropy <= 16.0f))
+    return invalid(ErrorCode::kInvalidArgument, "sampler max_anisotropy must be within 1 .. 16");
+  if (std::isnan(desc.min_lod) || std::isnan(desc.max_lod) || !(desc.max_lod >= desc.min_lod))
+    return invalid(ErrorCode::kInvalidArgument, "sampler lod range must hold min_lod <= max_lod, not NaN");
+  for (float c : desc.border_color)
+    if (!std::isfinite(c)) return invalid(ErrorCode::kInvalidArgument, "sampler border colour must be finite");
+  return impl_->samplers.add(detail::SamplerResource{desc});
 }
 
 Result<Pipeline> Device::create_pipeline(const Program& program, const PipelineDesc& desc) {
@@ -321,6 +368,11 @@ Status Device::destroy(Texture texture) {
   if (!impl_->textures.remove(texture)) return invalid(ErrorCode::kInvalidHandle, "destroy: stale or unknown texture");
   return {};
 }
+Status Device::destroy(Sampler sampler) {
+  if (impl_->pass) return invalid(ErrorCode::kInvalidState, "destroy: not allowed inside a pass");
+  if (!impl_->samplers.remove(sampler)) return invalid(ErrorCode::kInvalidHandle, "destroy: stale or unknown sampler");
+  return {};
+}
 Status Device::destroy(Pipeline pipeline) {
   if (impl_->pass) return invalid(ErrorCode::kInvalidState, "destroy: not allowed inside a pass");
   if (!impl_->pipelines.remove(pipeline)) return invalid(ErrorCode::kInvalidHandle, "destroy: stale or unknown pipeline");
@@ -334,13 +386,21 @@ Status Device::begin_pass(const PassDesc& desc) {
   detail::PassState pass;
   pass.desc = desc;
   uint32_t w = 0, h = 0;
-  auto check_size = [&](const detail::TextureResource& t) {
+  auto check_size = [&](const detail::TextureResource& t, uint32_t level) {
     if (w == 0) {
-      w = t.desc.width, h = t.desc.height;
+      w = t.level_width(level), h = t.level_height(level);
       pass.samples = t.desc.samples;
       return true;
     }
-    return t.desc.width == w && t.desc.height == h;
+    return t.level_width(level) == w && t.level_height(level) == h;
+  };
+  auto check_subresource = [&](const detail::TextureResource& t, uint32_t level, uint32_t layer,
+                               const std::string& what) -> Status {
+    if (level < t.desc.mip_levels && layer < t.desc.layers) return {};
+    return invalid(ErrorCode::kInvalidArgument, what + " names level " + std::to_string(level) + " layer " +
+                                                    std::to_string(layer) + " of a texture with " +
+                                                    std::to_string(t.desc.mip_levels) + " levels and " +
+                                                    std::to_string(t.desc.layers) + " layers");
   };
   auto check_samples = [&](const detail::TextureResource& t, const std::string& what) -> Status {
     if (t.desc.samples == pass.samples) return {};
@@ -364,9 +424,16 @@ Status Device::begin_pass(const PassDesc& desc) {
                          " tiles); the colour attachments of a pass must share a tile layout: R8 alone, "
                          "RGBA8/BGRA8/RGBA8_SRGB/RGB565/RG8, or RGBA32_FLOAT/RGBA16_FLOAT");
     pass.color_layout = layout;
-    if (!check_size(*t)) return invalid(ErrorCode::kInvalidSize, "attachments differ in size");
+    const auto& a = desc.color[i];
+    if (Status s = check_subresource(*t, a.level, a.layer, "colour attachment " + std::to_string(i)); !s) return s;
+    if (!check_size(*t, a.level)) return invalid(ErrorCode::kInvalidSize, "attachments differ in size");
     if (Status s = check_samples(*t, "colour attachment " + std::to_string(i)); !s) return s;
+    for (uint32_t j = 0; j < i; ++j)
+      if (pass.color[j] == t && desc.color[j].level == a.level && desc.color[j].layer == a.layer)
+        return invalid(ErrorCode::kInvalidArgument, "colour attachments " + std::to_string(j) + " and " +
+                                                        std::to_string(i) + " are the same texture level");
     pass.color[i] = t;
+    pass.color_plane[i] = t->target_plane(a.level, a.layer);
   }
   if (desc.depth.texture.valid()) {
     auto* t = impl_->textures.get(desc.depth.texture);
@@ -374,9 +441,13 @@ Status Device::begin_pass(const PassDesc& desc) {
     if (!is_depth_format(t->desc.format))
       return invalid(ErrorCode::kInvalidArgument, std::string("depth attachment has format ") +
                                                       to_string(t->desc.format));
-    if (!check_size(*t)) return invalid(ErrorCode::kInvalidSize, "attachments differ in size");
+    const auto& a = desc.depth;
+    if (Status s = check_subresource(*t, a.level, a.layer, "the depth attachment"); !s) return s;
+    if (!check_size(*t, a.level)) return invalid(ErrorCode::kInvalidSize, "attachments differ in size");
     if (Status s = check_samples(*t, "the depth attachment"); !s) return s;
     pass.depth = t;
+    pass.depth_plane = t->target_plane(a.level, a.layer);
+    if (t->has_stencil_plane()) pass.stencil_plane = t->stencil_plane(a.level, a.layer);
     const bool float_depth = t->desc.format == Format::kD32_FLOAT || t->desc.format == Format::kD32_FLOAT_S8_UINT;
     pass.depth_layout = float_depth ? detail::DepthLayout::kD32F : detail::DepthLayout::kD24S8;
     if (!(desc.depth.clear_depth >= 0.0f && desc.depth.clear_depth <= 1.0f))
@@ -503,6 +574,51 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   if (!desc.uniforms.empty())
     std::memcpy(pass.uniforms.data() + rec.uniform_offset, desc.uniforms.data(), desc.uniforms.size());
 
+  // Textures and samplers, resolved now; the pass reads what the textures
+  // hold when it runs (no upload may happen while it is open).
+  rec.binding_offset = pass.textures.size();
+  pass.textures.resize(rec.binding_offset + kMaxTextureBindings);
+  pass.samplers.resize(rec.binding_offset + kMaxTextureBindings);
+  for (uint32_t i = 0; i < kMaxTextureBindings; ++i) {
+    detail::TextureBinding& tb = pass.textures[rec.binding_offset + i];
+    tb.sample = detail::empty_sample_fn(impl_->target);
+    if (desc.textures[i].valid()) {
+      const std::string which = "draw: texture " + std::to_string(i);
+      auto* t = impl_->textures.get(desc.textures[i]);
+      if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, which + " is stale or unknown");
+      if (t->desc.samples != 1)
+        return invalid(ErrorCode::kInvalidArgument, which + " is multisampled; resolve it into a texture to sample");
+      for (uint32_t a = 0; a < pass.desc.color_count; ++a)
+        if (pass.color[a] == t)
+          return invalid(ErrorCode::kInvalidArgument, which + " is colour attachment " + std::to_string(a) +
+                                                          " of the open pass; sample it in a later pass");
+      if (pass.depth == t)
+        return invalid(ErrorCode::kInvalidArgument, which + " is the depth attachment of the open pass");
+      if (t->plane.size() > detail::kMaxSampledBytes)
+        return invalid(ErrorCode::kUnsupported, which + " holds " + std::to_string(t->plane.size() >> 20) +
+                                                    " MiB; sampled textures are limited to 2 GiB");
+      tb.sample = detail::sample_fn_for(impl_->target, t->desc.format);
+      tb.format = t->desc.format;
+      tb.type = t->desc.type;
+      tb.levels = t->desc.mip_levels;
+      tb.layers = t->desc.layers;
+      for (uint32_t l = 0; l < tb.levels; ++l) {
+        tb.level[l] = detail::TextureLevelView{t->plane.data() + t->level_offset[l] * t->bpp(), t->level_width(l),
+                                               t->level_height(l), size_t(t->level_width(l)) * t->bpp(),
+                                               t->layer_pixels * t->bpp()};
+      }
+    }
+    detail::SamplerBinding& sb = pass.samplers[rec.binding_offset + i];
+    sb = {};
+    if (desc.samplers[i].valid()) {
+      const auto* s = impl_->samplers.get(desc.samplers[i]);
+      if (s == nullptr)
+        return invalid(ErrorCode::kInvalidHandle, "draw: sampler " + std::to_string(i) + " is stale or unknown");
+      sb.desc = s->desc;
+      sb.valid = true;
+    }
+  }
+
   // Kernel and fragment state for this pass's formats.
   const DepthState& ds = pipe->desc.depth;
   auto& fs = rec.fragment_state;
@@ -590,6 +706,99 @@ Status Device::end_pass() {
   return s;
 }
 
+namespace {
+
+// Pixels [first, first + count) of a texture's planes to read_texture's
+// layout and back (depth with stencil interleaved, as types.hpp gives it).
+void read_pixels(const detail::TextureResource& t, size_t first, size_t count, std::byte* out) {
+  const uint8_t* plane = t.plane.data();
+  if (t.desc.format == Format::kD24_UNORM_S8_UINT) {
+    for (size_t i = 0; i < count; ++i) {
+      uint32_t d;
+      std::memcpy(&d, plane + 4 * (first + i), 4);
+      const uint32_t v = (d << 8) | t.stencil[first + i];
+      std::memcpy(out + 4 * i, &v, 4);
+    }
+  } else if (t.desc.format == Format::kD32_FLOAT_S8_UINT) {
+    // Float depth, then the stencil in the low byte of a uint32 (OpenGL's
+    // FLOAT_32_UNSIGNED_INT_24_8_REV): a whole number of bytes per pixel.
+    for (size_t i = 0; i < count; ++i) {
+      const uint32_t v = t.stencil[first + i];
+      std::memcpy(out + 8 * i, plane + 4 * (first + i), 4);
+      std::memcpy(out + 8 * i + 4, &v, 4);
+    }
+  } else {
+    const size_t bpp = bytes_per_pixel(t.desc.format);
+    std::memcpy(out, plane + first * bpp, count * bpp);
+  }
+}
+
+// Fails, writing nothing, where a float depth is outside [0, 1]: depth
+// tests read stored values as they are.
+Status check_depth_values(Format f, const std::byte* data, size_t count, const char* what) {
+  if (f != Format::kD32_FLOAT && f != Format::kD32_FLOAT_S8_UINT) return {};
+  const uint32_t stride = bytes_per_pixel(f);
+  for (size_t i = 0; i < count; ++i) {
+    float v;
+    std::memcpy(&v, data + stride * i, 4);
+    if (!(v >= 0.0f && v <= 1.0f))
+      return invalid(ErrorCode::kInvalidArgument, std::string(what) + ": " + to_string(f) + " depth " +
+                                                      std::to_string(v) + " at pixel " + std::to_string(i) +
+                                                      " is outside [0, 1]");
+  }
+  return {};
+}
+
+void write_pixels(detail::TextureResource& t, size_t first, size_t count, const std::byte* data) {
+  uint8_t* plane = t.plane.data();
+  if (t.desc.format == Format::kD24_UNORM_S8_UINT) {
+    for (size_t i = 0; i < count; ++i) {
+      uint32_t v;
+      std::memcpy(&v, data + 4 * i, 4);
+      const uint32_t depth = v >> 8;
+      std::memcpy(plane + 4 * (first + i), &depth, 4);
+      t.stencil[first + i] = uint8_t(v & 0xFF);
+    }
+  } else if (t.desc.format == Format::kD32_FLOAT_S8_UINT) {
+    for (size_t i = 0; i < count; ++i) {
+      std::memcpy(plane + 4 * (first + i), data + 8 * i, 4);
+      t.stencil[first + i] = uint8_t(data[8 * i + 4]);  // the low byte of the little-endian uint32
+    }
+  } else {
+    // Every bit pattern is a value of the other formats.
+    const size_t bpp = bytes_per_pixel(t.desc.format);
+    std::memcpy(plane + first * bpp, data, count * bpp);
+  }
+}
+
+// The rectangle a region names, checked against its level and layer.
+Status resolve_region(const detail::TextureResource& t, const TextureRegion& r, const char* what, uint32_t* w,
+                      uint32_t* h) {
+  if (t.desc.samples != 1)
+    return invalid(ErrorCode::kInvalidArgument, std::string(what) + ": regions of multisampled textures are not "
+                                                                    "addressable; use the whole-texture call");
+  if (r.level >= t.desc.mip_levels || r.layer >= t.desc.layers)
+    return invalid(ErrorCode::kInvalidArgument, std::string(what) + ": level " + std::to_string(r.level) +
+                                                    " layer " + std::to_string(r.layer) + " of a texture with " +
+                                                    std::to_string(t.desc.mip_levels) + " levels and " +
+                                                    std::to_string(t.desc.layers) + " layers");
+  const uint32_t lw = t.level_width(r.level), lh = t.level_height(r.level);
+  if (r.x >= lw || r.y >= lh)
+    return invalid(ErrorCode::kInvalidSize, std::string(what) + ": origin " + std::to_string(r.x) + "," +
+                                                std::to_string(r.y) + " is outside level " + std::to_string(r.level) +
+                                                " (" + size_text(lw, lh) + ")");
+  *w = r.width == 0 ? lw - r.x : r.width;
+  *h = r.height == 0 ? lh - r.y : r.height;
+  if (*w > lw - r.x || *h > lh - r.y)
+    return invalid(ErrorCode::kInvalidSize, std::string(what) + ": a " + size_text(*w, *h) + " region at " +
+                                                std::to_string(r.x) + "," + std::to_string(r.y) +
+                                                " reaches past level " + std::to_string(r.level) + " (" +
+                                                size_text(lw, lh) + ")");
+  return {};
+}
+
+}  // namespace
+
 Status Device::read_texture(Texture texture, std::span<std::byte> out) const {
   const auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_texture: stale or unknown texture");
@@ -598,25 +807,24 @@ Status Device::read_texture(Texture texture, std::span<std::byte> out) const {
   if (out.size() != need)
     return invalid(ErrorCode::kInvalidSize, "read_texture: needs " + std::to_string(need) + " bytes, got " +
                                                 std::to_string(out.size()));
-  if (t->desc.format == Format::kD24_UNORM_S8_UINT) {
-    // Depth and stencil live in separate planes; interleave them here.
-    for (size_t i = 0; i < pixels; ++i) {
-      uint32_t d;
-      std::memcpy(&d, t->plane.data() + 4 * i, 4);
-      uint32_t v = (d << 8) | t->stencil[i];
-      std::memcpy(out.data() + 4 * i, &v, 4);
-    }
-  } else if (t->desc.format == Format::kD32_FLOAT_S8_UINT) {
-    // Float depth, then the stencil in the low byte of a uint32 (OpenGL's
-    // FLOAT_32_UNSIGNED_INT_24_8_REV): a whole number of bytes per pixel.
-    for (size_t i = 0; i < pixels; ++i) {
-      const uint32_t v = t->stencil[i];
-      std::memcpy(out.data() + 8 * i, t->plane.data() + 4 * i, 4);
-      std::memcpy(out.data() + 8 * i + 4, &v, 4);
-    }
-  } else {
-    std::memcpy(out.data(), t->plane.data(), need);
-  }
+  read_pixels(*t, 0, pixels, out.data());
+  return {};
+}
+
+Status Device::read_texture(Texture texture, const TextureRegion& region, std::span<std::byte> out) const {
+  const auto* t = impl_->textures.get(texture);
+  if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_texture: stale or unknown texture");
+  uint32_t w = 0, h = 0;
+  if (Status s = resolve_region(*t, region, "read_texture", &w, &h); !s) return s;
+  const size_t bpp = bytes_per_pixel(t->desc.format);
+  const size_t need = size_t(w) * h * bpp;
+  if (out.size() != need)
+    return invalid(ErrorCode::kInvalidSize, "read_texture: a " + size_text(w, h) + " region needs " +
+                                                std::to_string(need) + " bytes, got " + std::to_string(out.size()));
+  const size_t base = t->pixel_offset(region.level, region.layer);
+  const size_t lw = t->level_width(region.level);
+  for (uint32_t y = 0; y < h; ++y)
+    read_pixels(*t, base + (region.y + y) * lw + region.x, w, out.data() + y * w * bpp);
   return {};
 }
 
@@ -629,38 +837,109 @@ Status Device::write_texture(Texture texture, std::span<const std::byte> data) {
   if (data.size() != need)
     return invalid(ErrorCode::kInvalidSize, "write_texture: needs " + std::to_string(need) + " bytes, got " +
                                                 std::to_string(data.size()));
-  if (t->desc.format == Format::kD24_UNORM_S8_UINT) {
-    for (size_t i = 0; i < pixels; ++i) {
-      uint32_t v;
-      std::memcpy(&v, data.data() + 4 * i, 4);
-      const uint32_t depth = v >> 8;
-      std::memcpy(t->plane.data() + 4 * i, &depth, 4);
-      t->stencil[i] = uint8_t(v & 0xFF);
-    }
-  } else if (t->desc.format == Format::kD32_FLOAT || t->desc.format == Format::kD32_FLOAT_S8_UINT) {
-    // Depth tests read stored values as they are: keep them in [0, 1].
-    const uint32_t stride = bytes_per_pixel(t->desc.format);
-    for (size_t i = 0; i < pixels; ++i) {
-      float v;
-      std::memcpy(&v, data.data() + stride * i, 4);
-      if (!(v >= 0.0f && v <= 1.0f))
-        return invalid(ErrorCode::kInvalidArgument, std::string("write_texture: ") + to_string(t->desc.format) +
-                                                        " depth " + std::to_string(v) + " at pixel " +
-                                                        std::to_string(i) + " is outside [0, 1]");
-    }
-    if (t->desc.format == Format::kD32_FLOAT) {
-      std::memcpy(t->plane.data(), data.data(), need);
-    } else {
-      for (size_t i = 0; i < pixels; ++i) {
-        std::memcpy(t->plane.data() + 4 * i, data.data() + 8 * i, 4);
-        t->stencil[i] = uint8_t(data[8 * i + 4]);  // the low byte of the little-endian uint32
+  if (Status s = check_depth_values(t->desc.format, data.data(), pixels, "write_texture"); !s) return s;
+  write_pixels(*t, 0, pixels, data.data());
+  return {};
+}
+
+Status Device::write_texture(Texture texture, const TextureRegion& region, std::span<const std::byte> data) {
+  if (impl_->pass) return invalid(ErrorCode::kInvalidState, "write_texture: a pass is open");
+  auto* t = impl_->textures.get(texture);
+  if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "write_texture: stale or unknown texture");
+  uint32_t w = 0, h = 0;
+  if (Status s = resolve_region(*t, region, "write_texture", &w, &h); !s) return s;
+  const size_t bpp = bytes_per_pixel(t->desc.format);
+  const size_t need = size_t(w) * h * bpp;
+  if (data.size() != need)
+    return invalid(ErrorCode::kInvalidSize, "write_texture: a " + size_text(w, h) + " region needs " +
+                                                std::to_string(need) + " bytes, got " + std::to_string(data.size()));
+  if (Status s = check_depth_values(t->desc.format, data.data(), size_t(w) * h, "write_texture"); !s) return s;
+  const size_t base = t->pixel_offset(region.level, region.layer);
+  const size_t lw = t->level_width(region.level);
+  for (uint32_t y = 0; y < h; ++y)
+    write_pixels(*t, base + (region.y + y) * lw + region.x, w, data.data() + y * w * bpp);
+  return {};
+}
+
+namespace {
+
+// One axis of a mip step: the source texels of destination texel x and
+// their weights. Halving exactly: 2x and 2x + 1, a half each; from an odd
+// size s = 2n + 1: 2x, 2x + 1, 2x + 2 weighted by how much of each the
+// destination texel's footprint [x s / n, (x + 1) s / n) covers, (n - x) /
+// s, n / s and (x + 1) / s; from size 1: the texel itself.
+struct Taps {
+  int count = 0;
+  uint32_t index[3] = {};
+  float weight[3] = {};
+};
+Taps mip_taps(uint32_t src, uint32_t dst, uint32_t x) {
+  Taps t;
+  if (src == 1) {
+    t.count = 1, t.index[0] = 0, t.weight[0] = 1.0f;
+  } else if (src == 2 * dst) {
+    t.count = 2, t.index[0] = 2 * x, t.index[1] = 2 * x + 1, t.weight[0] = t.weight[1] = 0.5f;
+  } else {
+    const float s = float(src);
+    t.count = 3;
+    t.index[0] = 2 * x, t.index[1] = 2 * x + 1, t.index[2] = 2 * x + 2;
+    t.weight[0] = float(dst - x) / s, t.weight[1] = float(dst) / s, t.weight[2] = float(x + 1) / s;
+  }
+  return t;
+}
+
+}  // namespace
+
+Status Device::generate_mipmaps(Texture texture) {
+  if (impl_->pass) return invalid(ErrorCode::kInvalidState, "generate_mipmaps: a pass is open");
+  auto* t = impl_->textures.get(texture);
+  if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "generate_mipmaps: stale or unknown texture");
+  const Format f = t->desc.format;
+  if (!is_color_format(f))
+    return invalid(ErrorCode::kUnsupported, std::string("generate_mipmaps: ") + to_string(f) +
+                                                " is not a colour format (supply depth levels with write_texture)");
+  const uint32_t bpp = bytes_per_pixel(f);
+  // 8-bit UNORM channels, every byte one: a box of whole texels is summed
+  // in integers and rounded half up, as SCENES.md's crate chain is.
+  const bool byte_channels = f == Format::kR8_UNORM || f == Format::kRG8_UNORM || f == Format::kRGBA8_UNORM ||
+                             f == Format::kBGRA8_UNORM;
+  for (uint32_t layer = 0; layer < t->desc.layers; ++layer) {
+    for (uint32_t l = 1; l < t->desc.mip_levels; ++l) {
+      const uint32_t sw = t->level_width(l - 1), sh = t->level_height(l - 1);
+      const uint32_t dw = t->level_width(l), dh = t->level_height(l);
+      const uint8_t* src = t->plane.data() + t->pixel_offset(l - 1, layer) * bpp;
+      uint8_t* dst = t->plane.data() + t->pixel_offset(l, layer) * bpp;
+      for (uint32_t y = 0; y < dh; ++y) {
+        const Taps ty = mip_taps(sh, dh, y);
+        for (uint32_t x = 0; x < dw; ++x) {
+          const Taps tx = mip_taps(sw, dw, x);
+          uint8_t* out = dst + (size_t(y) * dw + x) * bpp;
+          if (byte_channels && tx.count < 3 && ty.count < 3) {
+            const uint32_t n = uint32_t(tx.count * ty.count);
+            for (uint32_t c = 0; c < bpp; ++c) {
+              uint32_t sum = 0;
+              for (int j = 0; j < ty.count; ++j)
+                for (int i = 0; i < tx.count; ++i) sum += src[(size_t(ty.index[j]) * sw + tx.index[i]) * bpp + c];
+              out[c] = uint8_t((sum + n / 2) / n);
+            }
+            continue;
+          }
+          // Otherwise in float, linear for sRGB (texel_to_float decodes),
+          // rows then columns in a fixed order, and stored as a draw stores.
+          float acc[4] = {0, 0, 0, 0};
+          for (int j = 0; j < ty.count; ++j) {
+            float row[4] = {0, 0, 0, 0};
+            for (int i = 0; i < tx.count; ++i) {
+              float c[4];
+              texel_to_float(f, src + (size_t(ty.index[j]) * sw + tx.index[i]) * bpp, c);
+              for (int k = 0; k < 4; ++k) row[k] += c[k] * tx.weight[i];
+            }
+            for (int k = 0; k < 4; ++k) acc[k] += row[k] * ty.weight[j];
+          }
+          float_to_texel(f, acc, out);
+        }
       }
     }
-  } else if (t->desc.format == Format::kRGB565_UNORM || t->desc.format == Format::kRG8_UNORM ||
-             t->desc.format == Format::kRGBA16_FLOAT || t->desc.format == Format::kD16_UNORM) {
-    std::memcpy(t->plane.data(), data.data(), need);  // every bit pattern is a value of the format
-  } else {
-    std::memcpy(t->plane.data(), data.data(), need);
   }
   return {};
 }
@@ -818,7 +1097,8 @@ Result<Image> Device::read_image(Texture texture) const {
   img.height = t->desc.height;
   img.channels = f == Format::kR8_UNORM ? 1 : 4;
   if (f == Format::kR8_UNORM || f == Format::kRGBA8_UNORM || f == Format::kRGBA8_SRGB) {
-    img.pixels.assign(t->plane.begin(), t->plane.end());  // sRGB bytes are what a PNG holds
+    // sRGB bytes are what a PNG holds.
+    img.pixels.assign(t->plane.begin(), t->plane.begin() + ptrdiff_t(size_t(img.width) * img.height * img.channels));
     return img;
   }
   // BGRA8 reordered; RGB565 and RG8 expanded to 8 bits (blue 0, alpha 255).

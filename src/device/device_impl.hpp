@@ -79,16 +79,32 @@ inline uint32_t plane_bytes_per_pixel(Format f) {
   return f == Format::kD24_UNORM_S8_UINT || f == Format::kD32_FLOAT_S8_UINT ? 4u : bytes_per_pixel(f);
 }
 
+// Every level of every layer, layer after layer, each layer its levels
+// from 0 down (a multisampled texture has one of each: its samples one
+// after another). Level 0 of layer 0 starts the plane.
 struct TextureResource {
-  TextureDesc desc;
+  TextureDesc desc;  // mip_levels resolved: never 0
   // Cache-aligned, so that a tile row of 16 pixels is whole cache lines.
   CacheAlignedVector<uint8_t> plane;    // colour as read back, or depth (float, 24-bit in uint32, uint16)
   CacheAlignedVector<uint8_t> stencil;  // formats with stencil only
-  TargetPlane target_plane() {
-    return TargetPlane{plane.data(), desc.width, desc.height, plane_bytes_per_pixel(desc.format)};
+  size_t level_offset[kMaxMipLevels] = {};  // in pixels from the start of a layer
+  size_t layer_pixels = 0;
+  uint32_t level_width(uint32_t level) const { return mip_extent(desc.width, level); }
+  uint32_t level_height(uint32_t level) const { return mip_extent(desc.height, level); }
+  size_t pixel_offset(uint32_t level, uint32_t layer) const { return layer * layer_pixels + level_offset[level]; }
+  uint32_t bpp() const { return plane_bytes_per_pixel(desc.format); }
+  TargetPlane target_plane(uint32_t level = 0, uint32_t layer = 0) {
+    return TargetPlane{plane.data() + pixel_offset(level, layer) * bpp(), level_width(level), level_height(level),
+                       bpp()};
   }
   bool has_stencil_plane() const { return !stencil.empty(); }
-  TargetPlane stencil_plane() { return TargetPlane{stencil.data(), desc.width, desc.height, 1}; }
+  TargetPlane stencil_plane(uint32_t level = 0, uint32_t layer = 0) {
+    return TargetPlane{stencil.data() + pixel_offset(level, layer), level_width(level), level_height(level), 1};
+  }
+};
+
+struct SamplerResource {
+  SamplerDesc desc;
 };
 
 struct PipelineResource {
@@ -101,6 +117,7 @@ struct PipelineResource {
 struct DrawRecord {
   const PipelineResource* pipe = nullptr;
   size_t uniform_offset = 0;        // into the pass's uniform arena
+  size_t binding_offset = 0;        // into the pass's texture and sampler bindings
   FetchLayout fetch;
   IndexSource indices;
   std::unique_ptr<Assembly> assembly;
@@ -133,6 +150,9 @@ struct PassState {
   DepthLayout depth_layout = DepthLayout::kNone;
   TextureResource* color[kMaxColorTargets] = {};
   TextureResource* depth = nullptr;
+  // The level and layer of each attachment the pass renders into.
+  TargetPlane color_plane[kMaxColorTargets] = {};
+  TargetPlane depth_plane{}, stencil_plane{};
   ViewportTransform viewport;
   ClipPlanes clip_base;  // without user planes
   PixelRect scissor;
@@ -140,6 +160,10 @@ struct PassState {
   float depth_range[2] = {0, 1};  // the viewport's min and max depth
   std::vector<DrawRecord> draws;
   std::vector<std::byte> uniforms;
+  // Each draw's kMaxTextureBindings textures and samplers, from
+  // DrawRecord::binding_offset.
+  std::vector<TextureBinding> textures;
+  std::vector<SamplerBinding> samplers;
 };
 
 // A range of vertices of one instance of a draw, shaded as one job.
@@ -164,6 +188,7 @@ class DeviceImpl {
   ThreadPool pool;
   ResourceTable<BufferResource, BufferTag> buffers;
   ResourceTable<TextureResource, TextureTag> textures;
+  ResourceTable<SamplerResource, SamplerTag> samplers;
   ResourceTable<PipelineResource, PipelineTag> pipelines;
   std::optional<PassState> pass;
   uint32_t last_tile_size = 0;
