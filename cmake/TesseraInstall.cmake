@@ -1,7 +1,8 @@
 # Install rules and the exported CMake package: after `cmake --install`,
 # another project's find_package(tessera) gives tessera::tessera (the
 # pipeline, carrying the image compile options its shaders need) and
-# tessera::present (PNG output). Included last by the top-level CMakeLists.
+# tessera::present (PNG and JPEG files). Included last by the top-level
+# CMakeLists.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

@@ -1,5 +1,5 @@
 # The pipeline library, one object library per stage (ARCHITECTURE.md), and
-# the present library (PNG files) on top of it.
+# the present library (PNG and JPEG files) on top of it.
 
 function(tessera_stage name)
   add_library(tessera_${name} OBJECT ${ARGN})
@@ -33,8 +33,11 @@ target_include_directories(tessera PUBLIC
 target_link_libraries(tessera PUBLIC PkgConfig::HWY Threads::Threads
   tessera_image_flags)
 
-add_library(tessera_present STATIC present/png.cpp present/image16.cpp)
+add_library(tessera_present STATIC present/png.cpp present/image16.cpp present/jpeg.cpp
+  present/image_load.cpp present/input_file.cpp)
 add_library(tessera::present ALIAS tessera_present)
 target_include_directories(tessera_present PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(tessera_present PUBLIC tessera PRIVATE PkgConfig::SPNG tessera_warnings)
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(tessera_present PUBLIC tessera PRIVATE PkgConfig::SPNG PkgConfig::JPEG
+  tessera_warnings)

@@ -1,6 +1,7 @@
-// Images in memory and as PNG files: what the pipeline's render targets are
-// read back into, and what `tessera render` writes. File I/O lives here, in
-// the present library, never in the pipeline stages.
+// Images in memory and as PNG and JPEG files: what the pipeline's render
+// targets are read back into, what `tessera render` writes, and images read
+// from users' files. File I/O lives here, in the present library, never in
+// the pipeline stages.
 #pragma once
 
 #include <cstddef>
@@ -31,6 +32,17 @@ Status save_png(const Image& image, const std::string& path);
 
 // Reads any PNG libspng decodes, converted to 8-bit RGBA.
 Result<Image> load_png(const std::string& path);
+
+// Reads a baseline or progressive JPEG through libjpeg-turbo, greyscale,
+// YCbCr, RGB, CMYK or YCCK (CMYK converted naively, without its ICC
+// profile), as 8-bit RGBA with alpha 255, row 0 at the top. A truncated or
+// corrupt file is an error, never a partly grey image. At most 16384 pixels
+// in each direction.
+Result<Image> load_jpeg(const std::string& path);
+
+// Reads a PNG (load_png) or a JPEG (load_jpeg), chosen by the file's first
+// bytes, not its name; any other file is an error naming the path.
+Result<Image> load_image(const std::string& path);
 
 // 16 bits per channel, samples in native byte order, rows tightly packed.
 struct Image16 {
