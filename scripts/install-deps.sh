@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Installs from Debian 12 (bookworm) packages everything Tessera needs to build
-# and test: compiler, CMake, Ninja, pkg-config, Highway, libspng, GoogleTest,
-# GoogleMock, Google Benchmark and git, and any further packages named as
-# arguments (install-llvmpipe.sh passes its own). Does nothing when all are
-# installed; uses sudo only when not run as root. Called by render.sh,
-# test.sh, .ci/run and install-llvmpipe.sh.
+# and test: compiler, CMake, Ninja, pkg-config, Highway, libspng,
+# libjpeg-turbo, GoogleTest, GoogleMock, Google Benchmark and git, and any
+# further packages named as arguments (install-llvmpipe.sh passes its own).
+# Does nothing when all are installed; uses sudo only when not run as root.
+# Called by render.sh, test.sh, .ci/run and install-llvmpipe.sh.
 set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git
-  libhwy-dev libspng-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libhwy-dev libspng-dev libjpeg62-turbo-dev libgtest-dev libgmock-dev libbenchmark-dev
   "$@"
 )
 
