@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 
 add_library(tessera_test_support STATIC
   support/image_compare.cpp support/reference_raster.cpp support/test_shaders.cpp support/test_shaders_b.cpp
-  support/render_helpers.cpp support/reference_sampler.cpp)
+  support/render_helpers.cpp support/reference_sampler.cpp support/sampler_properties.cpp)
 target_include_directories(tessera_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tessera_test_support PUBLIC tessera tessera_present GTest::gtest
