@@ -4,7 +4,7 @@ find_package(GTest REQUIRED)
 
 add_library(tessera_test_support STATIC
   support/image_compare.cpp support/reference_raster.cpp support/test_shaders.cpp support/test_shaders_b.cpp
-  support/render_helpers.cpp)
+  support/render_helpers.cpp support/reference_sampler.cpp support/sampler_properties.cpp)
 target_include_directories(tessera_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tessera_test_support PUBLIC tessera tessera_present GTest::gtest
@@ -27,6 +27,7 @@ tessera_test(image_test "unit;badinput" image_test.cpp)
 tessera_test(image_load_test "unit;badinput" image_load_test.cpp)
 target_link_libraries(image_load_test PRIVATE PkgConfig::JPEG)
 tessera_test(reference_raster_test unit reference_raster_test.cpp)
+tessera_test(reference_sampler_test "unit;property" reference_sampler_test.cpp)
 tessera_test(raster_test unit raster_test.cpp)
 tessera_test(tile_buffer_test unit tile_buffer_test.cpp)
 tessera_test(watertight_test property watertight_test.cpp)
