@@ -217,7 +217,8 @@ struct SamplerDesc {
   // 1: isotropic. Above 1: anisotropic as the specification's example:
   // eta = min(rho_max / rho_min, max_anisotropy), lambda from rho_max / eta,
   // and ceil(eta) probes of the min and mip filters spaced along the
-  // footprint's longer screen axis, averaged. Up to 16.
+  // footprint's longer screen axis, averaged. Up to 16. Cubes filter
+  // isotropically (their probes would cross faces).
   float max_anisotropy = 1.0f;
   // Depth textures: sample_compare returns, filtered, 1 where `reference
   // OP texel depth` holds and 0 elsewhere (linear filtering: 2 x 2

@@ -491,16 +491,16 @@ CubeFace cube_face(float x, float y, float z) {
   if (ay >= az) return y >= 0 ? CubeFace{2, x, z, y} : CubeFace{3, x, -z, y};
   return z >= 0 ? CubeFace{4, x, -y, z} : CubeFace{5, -x, -y, z};
 }
-// The inverse: the direction of face coordinates (sc, tc) at distance ma
-// (signed as the face's axis).
+// The inverse: the direction of face coordinates (sc, tc) at major-axis
+// value ma (signed: negative on the -X, -Y and -Z faces).
 void cube_direction(int face, int64_t sc, int64_t tc, int64_t ma, int64_t out[3]) {
   switch (face) {
     case 0: out[0] = ma, out[1] = -tc, out[2] = -sc; break;
-    case 1: out[0] = -ma, out[1] = -tc, out[2] = sc; break;
+    case 1: out[0] = ma, out[1] = -tc, out[2] = sc; break;
     case 2: out[0] = sc, out[1] = ma, out[2] = tc; break;
-    case 3: out[0] = sc, out[1] = -ma, out[2] = -tc; break;
+    case 3: out[0] = sc, out[1] = ma, out[2] = -tc; break;
     case 4: out[0] = sc, out[1] = -tc, out[2] = ma; break;
-    default: out[0] = -sc, out[1] = -tc, out[2] = -ma; break;
+    default: out[0] = -sc, out[1] = -tc, out[2] = ma; break;
   }
 }
 // Texel (i, j) of face `face` at size n, with one index possibly a step
@@ -648,7 +648,7 @@ void sample_cube(Ctx& c, const SampleArgs& a, size_t first, float* out) {
         have[k] = cube_texel(cf.face, ti[k], tj[k], size, &f, &ii, &jj);
         if (have[k]) {
           cube_texel_value<F>(c, 0, f, ii, jj, ref, t4);
-          vals[k] = t4[a.component & 3];
+          vals[k] = t4[c.compare ? 0 : a.component & 3];
         }
       }
       for (int k = 0; k < 4; ++k) {
@@ -778,7 +778,7 @@ void sample_vector(Ctx& c, const SampleArgs& a, size_t first, float* out) {
       const VI one = hn::Set(di, 1);
       const VI ia = wrap(s.address_u, i0, w, &bi0), ib = wrap(s.address_u, hn::Add(i0, one), w, &bi1);
       const VI ja = wrap(s.address_v, j0, h, &bj0), jb = wrap(s.address_v, hn::Add(j0, one), h, &bj1);
-      const int comp = a.component & 3;
+      const int comp = c.compare ? 0 : a.component & 3;  // a comparison's result is in channel 0
       const VI lo = hn::Add(hn::Set(di, c.offset[0]), layer_off);
       r.c[0] = tap<F>(c, lo, row, ia, jb, hn::Or(bi0, bj1), ref).c[comp];
       r.c[1] = tap<F>(c, lo, row, ib, jb, hn::Or(bi1, bj1), ref).c[comp];
@@ -885,7 +885,13 @@ SampleFn SampleFor(Format f) {
     default: return nullptr;
   }
 }
-SampleFn EmptyFn() { return &SampleEmpty; }
+// This target's kernels, for the dispatch below.
+struct TargetSampling {
+  SampleFn (*for_format)(Format);
+  SampleFn empty;
+  uint32_t lanes;
+};
+TargetSampling Kernels() { return {&SampleFor, &SampleEmpty, uint32_t(hn::Lanes(D()))}; }
 
 }  // namespace tessera::detail::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
@@ -899,53 +905,48 @@ uint64_t take_texel_count() {
   return n;
 }
 
-SampleFn sample_fn_for(int64_t target, Format f) {
+namespace {
+// The kernels of a Highway target bit; nothing when it was not compiled.
+struct Sampling {
+  SampleFn (*for_format)(Format) = nullptr;
+  SampleFn empty = nullptr;
+  uint32_t lanes = 0;
+};
+template <class T>
+Sampling from(T k) {
+  return {k.for_format, k.empty, k.lanes};
+}
+Sampling sampling_for(int64_t target) {
   switch (target) {
 #if HWY_TARGETS & HWY_AVX3
-    case HWY_AVX3: return N_AVX3::SampleFor(f);
+    case HWY_AVX3: return from(N_AVX3::Kernels());
 #endif
 #if HWY_TARGETS & HWY_AVX2
-    case HWY_AVX2: return N_AVX2::SampleFor(f);
+    case HWY_AVX2: return from(N_AVX2::Kernels());
 #endif
 #if HWY_TARGETS & HWY_SSE4
-    case HWY_SSE4: return N_SSE4::SampleFor(f);
+    case HWY_SSE4: return from(N_SSE4::Kernels());
 #endif
 #if HWY_TARGETS & HWY_SSSE3
-    case HWY_SSSE3: return N_SSSE3::SampleFor(f);
+    case HWY_SSSE3: return from(N_SSSE3::Kernels());
 #endif
 #if HWY_TARGETS & HWY_NEON
-    case HWY_NEON: return N_NEON::SampleFor(f);
+    case HWY_NEON: return from(N_NEON::Kernels());
 #endif
 #if HWY_TARGETS & HWY_EMU128
-    case HWY_EMU128: return N_EMU128::SampleFor(f);
+    case HWY_EMU128: return from(N_EMU128::Kernels());
 #endif
-    default: return nullptr;
+    default: return {};
   }
 }
+}  // namespace
 
-SampleFn empty_sample_fn(int64_t target) {
-  switch (target) {
-#if HWY_TARGETS & HWY_AVX3
-    case HWY_AVX3: return N_AVX3::EmptyFn();
-#endif
-#if HWY_TARGETS & HWY_AVX2
-    case HWY_AVX2: return N_AVX2::EmptyFn();
-#endif
-#if HWY_TARGETS & HWY_SSE4
-    case HWY_SSE4: return N_SSE4::EmptyFn();
-#endif
-#if HWY_TARGETS & HWY_SSSE3
-    case HWY_SSSE3: return N_SSSE3::EmptyFn();
-#endif
-#if HWY_TARGETS & HWY_NEON
-    case HWY_NEON: return N_NEON::EmptyFn();
-#endif
-#if HWY_TARGETS & HWY_EMU128
-    case HWY_EMU128: return N_EMU128::EmptyFn();
-#endif
-    default: return nullptr;
-  }
+SampleFn sample_fn_for(int64_t target, Format f) {
+  const Sampling k = sampling_for(target);
+  return k.for_format != nullptr ? k.for_format(f) : nullptr;
 }
+SampleFn empty_sample_fn(int64_t target) { return sampling_for(target).empty; }
+uint32_t sample_lanes_for(int64_t target) { return sampling_for(target).lanes; }
 
 }  // namespace tessera::detail
 #endif

@@ -20,6 +20,9 @@ namespace tessera::detail {
 SampleFn sample_fn_for(int64_t target, Format f);
 // An empty binding's kernel: every lane reads zero.
 SampleFn empty_sample_fn(int64_t target);
+// Lanes one call of that target's kernels takes (SampleArgs::lanes), the
+// width of the shader's lane type there.
+uint32_t sample_lanes_for(int64_t target);
 
 // Texels the kernels have read on this thread since the last call (the
 // back end adds them to its worker's FrameStats after each tile).

@@ -447,7 +447,8 @@ RefResult Sampler::run() {
   uint32_t probes = 1;
   if (q_.op == RefOp::kLod) {
     lambda_base = q_.lod;
-  } else if (max_aniso > 1) {
+  } else if (max_aniso > 1 && !cube_) {
+    // (Cubes filter isotropically, as types.hpp's SamplerDesc says.)
     double eta = 1;
     if (rho_min > 0) {
       const double ratio = rho_max / rho_min;
