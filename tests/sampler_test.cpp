@@ -80,6 +80,7 @@ KernelTexture to_kernel(const RefTexture& r, int64_t target) {
   for (uint32_t l = 0; l < r.levels; ++l)
     b.level[l] = {k.plane.data() + level_offset[l] * bpp, mip_extent(r.width, l), mip_extent(r.height, l),
                   size_t(mip_extent(r.width, l)) * bpp, layer_pixels * bpp};
+  detail::fill_level_tables(b);
   return k;
 }
 

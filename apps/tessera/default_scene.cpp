@@ -3,6 +3,7 @@
 // first, then the transparent one, alpha-blended without depth writes.
 #include "default_scene.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <vector>
@@ -95,6 +96,42 @@ Mesh make_torus(float major, float minor, int rings, int sides, Vec3f color) {
   return m;
 }
 
+// The floor's texture: 256 x 256 stone tiles, four to a side, each with its
+// own tint, grout between them and fine grain, so filtering shows: far
+// away the grain must average out without moire, and the grout lines
+// stay sharp only with anisotropic filtering. Integer hashing only, so
+// the texels are the same everywhere.
+std::vector<uint8_t> make_tiles() {
+  constexpr int kSize = 256, kTile = 64;
+  auto hash = [](uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7FEB352Du;
+    x ^= x >> 15;
+    x *= 0x846CA68Bu;
+    return x ^ (x >> 16);
+  };
+  std::vector<uint8_t> t(size_t(kSize) * kSize * 4);
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) {
+      const int tx = x / kTile, ty = y / kTile, lx = x % kTile, ly = y % kTile;
+      const bool grout = lx < 3 || ly < 3;
+      const uint32_t tile = hash(uint32_t(tx * 7 + ty * 131 + 1));
+      const int grain = int(hash(uint32_t(y * kSize + x) + 99) % 41) - 20;
+      int r, g, b;
+      if (grout) {
+        r = 70, g = 66, b = 60;
+      } else {
+        const int tint = int(tile % 50);
+        r = 190 - tint + grain, g = 176 - tint + grain, b = 150 - tint / 2 + grain;
+      }
+      uint8_t* p = &t[(size_t(y) * kSize + x) * 4];
+      p[0] = uint8_t(std::clamp(r, 0, 255)), p[1] = uint8_t(std::clamp(g, 0, 255));
+      p[2] = uint8_t(std::clamp(b, 0, 255)), p[3] = 255;
+    }
+  }
+  return t;
+}
+
 template <class T>
 std::span<const std::byte> bytes(const std::vector<T>& v) {
   return std::as_bytes(std::span<const T>(v));
@@ -120,6 +157,8 @@ struct DefaultScene::State {
   };
   Device* device = nullptr;
   Texture color{}, depth{};
+  Texture tiles{};
+  Sampler floor_sampler{};
   Texture resolved{};  // multisampled scenes: the image
   uint32_t width = 0, height = 0;
   Format format = Format::kRGBA8_UNORM;
@@ -137,6 +176,8 @@ struct DefaultScene::State {
     (void)device->destroy(glass);
     (void)device->destroy(color);
     (void)device->destroy(depth);
+    (void)device->destroy(tiles);
+    (void)device->destroy(floor_sampler);
     if (resolved.valid()) (void)device->destroy(resolved);
   }
 };
@@ -167,11 +208,23 @@ Result<DefaultScene> DefaultScene::create(Device& device, const DefaultSceneOpti
     if (!resolved) return resolved.error();
     st->resolved = *resolved;
   }
-  // Linear fog into the sky colour from 4 to 15 units from the eye.
+  // The floor's tiles, with their full mip chain.
+  const std::vector<uint8_t> tiles = make_tiles();
+  auto tex = device.create_texture({.width = 256, .height = 256, .format = Format::kRGBA8_UNORM, .mip_levels = 0});
+  if (!tex) return tex.error();
+  st->tiles = *tex;
+  if (Status s = device.write_texture(st->tiles, bytes(tiles)); !s) return s.error();
+  if (Status s = device.generate_mipmaps(st->tiles); !s) return s.error();
+  auto smp = device.create_sampler(options.floor_sampler);
+  if (!smp) return smp.error();
+  st->floor_sampler = *smp;
+  // Linear fog into the sky colour from 12 to 70 units from the eye: the
+  // floor reaches the horizon before it fades.
   const std::array<float, 4> sky{0.45f, 0.6f, 0.8f, 1.0f};
-  const Fog fog{.mode = FogMode::kLinear, .color = {sky[0], sky[1], sky[2]}, .start = 4.0f, .end = 15.0f};
+  const Fog fog{.mode = FogMode::kLinear, .color = {sky[0], sky[1], sky[2]}, .start = 12.0f, .end = 70.0f};
   PipelineDesc opaque{.cull = Cull::kBack, .depth = {.test = true, .compare = Compare::kLess}};
   opaque.fog = fog;
+  opaque.affine = options.affine;
   auto pipe = device.create_pipeline(Lit_program(), opaque);
   if (!pipe) return pipe.error();
   st->pipe = *pipe;
@@ -186,7 +239,9 @@ Result<DefaultScene> DefaultScene::create(Device& device, const DefaultSceneOpti
   st->sky = sky;
 
   std::vector<Object> objects;
-  objects.push_back({make_floor(6.0f, 12, {0.85f, 0.82f, 0.75f}), Mat4f::identity(), {1.0f, 0.1f, 16, 0}});
+  // The floor: 160 units a side in 1-unit cells, tiles 2 units across
+  // (params.w: the texture's repeat per unit).
+  objects.push_back({make_floor(80.0f, 160, {1.0f, 1.0f, 1.0f}), Mat4f::identity(), {0.0f, 0.1f, 16, 0.5f}});
   objects.push_back({make_cube({0.85f, 0.25f, 0.2f}),
                      translate({-1.7f, 0.6f, 0.2f}) * rotate(radians(30), {0, 1, 0}) * scale({1.2f, 1.2f, 1.2f}),
                      {0, 0.4f, 32, 0}, true});
@@ -246,6 +301,8 @@ Status DefaultScene::render() {
     dd.index_type = d.type;
     dd.count = d.count;
     dd.uniforms = as_bytes(d.u);
+    dd.textures[0] = state_->tiles;
+    dd.samplers[0] = state_->floor_sampler;
     if (Status s = device.draw(d.transparent ? state_->glass : state_->pipe, dd); !s) {
       (void)device.end_pass();
       return s;
@@ -265,6 +322,23 @@ Result<std::vector<std::byte>> DefaultScene::texels() const {
   const Texture image = state_->resolved.valid() ? state_->resolved : state_->color;
   if (Status s = state_->device->read_texture(image, out); !s) return s.error();
   return out;
+}
+
+bool sampler_for_filter(const std::string& name, SamplerDesc* out) {
+  SamplerDesc s;  // trilinear
+  if (name == "nearest") {
+    s.mag_filter = s.min_filter = Filter::kNearest;
+    s.mipmap_mode = MipmapMode::kNone;
+  } else if (name == "bilinear") {
+    s.mipmap_mode = MipmapMode::kNone;
+  } else if (name == "trilinear") {
+  } else if (name == "aniso2" || name == "aniso4" || name == "aniso8" || name == "aniso16") {
+    s.max_anisotropy = float(std::stoi(name.substr(5)));
+  } else {
+    return false;
+  }
+  *out = s;
+  return true;
 }
 
 Result<Image> render_default_scene(Device& device, const DefaultSceneOptions& options) {

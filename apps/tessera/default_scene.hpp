@@ -1,11 +1,13 @@
 // The built-in default scene of `tessera render`: procedural geometry (a
-// checkered floor, a cube, spheres and a torus, and a glass ball blended
-// over them) lit per pixel, seen in perspective with depth, in linear fog.
-// Needs no files; tests render it too.
+// stone-tiled floor to the horizon, textured and mipmapped, a cube,
+// spheres and a torus, and a glass ball blended over them) lit per pixel,
+// seen in perspective with depth, in linear fog. Needs no files; tests
+// render it too.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "tessera/device.hpp"
@@ -18,7 +20,16 @@ struct DefaultSceneOptions {
   // 1, or 2, 4 or 8 for multisampled targets resolved into the image.
   uint32_t samples = 1;
   Format color_format = Format::kRGBA8_UNORM;  // any colour format of the RGBA8 or float layouts
+  // How the floor's texture is filtered (trilinear by default).
+  SamplerDesc floor_sampler{};
+  // PipelineDesc::affine for the opaque objects: the texture swims.
+  bool affine = false;
 };
+
+// The floor texture filters `tessera render --filter` names: nearest,
+// bilinear, trilinear, aniso2, aniso4, aniso8 and aniso16. False for any
+// other name.
+bool sampler_for_filter(const std::string& name, SamplerDesc* out);
 
 // The scene's resources on a device: built once, then drawn any number of
 // times (each frame is the same image).

@@ -36,7 +36,7 @@ struct Lit {
   }
 
   template <class D>
-  static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms& u) {
+  static FragmentOut<D> fragment(const FragmentIn<D>& frag, const Varyings<D>& in, const Uniforms& u) {
     Vec3<D> n = normalize(in.n_world);
     Vec3<D> l(Vec3f{u.light_dir.x, u.light_dir.y, u.light_dir.z});
     Vec3<D> v = normalize(Vec3<D>(Vec3f{u.eye.x, u.eye.y, u.eye.z}) - in.pos_world);
@@ -49,6 +49,11 @@ struct Lit {
       Float<D> cx = floor(in.pos_world.x * u.params.x), cz = floor(in.pos_world.z * u.params.x);
       Float<D> parity = fract((cx + cz) * 0.5f);
       albedo = albedo * select(parity > 0.25f, Float<D>(0.55f), Float<D>(1.0f));
+    }
+    if (u.params.w > 0.0f) {
+      // Texture 0 laid over the x-z plane, params.w repeats per unit.
+      const Vec2<D> uv(in.pos_world.x * u.params.w, in.pos_world.z * u.params.w);
+      albedo = albedo * sample(frag.textures[0], frag.samplers[0], uv).rgb();
     }
     Vec3<D> rgb = albedo * (diffuse * 0.85f + 0.15f) + Vec3<D>(spec);
     FragmentOut<D> out;

@@ -54,10 +54,11 @@ constexpr const char* kBenchUsage =
 
 constexpr const char* kRenderUsage =
     "usage: tessera render [-o FILE] [--size WxH] [--format FORMAT] [--msaa N] [--threads N]\n"
-    "                      [--simd TARGET] [--tile N] [--frames N] [--stats]\n"
+    "                      [--filter FILTER] [--affine] [--simd TARGET] [--tile N]\n"
+    "                      [--frames N] [--stats]\n"
     "\n"
-    "Renders the built-in default scene (a lit floor, cube, spheres and a torus\n"
-    "in perspective) to a PNG file.\n"
+    "Renders the built-in default scene (a lit, textured floor to the horizon, a\n"
+    "cube, spheres and a torus in perspective) to a PNG file.\n"
     "\n"
     "options:\n"
     "  -o, --output FILE  where to write the PNG (default: tessera.png)\n"
@@ -67,6 +68,10 @@ constexpr const char* kRenderUsage =
     "                     (default: rgba8)\n"
     "  --msaa N           samples per pixel: 1, 2, 4 or 8, resolved into the\n"
     "                     image (default: 1)\n"
+    "  --filter FILTER    the floor texture's filter: nearest, bilinear, trilinear,\n"
+    "                     aniso2, aniso4, aniso8 or aniso16 (default: trilinear)\n"
+    "  --affine           interpolate without perspective, as early software\n"
+    "                     renderers did: the floor texture swims and bends\n"
     "  --threads N        threads doing rendering work in total, the calling\n"
     "                     thread included; 0 means one per core (default: 0)\n"
     "  --simd TARGET      best, avx512, avx2, sse4 or neon (default: best); the\n"
@@ -290,6 +295,12 @@ int cmd_render(int argc, char** argv) {
           !parse_uint(v.substr(x + 1).c_str(), 16384, &h) || w == 0 || h == 0)
         fail("--size takes WxH with each between 1 and 16384, not '" + v + "'");
       scene.width = w, scene.height = h;
+    } else if (a == "--filter") {
+      const std::string v = value();
+      if (!tessera::app::sampler_for_filter(v, &scene.floor_sampler))
+        fail("--filter takes nearest, bilinear, trilinear, aniso2, aniso4, aniso8 or aniso16, not '" + v + "'");
+    } else if (a == "--affine") {
+      scene.affine = true;
     } else if (a == "--msaa") {
       const char* v = value();
       if (!parse_uint(v, 8, &scene.samples) ||

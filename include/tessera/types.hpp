@@ -473,6 +473,13 @@ struct PipelineDesc {
   // centre is not), and tests depth and stencil and writes colour per
   // sample. sample_shading shades every covered sample at its own position.
   bool sample_shading = false;
+  // Affine interpolation, as the PlayStation and the first software
+  // texture mappers had it: every smooth varying (texture coordinates
+  // included) is interpolated linearly in screen space, so textures swim
+  // and bend on surfaces seen at an angle; 1 / w, and with it
+  // frag_coord.w and per-pixel fog distance, reads as 1. To show what
+  // perspective-correct interpolation fixes.
+  bool affine = false;
   // Colour 0's alpha a (clamped to [0, 1]) keeps the first
   // floor(a * samples + 0.5) samples of each fragment, in sample order
   // (with one sample: a >= 0.5); the fragment's depth write becomes late.

@@ -607,6 +607,7 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
                                                t->level_height(l), size_t(t->level_width(l)) * t->bpp(),
                                                t->layer_pixels * t->bpp()};
       }
+      detail::fill_level_tables(tb);
     }
     detail::SamplerBinding& sb = pass.samplers[rec.binding_offset + i];
     sb = {};
@@ -693,6 +694,7 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   rec.setup.front_face = pipe->desc.front_face;
   rec.setup.varying_count = info.varying_count;
   rec.setup.interp = info.interp;
+  rec.setup.affine = pipe->desc.affine;
   rec.setup.sample_lo = detail::sample_offset_min(pass.samples);
   rec.setup.sample_hi = detail::sample_offset_max(pass.samples);
   pass.draws.push_back(std::move(rec));

@@ -191,14 +191,21 @@ void SetupTriangles(const SetupGroup& g, const SetupParams& params, std::byte* o
     };
     write(zw[0], zw[1], zw[2], offsetof(TriangleSetup, z));
     const auto iw0 = iw[0], iw1 = iw[1], iw2 = iw[2];
-    write(iw0, iw1, iw2, offsetof(TriangleSetup, inv_w));
+    if (params.affine) {
+      const auto one = hn::Set(d, 1.0f);
+      write(one, one, one, offsetof(TriangleSetup, inv_w));
+    } else {
+      write(iw0, iw1, iw2, offsetof(TriangleSetup, inv_w));
+    }
     for (uint32_t k = 0; k < nvary; ++k) {
       const float* comp = g.vertices + (4 + k) * g.stride;
       auto v0 = hn::GatherIndex(d, comp, idx[0]);
       auto v1 = hn::GatherIndex(d, comp, idx[1]);
       auto v2 = hn::GatherIndex(d, comp, idx[2]);
       const size_t offset = sizeof(TriangleSetup) + k * sizeof(Interpolant);
-      switch (params.interp[k]) {
+      const Interp mode =
+          params.affine && params.interp[k] != Interp::kFlat ? Interp::kNoPerspective : params.interp[k];
+      switch (mode) {
         case Interp::kFlat:
           write(v0, v0, v0, offset);
           break;

@@ -151,11 +151,12 @@ void setup_interpolants(const WinVertex v_in[3], bool swapped, const SetupParams
   // (setup_simd.cpp) computes it.
   auto interpolant = [](float f0, float f1, float f2) { return Interpolant{f0, f1 - f0, f2 - f0}; };
   out->z = interpolant(v[0]->z, v[1]->z, v[2]->z);
-  out->inv_w = interpolant(v[0]->inv_w, v[1]->inv_w, v[2]->inv_w);
+  out->inv_w = params.affine ? Interpolant{1.0f, 0.0f, 0.0f} : interpolant(v[0]->inv_w, v[1]->inv_w, v[2]->inv_w);
   Interpolant* values = reinterpret_cast<Interpolant*>(out + 1);
   if (provoking == nullptr) provoking = v_in[0].varyings;
   for (uint32_t k = 0; k < params.varying_count; ++k) {
-    switch (params.interp[k]) {
+    const Interp mode = params.affine && params.interp[k] != Interp::kFlat ? Interp::kNoPerspective : params.interp[k];
+    switch (mode) {
       case Interp::kFlat:
         values[k] = Interpolant{provoking[k], 0, 0};
         break;

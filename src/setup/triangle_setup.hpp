@@ -46,6 +46,9 @@ struct SetupParams {
   FrontFace front_face = FrontFace::kCounterClockwise;
   uint32_t varying_count = 0;
   const Interp* interp = nullptr;
+  // PipelineDesc::affine: 1/w is 1 across every triangle and smooth
+  // varyings interpolate linearly in screen space.
+  bool affine = false;
   // The smallest and largest sample offset within a pixel, either axis, in
   // 1/256 pixel (contract.hpp's table): pixel bounds take every pixel one of
   // whose samples may be inside, and exact barycentrics allow for the span.

@@ -209,7 +209,9 @@ struct Ctx {
   const TextureBinding* t = nullptr;
   const SamplerDesc* s = nullptr;
   const uint8_t* base = nullptr;  // level 0 of layer 0
-  HWY_ALIGN int32_t width[16] = {}, height[16] = {}, offset[16] = {};
+  const int32_t* width = nullptr;  // the binding's level tables
+  const int32_t* height = nullptr;
+  const int32_t* offset = nullptr;
   int32_t layer_bytes = 0;
   int32_t last_level = 0;
   bool compare = false;
@@ -317,16 +319,58 @@ HWY_INLINE Rgba tap(Ctx& c, VI level_off, VI row, VI i, VI j, MI border, VF ref)
   return r;
 }
 
-// The filtered value at (u, v) of each lane's level: nearest where `lin`
-// is false, bilinear where it is true. layer_off: each lane's layer, in
-// bytes.
+// 8-bit RGBA texels (RGBA8, BGRA8) filtered in integers: 8-bit weights
+// (a * 256 rounded), each channel's bilinear sum exact in 32 bits, one
+// conversion to float at the end. Rounding the weights moves the result
+// by at most 255 / 512 of a step per axis, so it stays within one 8-bit
+// step of the exact filter.
 template <Format F>
-Rgba filter_level(Ctx& c, VF u, VF v, VI level, VI layer_off, MF lin, VF ref) {
+HWY_INLINE Rgba bilinear_rgba8(const uint8_t* base, VI o00, VI o10, VI o01, VI o11, VF a, VF b) {
   const D d;
   const DI di;
-  const VI w = hn::GatherIndex(di, c.width, level);
-  const VI h = hn::GatherIndex(di, c.height, level);
-  const VI level_off = hn::Add(hn::GatherIndex(di, c.offset, level), layer_off);
+  const int32_t* ibase = reinterpret_cast<const int32_t*>(base);
+  const VI w00 = hn::GatherOffset(di, ibase, o00), w10 = hn::GatherOffset(di, ibase, o10);
+  const VI w01 = hn::GatherOffset(di, ibase, o01), w11 = hn::GatherOffset(di, ibase, o11);
+  const VI ia = hn::ConvertTo(di, hn::Round(hn::Mul(a, hn::Set(d, 256.0f))));
+  const VI ib = hn::ConvertTo(di, hn::Round(hn::Mul(b, hn::Set(d, 256.0f))));
+  const VI m = hn::Set(di, 255);
+  const VF scale = hn::Set(d, 1.0f / (255.0f * 65536.0f));
+  auto channel = [&](VI c00, VI c10, VI c01, VI c11) {
+    const VI top = hn::Add(hn::ShiftLeft<8>(c00), hn::Mul(hn::Sub(c10, c00), ia));
+    const VI bottom = hn::Add(hn::ShiftLeft<8>(c01), hn::Mul(hn::Sub(c11, c01), ia));
+    const VI v = hn::Add(hn::ShiftLeft<8>(top), hn::Mul(hn::Sub(bottom, top), ib));
+    return hn::Mul(hn::ConvertTo(d, v), scale);
+  };
+  Rgba r;
+  const VF c0 = channel(hn::And(w00, m), hn::And(w10, m), hn::And(w01, m), hn::And(w11, m));
+  r.c[1] = channel(hn::And(hn::ShiftRight<8>(w00), m), hn::And(hn::ShiftRight<8>(w10), m),
+                   hn::And(hn::ShiftRight<8>(w01), m), hn::And(hn::ShiftRight<8>(w11), m));
+  const VF c2 = channel(hn::And(hn::ShiftRight<16>(w00), m), hn::And(hn::ShiftRight<16>(w10), m),
+                        hn::And(hn::ShiftRight<16>(w01), m), hn::And(hn::ShiftRight<16>(w11), m));
+  r.c[3] = channel(hn::And(hn::ShiftRight<24>(w00), m), hn::And(hn::ShiftRight<24>(w10), m),
+                   hn::And(hn::ShiftRight<24>(w01), m), hn::And(hn::ShiftRight<24>(w11), m));
+  r.c[0] = F == Format::kRGBA8_UNORM ? c0 : c2;
+  r.c[2] = F == Format::kRGBA8_UNORM ? c2 : c0;
+  return r;
+}
+
+// The filtered value at (u, v) of each lane's level: nearest where `lin`
+// is false, bilinear where it is true. layer_off: each lane's layer, in
+// bytes. `uniform`: every lane's level is `level0`, read without gathers.
+template <Format F>
+Rgba filter_level(Ctx& c, VF u, VF v, VI level, bool uniform, int32_t level0, VI layer_off, MF lin, VF ref) {
+  const D d;
+  const DI di;
+  VI w, h, level_off;
+  if (uniform) {
+    w = hn::Set(di, c.width[level0]);
+    h = hn::Set(di, c.height[level0]);
+    level_off = hn::Add(hn::Set(di, c.offset[level0]), layer_off);
+  } else {
+    w = hn::GatherIndex(di, c.width, level);
+    h = hn::GatherIndex(di, c.height, level);
+    level_off = hn::Add(hn::GatherIndex(di, c.offset, level), layer_off);
+  }
   const VI row = hn::Mul(w, hn::Set(di, kBpp<F>));
   const AddressMode au = c.s->address_u, av = c.s->address_v;
   const VF x = sanitize(hn::Mul(reduce(au, u), hn::ConvertTo(d, w)));
@@ -349,11 +393,21 @@ Rgba filter_level(Ctx& c, VF u, VF v, VI level, VI layer_off, MF lin, VF ref) {
   const VI one = hn::Set(di, 1);
   const VI ia = wrap(au, i0, w, &bi0), ib = wrap(au, hn::Add(i0, one), w, &bi1);
   const VI ja = wrap(av, j0, h, &bj0), jb = wrap(av, hn::Add(j0, one), h, &bj1);
+  c.texels += 4 * hn::Lanes(d);
+  if constexpr (F == Format::kRGBA8_UNORM || F == Format::kBGRA8_UNORM) {
+    const MI border = hn::Or(hn::Or(bi0, bi1), hn::Or(bj0, bj1));
+    if (hn::AllFalse(di, border)) {
+      // Nearest lanes (a = b = 0) come out as their texel exactly.
+      const VI bpp = hn::Set(di, kBpp<F>);
+      const VI ra = hn::Add(level_off, hn::Mul(ja, row)), rb = hn::Add(level_off, hn::Mul(jb, row));
+      const VI xa = hn::Mul(ia, bpp), xb = hn::Mul(ib, bpp);
+      return bilinear_rgba8<F>(c.base, hn::Add(ra, xa), hn::Add(ra, xb), hn::Add(rb, xa), hn::Add(rb, xb), a, b);
+    }
+  }
   const Rgba t00 = tap<F>(c, level_off, row, ia, ja, hn::Or(bi0, bj0), ref);
   const Rgba t10 = tap<F>(c, level_off, row, ib, ja, hn::Or(bi1, bj0), ref);
   const Rgba t01 = tap<F>(c, level_off, row, ia, jb, hn::Or(bi0, bj1), ref);
   const Rgba t11 = tap<F>(c, level_off, row, ib, jb, hn::Or(bi1, bj1), ref);
-  c.texels += 4 * hn::Lanes(d);
   const VF one_f = hn::Set(d, 1.0f);
   const VF na = hn::Sub(one_f, a), nb = hn::Sub(one_f, b);
   Rgba r;
@@ -374,6 +428,15 @@ struct LevelChoice {
   VF delta;    // weight of lo (mip linear)
   MF lin;      // bilinear within a level
   bool blend;  // some lane blends two levels
+  // Every lane's hi (lo) is hi0 (lo0): their sizes need no gathers.
+  bool hi_uniform = true, lo_uniform = true;
+  int32_t hi0 = 0, lo0 = 0;
+  void find_uniform() {
+    const DI di;
+    hi0 = hn::GetLane(hi), lo0 = hn::GetLane(lo);
+    hi_uniform = hn::AllTrue(di, hn::Eq(hi, hn::Set(di, hi0)));
+    lo_uniform = hn::AllTrue(di, hn::Eq(lo, hn::Set(di, lo0)));
+  }
 };
 LevelChoice choose_levels(const Ctx& c, VF lambda) {
   const D d;
@@ -395,6 +458,7 @@ LevelChoice choose_levels(const Ctx& c, VF lambda) {
     // ceil(lambda + 0.5) - 1: the nearest level, halves rounding down.
     const VF dn = hn::Sub(hn::Ceil(hn::Add(l, hn::Set(d, 0.5f))), hn::Set(d, 1.0f));
     ch.hi = ch.lo = hn::Min(hn::Max(hn::ConvertTo(di, dn), hn::Zero(di)), last);
+    ch.find_uniform();
     return ch;
   }
   const VF fl = hn::Floor(l);
@@ -402,6 +466,7 @@ LevelChoice choose_levels(const Ctx& c, VF lambda) {
   ch.lo = hn::Min(hn::Add(ch.hi, hn::Set(di, 1)), last);
   ch.delta = hn::IfThenZeroElse(hn::RebindMask(d, hn::Eq(ch.hi, last)), hn::Sub(l, fl));
   ch.blend = !hn::AllTrue(d, hn::Eq(ch.delta, zero));
+  ch.find_uniform();
   return ch;
 }
 
@@ -409,10 +474,10 @@ LevelChoice choose_levels(const Ctx& c, VF lambda) {
 // upper plus delta of the lower.
 template <Format F>
 Rgba filter_mips(Ctx& c, VF u, VF v, VI layer_off, const LevelChoice& ch, VF ref) {
-  Rgba r = filter_level<F>(c, u, v, ch.hi, layer_off, ch.lin, ref);
+  Rgba r = filter_level<F>(c, u, v, ch.hi, ch.hi_uniform, ch.hi0, layer_off, ch.lin, ref);
   if (!ch.blend) return r;
   const D d;
-  const Rgba lo = filter_level<F>(c, u, v, ch.lo, layer_off, ch.lin, ref);
+  const Rgba lo = filter_level<F>(c, u, v, ch.lo, ch.lo_uniform, ch.lo0, layer_off, ch.lin, ref);
   const VF nd = hn::Sub(hn::Set(d, 1.0f), ch.delta);
   for (int k = 0; k < 4; ++k) r.c[k] = hn::Add(hn::Mul(r.c[k], nd), hn::Mul(lo.c[k], ch.delta));
   return r;
@@ -794,7 +859,15 @@ void sample_vector(Ctx& c, const SampleArgs& a, size_t first, float* out) {
         dudx = dfdx(u), dvdx = dfdx(v), dudy = dfdy(u), dvdy = dfdy(v);
       }
       Footprint fp;
-      if (a.op == SampleOp::kLod) {
+      // Without mipmaps or anisotropy, and with one filter for both, lambda
+      // changes nothing: skip it.
+      const bool lod_matters = s.max_anisotropy > 1.0f || s.mag_filter != s.min_filter ||
+                               (s.mipmap_mode != MipmapMode::kNone && c.last_level > 0);
+      if (!lod_matters) {
+        fp.lambda = hn::Zero(d);
+        fp.probes = hn::Set(di, 1);
+        fp.step_u = fp.step_v = hn::Zero(d);
+      } else if (a.op == SampleOp::kLod) {
         fp.lambda = hn::LoadU(d, a.lod + first);
         fp.probes = hn::Set(di, 1);
         fp.step_u = fp.step_v = hn::Zero(d);
@@ -844,12 +917,10 @@ void Sample(const TextureBinding& t, const SamplerBinding& sb, const SampleArgs&
     return;
   }
   c.base = t.level[0].data;
-  for (uint32_t l = 0; l < t.levels; ++l) {
-    c.width[l] = int32_t(t.level[l].width);
-    c.height[l] = int32_t(t.level[l].height);
-    c.offset[l] = int32_t(t.level[l].data - t.level[0].data);
-  }
-  c.layer_bytes = int32_t(t.level[0].layer_bytes);
+  c.width = t.level_width;
+  c.height = t.level_height;
+  c.offset = t.level_offset;
+  c.layer_bytes = t.layer_bytes;
   c.last_level = int32_t(t.levels) - 1;
   c.compare = kIsDepth<F> && a.compare && c.s->compare_enable && a.reference != nullptr;
   for (int k = 0; k < 4; ++k) c.border[k] = hn::Set(d, c.s->border_color[k]);
@@ -898,6 +969,16 @@ HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
 namespace tessera::detail {
+
+void fill_level_tables(TextureBinding& b) {
+  for (uint32_t l = 0; l < 16; ++l) {
+    const uint32_t k = l < b.levels ? l : 0;
+    b.level_width[l] = int32_t(b.level[k].width);
+    b.level_height[l] = int32_t(b.level[k].height);
+    b.level_offset[l] = int32_t(b.level[k].data - b.level[0].data);
+  }
+  b.layer_bytes = int32_t(b.level[0].layer_bytes);
+}
 
 uint64_t take_texel_count() {
   const uint64_t n = t_texel_count;

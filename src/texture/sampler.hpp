@@ -24,6 +24,10 @@ SampleFn empty_sample_fn(int64_t target);
 // width of the shader's lane type there.
 uint32_t sample_lanes_for(int64_t target);
 
+// Fills binding's level tables (level_width ... layer_bytes) from its
+// level views.
+void fill_level_tables(TextureBinding& binding);
+
 // Texels the kernels have read on this thread since the last call (the
 // back end adds them to its worker's FrameStats after each tile).
 uint64_t take_texel_count();

@@ -308,6 +308,13 @@ struct TextureBinding {
   uint32_t levels = 0;  // 0: empty slot
   uint32_t layers = 0;
   TextureLevelView level[kMaxMipLevels] = {};
+  // The levels again as the tables the kernels gather from per lane: sizes,
+  // and byte offsets from level[0].data (planes stay below 2 GiB); 16
+  // entries, so a gather of any 4-bit index stays inside.
+  alignas(64) int32_t level_width[16] = {};
+  alignas(64) int32_t level_height[16] = {};
+  alignas(64) int32_t level_offset[16] = {};
+  int32_t layer_bytes = 0;
 };
 
 struct SamplerBinding {
