@@ -57,6 +57,15 @@ if(TARGET tessera_scenes)
 else()
   set_tests_properties(determinism_test PROPERTIES DISABLED TRUE)
 endif()
+# The landscape_* scenes at 320 x 180 against goldens and a supersampled
+# ground truth, with the benchmark's camera and shader and SCENES.md's crate
+# (bench/reference/crate.hpp). Labelled golden only: its 2560 x 1440 ground
+# truth is too slow for the sanitizer job, which runs unit and badinput.
+if(TARGET tessera_scenes)
+  tessera_test(texture_golden_test golden texture_golden_test.cpp)
+  target_link_libraries(texture_golden_test PRIVATE tessera_scenes)
+  target_include_directories(texture_golden_test PRIVATE ${PROJECT_SOURCE_DIR}/bench/reference)
+endif()
 
 # The installed package used from another project (tests/consumer).
 add_test(NAME consumer_test
