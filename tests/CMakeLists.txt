@@ -57,6 +57,13 @@ if(TARGET tessera_scenes)
 else()
   set_tests_properties(determinism_test PROPERTIES DISABLED TRUE)
 endif()
+# Textures through the device: draws with the bench scenes' TexturedColor
+# shader, and mip chains checked against bench/reference/crate.hpp's.
+if(TARGET tessera_scenes)
+  tessera_test(texture_test "unit;badinput" texture_test.cpp)
+  target_link_libraries(texture_test PRIVATE tessera_scenes)
+  target_include_directories(texture_test PRIVATE ${PROJECT_SOURCE_DIR}/bench/reference)
+endif()
 
 # The installed package used from another project (tests/consumer).
 add_test(NAME consumer_test
