@@ -61,10 +61,15 @@ endif()
 # ground truth, with the benchmark's camera and shader and SCENES.md's crate
 # (bench/reference/crate.hpp). Labelled golden only: its 2560 x 1440 ground
 # truth is too slow for the sanitizer job, which runs unit and badinput.
+# And textures through the device: draws with the same TexturedColor
+# shader, and mip chains checked against crate.hpp's.
 if(TARGET tessera_scenes)
   tessera_test(texture_golden_test golden texture_golden_test.cpp)
-  target_link_libraries(texture_golden_test PRIVATE tessera_scenes)
-  target_include_directories(texture_golden_test PRIVATE ${PROJECT_SOURCE_DIR}/bench/reference)
+  tessera_test(texture_test "unit;badinput" texture_test.cpp)
+  foreach(t texture_golden_test texture_test)
+    target_link_libraries(${t} PRIVATE tessera_scenes)
+    target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/bench/reference)
+  endforeach()
 endif()
 
 # The installed package used from another project (tests/consumer).
