@@ -35,7 +35,7 @@ target_include_directories(tessera PUBLIC
 target_link_libraries(tessera PUBLIC PkgConfig::HWY Threads::Threads
   tessera_image_flags)
 
-add_library(tessera_present STATIC present/png.cpp present/image16.cpp present/jpeg.cpp
+add_library(tessera_present STATIC present/png.cpp present/image16.cpp present/image_texture.cpp present/jpeg.cpp
   present/image_load.cpp present/input_file.cpp)
 add_library(tessera::present ALIAS tessera_present)
 target_include_directories(tessera_present PUBLIC

@@ -22,6 +22,7 @@
 #include "support/render_helpers.hpp"
 #include "support/rng.hpp"
 #include "tessera/device.hpp"
+#include "tessera/image.hpp"
 #include "tessera/math.hpp"
 
 namespace tessera::test {
@@ -828,6 +829,57 @@ TEST_F(TextureTest, TexelsFetchedCountsTexturedDrawsOnly) {
 // The landscape scenes' floor (bench_scenes.cpp) at 192 x 108 with the
 // crate's generated chain, trilinear and 16x anisotropic: the same bytes
 // with 1 and 2 threads on every SIMD target this CPU runs.
+// ---- Image files into textures ----------------------------------------------------------
+
+TEST_F(TextureTest, ImageFilesBecomeTextures) {
+  // A 3 x 2 RGB PNG through the file, load_image and texture_from_image.
+  Image rgb{.width = 3, .height = 2, .channels = 3, .pixels = {}};
+  for (int i = 0; i < 18; ++i) rgb.pixels.push_back(uint8_t(i * 13 + 7));
+  const std::string path = ::testing::TempDir() + "/texture_from_image.png";
+  ASSERT_TRUE(save_png(rgb, path));
+  auto loaded = load_image(path);
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  auto tex = texture_from_image(dev(), *loaded);
+  ASSERT_TRUE(tex) << tex.error().message;
+  std::vector<std::byte> level0(3 * 2 * 4), level1(4);
+  ASSERT_TRUE(dev().read_texture(*tex, TextureRegion{.level = 0}, level0));
+  for (int i = 0; i < 6; ++i) {
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(uint8_t(level0[size_t(i * 4 + k)]), rgb.pixels[size_t(i * 3 + k)]);
+    EXPECT_EQ(uint8_t(level0[size_t(i * 4 + 3)]), 255);
+  }
+  // 3 x 2 has a 1 x 1 level: the footprint mean of all six texels.
+  ASSERT_TRUE(dev().read_texture(*tex, TextureRegion{.level = 1}, level1));
+  for (int k = 0; k < 3; ++k) {
+    double sum = 0;
+    for (int i = 0; i < 6; ++i) sum += rgb.pixels[size_t(i * 3 + k)];
+    EXPECT_NEAR(double(uint8_t(level1[size_t(k)])), sum / 6.0, 1.0);
+  }
+  // Grey: R8; grey as sRGB: RGBA8_SRGB with the grey in R, G and B.
+  Image grey{.width = 2, .height = 2, .channels = 1, .pixels = {10, 20, 30, 40}};
+  auto g = texture_from_image(dev(), grey, {.srgb = false, .mipmaps = false});
+  ASSERT_TRUE(g);
+  std::vector<std::byte> r8(4), srgb(16);
+  ASSERT_TRUE(dev().read_texture(*g, r8));
+  EXPECT_EQ(uint8_t(r8[3]), 40);
+  auto gs = texture_from_image(dev(), grey, {.srgb = true, .mipmaps = false});
+  ASSERT_TRUE(gs);
+  ASSERT_TRUE(dev().read_texture(*gs, srgb));
+  EXPECT_EQ(uint8_t(srgb[12]), 40);
+  EXPECT_EQ(uint8_t(srgb[14]), 40);
+  EXPECT_EQ(uint8_t(srgb[15]), 255);
+}
+
+TEST_F(TextureTest, ImagesThatCannotBeTexturesFail) {
+  EXPECT_TRUE(fails_with(texture_from_image(dev(), Image{}), ErrorCode::kInvalidSize, "the image is empty"));
+  Image two{.width = 2, .height = 2, .channels = 2, .pixels = std::vector<uint8_t>(8)};
+  EXPECT_TRUE(fails_with(texture_from_image(dev(), two), ErrorCode::kInvalidArgument, "1, 3 or 4 channels"));
+  Image short_image{.width = 4, .height = 4, .channels = 4, .pixels = std::vector<uint8_t>(63)};
+  EXPECT_TRUE(fails_with(texture_from_image(dev(), short_image), ErrorCode::kInvalidSize, "holds 63 bytes, not 64"));
+  Image huge{.width = 16385, .height = 1, .channels = 1, .pixels = std::vector<uint8_t>(16385)};
+  EXPECT_TRUE(fails_with(texture_from_image(dev(), huge), ErrorCode::kInvalidSize, "16385x1"));
+  expect_device_renders();
+}
+
 TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
   constexpr uint32_t kW = 192, kH = 108;
   const std::vector<glref::TextureLevel> chain = glref::make_crate_mip_chain();

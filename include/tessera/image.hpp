@@ -44,6 +44,18 @@ Result<Image> load_jpeg(const std::string& path);
 // bytes, not its name; any other file is an error naming the path.
 Result<Image> load_image(const std::string& path);
 
+// A texture made from an image, as a file gives it: RGBA8 for RGB and RGBA
+// images (RGB gets alpha 255), R8 for grey ones; with srgb, RGBA8_SRGB
+// (grey expanded to RGB), whose colour the sampler decodes to linear. With
+// mipmaps, the full chain is generated (Device::generate_mipmaps). Row 0 of
+// the image is v = 0. Fails for an empty or inconsistent image.
+struct ImageTextureOptions {
+  bool srgb = false;
+  bool mipmaps = true;
+};
+class Device;
+Result<Texture> texture_from_image(Device& device, const Image& image, const ImageTextureOptions& options = {});
+
 // 16 bits per channel, samples in native byte order, rows tightly packed.
 struct Image16 {
   uint32_t width = 0;
