@@ -297,6 +297,9 @@ TEST_F(TextureTest, CreateTextureRejectsImpossibleDescriptions) {
        ErrorCode::kInvalidArgument, "asked 5 of 16x16"},
       {"multisampled with mips", {.width = 16, .height = 16, .samples = 4, .mip_levels = 2},
        ErrorCode::kUnsupported, "multisampled texture has one mip level"},
+      {"256 GiB of layers",
+       {.width = 16384, .height = 16384, .format = Format::kRGBA32_FLOAT, .layers = 64},
+       ErrorCode::kInvalidSize, "over the 16 GiB limit"},
   };
   for (const Case& c : cases) EXPECT_TRUE(fails_with(dev().create_texture(c.desc), c.code, c.names)) << c.what;
   // The limits themselves are accepted.
@@ -829,6 +832,38 @@ TEST_F(TextureTest, TexelsFetchedCountsTexturedDrawsOnly) {
 // The landscape scenes' floor (bench_scenes.cpp) at 192 x 108 with the
 // crate's generated chain, trilinear and 16x anisotropic: the same bytes
 // with 1 and 2 threads on every SIMD target this CPU runs.
+// ---- Colour keys --------------------------------------------------------------------------
+
+TEST_F(TextureTest, ColourKeyedTexelsAreTransparentAndDropWithTheAlphaTest) {
+  const Texture t = texture({.width = 4, .height = 1});
+  const uint8_t texels[16] = {255, 0, 255, 255, 200, 10, 10, 255, 255, 0, 255, 255, 10, 10, 200, 255};
+  ASSERT_TRUE(dev().write_texture(t, std::as_bytes(std::span(texels))));
+  SamplerDesc desc{.mag_filter = Filter::kNearest, .min_filter = Filter::kNearest, .mipmap_mode = MipmapMode::kNone,
+                   .color_key_enable = true, .color_key = {255, 0, 255}};
+  const Sampler keyed = must(dev().create_sampler(desc));
+  desc.mag_filter = desc.min_filter = Filter::kLinear;
+  const Sampler keyed_linear = must(dev().create_sampler(desc));
+  // Keyed texels read as transparent black.
+  Bytes out = render_rgba8(4, 1, {0, 1, 0, 1}, {{quad(0, 0, 4, 1), t, keyed}});
+  EXPECT_EQ(texel_at(out, 4, 0, 0), (Rgba8{0, 0, 0, 0}));
+  EXPECT_EQ(texel_at(out, 4, 1, 0), (Rgba8{200, 10, 10, 255}));
+  EXPECT_EQ(texel_at(out, 4, 2, 0), (Rgba8{0, 0, 0, 0}));
+  // Halfway between a keyed texel and the red one, bilinear fades: half the
+  // red, half the alpha.
+  out = render_rgba8(4, 1, {0, 1, 0, 1}, {{quad(0, 0, 4, 1, {1, 1, 1, 1}, {0.125f, 0, 1.125f, 1}), t, keyed_linear}});
+  const Rgba8 half = texel_at(out, 4, 0, 0);
+  EXPECT_NEAR(half[0], 100, 1);
+  EXPECT_NEAR(half[3], 128, 1);
+  // With the alpha test the keyed texels are dropped: the clear stays.
+  textured_ = must(dev().create_pipeline(
+      app::TexturedColor_program(), {.alpha_test = {.enable = true, .compare = Compare::kGreater, .reference = 0.5f}}));
+  out = render_rgba8(4, 1, {0, 1, 0, 1}, {{quad(0, 0, 4, 1), t, keyed}});
+  EXPECT_EQ(texel_at(out, 4, 0, 0), (Rgba8{0, 255, 0, 255}));
+  EXPECT_EQ(texel_at(out, 4, 1, 0), (Rgba8{200, 10, 10, 255}));
+  EXPECT_EQ(texel_at(out, 4, 2, 0), (Rgba8{0, 255, 0, 255}));
+  EXPECT_EQ(texel_at(out, 4, 3, 0), (Rgba8{10, 10, 200, 255}));
+}
+
 // ---- Image files into textures ----------------------------------------------------------
 
 TEST_F(TextureTest, ImageFilesBecomeTextures) {

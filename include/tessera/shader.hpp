@@ -803,6 +803,7 @@ struct Call {
   static constexpr size_t kMax = 16;
   HWY_ALIGN float c[3][kMax];
   HWY_ALIGN float extra[6][kMax];
+  HWY_ALIGN float reference[kMax];
   HWY_ALIGN float out[4 * kMax];
   tessera::detail::SampleArgs args;
   uint64_t* texels = nullptr;
@@ -849,8 +850,8 @@ Vec4<D> sample_impl(const TextureRef& t, const SamplerRef& s, const V& coord, te
     for (int i = 0; i < 6; ++i) call.args.grad[i] = call.extra[i];
   }
   if (reference != nullptr) {
-    hn::Store(reference->v, D(), call.out);  // out is free until the call
-    call.args.reference = call.out;
+    hn::Store(reference->v, D(), call.reference);
+    call.args.reference = call.reference;
     call.args.compare = true;
   }
   return call.run(t, s);

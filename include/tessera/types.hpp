@@ -225,6 +225,13 @@ struct SamplerDesc {
   // percentage-closer filtering).
   bool compare_enable = false;
   Compare compare = Compare::kLessEqual;
+  // Source colour keying, as DirectDraw's and Direct3D's texture colour
+  // key: on RGBA8, BGRA8 and RGBA8_SRGB textures a texel whose stored R, G
+  // and B bytes equal color_key reads as transparent black (0, 0, 0, 0)
+  // before filtering, so bilinear edges fade out; with an alpha test (or
+  // blending) the keyed texels vanish. Other formats ignore it.
+  bool color_key_enable = false;
+  std::array<uint8_t, 3> color_key{0, 0, 0};
 };
 
 struct VertexBinding {

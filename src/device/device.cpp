@@ -236,10 +236,13 @@ Result<Texture> Device::create_texture(const TextureDesc& desc) {
   t.layer_pixels = layer_pixels;
   const size_t pixels = layer_pixels * d.layers;
   const size_t bytes = pixels * detail::plane_bytes_per_pixel(d.format);
-  if (bytes > (size_t(1) << 36))
+  // Beyond this a texture is taken for a mistake rather than attempted: the
+  // zero fill would touch every page of it.
+  if (bytes > (size_t(1) << 34))
     return invalid(ErrorCode::kInvalidSize, "a " + size_text(d.width, d.height) + " texture of " +
-                                                std::to_string(d.layers) + " layers needs " +
-                                                std::to_string(bytes >> 20) + " MiB, over the 64 GiB limit");
+                                                std::to_string(d.layers) + " layers and " +
+                                                std::to_string(d.mip_levels) + " levels needs " +
+                                                std::to_string(bytes >> 20) + " MiB, over the 16 GiB limit");
   try {
     t.plane.assign(bytes + detail::kTexelPadding, 0);  // see kTexelPadding
     if (has_stencil(d.format)) t.stencil.assign(pixels, 0);

@@ -66,6 +66,15 @@ template <Format F>
 constexpr bool kIsDepth = is_depth_format(F);
 template <Format F>
 constexpr bool kUnormDepth = F == Format::kD16_UNORM || F == Format::kD24_UNORM_S8_UINT;
+template <Format F>
+constexpr bool kKeyable = F == Format::kRGBA8_UNORM || F == Format::kBGRA8_UNORM || F == Format::kRGBA8_SRGB;
+
+// Colour-keyed words (their low 24 bits equal to key) become 0: transparent
+// black in every 8-bit format.
+HWY_INLINE VI apply_key(VI w, int32_t key) {
+  const DI di;
+  return hn::IfThenZeroElse(hn::Eq(hn::And(w, hn::Set(di, 0xFFFFFF)), hn::Set(di, key)), w);
+}
 
 // A half (the low 16 bits) widened to float, exactly, with integer
 // operations: every target gives the same bits.
@@ -104,34 +113,19 @@ HWY_INLINE VF unorm_bits(VI w, int32_t mask, float scale) {
   return hn::Mul(hn::ConvertTo(d, hn::And(w, hn::Set(di, mask))), hn::Set(d, scale));
 }
 
-// The texels at byte offsets `off` from base, as RGBA floats (depth: (d, 0,
-// 0, 1)). 1- and 2-byte texels are read as the 32-bit word they start
-// (the plane has kTexelPadding bytes beyond its last texel).
+// A 1-, 2- or 4-byte texel as the 32-bit word it starts (the bytes past a
+// small texel are ignored), decoded.
 template <Format F>
-HWY_INLINE Rgba fetch(const uint8_t* base, VI off) {
+HWY_INLINE Rgba decode_word(VI w, bool keyed, int32_t key) {
   const D d;
   const DI di;
   Rgba r;
   r.c[0] = r.c[1] = r.c[2] = hn::Zero(d);
   r.c[3] = hn::Set(d, 1.0f);
-  const float* fbase = reinterpret_cast<const float*>(base);
-  const int32_t* ibase = reinterpret_cast<const int32_t*>(base);
-  if constexpr (F == Format::kRGBA32_FLOAT) {
-    r.c[0] = hn::GatherOffset(d, fbase, off);
-    r.c[1] = hn::GatherOffset(d, fbase, hn::Add(off, hn::Set(di, 4)));
-    r.c[2] = hn::GatherOffset(d, fbase, hn::Add(off, hn::Set(di, 8)));
-    r.c[3] = hn::GatherOffset(d, fbase, hn::Add(off, hn::Set(di, 12)));
-  } else if constexpr (F == Format::kD32_FLOAT || F == Format::kD32_FLOAT_S8_UINT) {
-    r.c[0] = hn::GatherOffset(d, fbase, off);
-  } else if constexpr (F == Format::kRGBA16_FLOAT) {
-    const VI w0 = hn::GatherOffset(di, ibase, off);
-    const VI w1 = hn::GatherOffset(di, ibase, hn::Add(off, hn::Set(di, 4)));
-    r.c[0] = half_to_float(hn::And(w0, hn::Set(di, 0xFFFF)));
-    r.c[1] = half_to_float(hn::And(hn::ShiftRight<16>(w0), hn::Set(di, 0xFFFF)));
-    r.c[2] = half_to_float(hn::And(w1, hn::Set(di, 0xFFFF)));
-    r.c[3] = half_to_float(hn::And(hn::ShiftRight<16>(w1), hn::Set(di, 0xFFFF)));
-  } else {
-    const VI w = hn::GatherOffset(di, ibase, off);
+  if constexpr (kKeyable<F>) {
+    if (keyed) w = apply_key(w, key);
+  }
+  {
     const float k = kInv255;
     if constexpr (F == Format::kRGBA8_UNORM || F == Format::kBGRA8_UNORM) {
       const VF c0 = unorm_bits(w, 255, k);
@@ -160,17 +154,51 @@ HWY_INLINE Rgba fetch(const uint8_t* base, VI off) {
       r.c[0] = hn::Div(hn::ConvertTo(d, hn::And(w, hn::Set(di, 0xFFFFFF))), hn::Set(d, 16777215.0f));
     }
   }
+  (void)di;
+  return r;
+}
+
+// The texels at byte offsets `off` from base, as RGBA floats (depth: (d, 0,
+// 0, 1)). 1- and 2-byte texels are read as the 32-bit word they start
+// (the plane has kTexelPadding bytes beyond its last texel).
+template <Format F>
+HWY_INLINE Rgba fetch(const uint8_t* base, VI off, bool keyed = false, int32_t key = 0) {
+  const D d;
+  const DI di;
+  Rgba r;
+  r.c[0] = r.c[1] = r.c[2] = hn::Zero(d);
+  r.c[3] = hn::Set(d, 1.0f);
+  const float* fbase = reinterpret_cast<const float*>(base);
+  const int32_t* ibase = reinterpret_cast<const int32_t*>(base);
+  if constexpr (F == Format::kRGBA32_FLOAT) {
+    r.c[0] = hn::GatherOffset(d, fbase, off);
+    r.c[1] = hn::GatherOffset(d, fbase, hn::Add(off, hn::Set(di, 4)));
+    r.c[2] = hn::GatherOffset(d, fbase, hn::Add(off, hn::Set(di, 8)));
+    r.c[3] = hn::GatherOffset(d, fbase, hn::Add(off, hn::Set(di, 12)));
+  } else if constexpr (F == Format::kD32_FLOAT || F == Format::kD32_FLOAT_S8_UINT) {
+    r.c[0] = hn::GatherOffset(d, fbase, off);
+  } else if constexpr (F == Format::kRGBA16_FLOAT) {
+    const VI w0 = hn::GatherOffset(di, ibase, off);
+    const VI w1 = hn::GatherOffset(di, ibase, hn::Add(off, hn::Set(di, 4)));
+    r.c[0] = half_to_float(hn::And(w0, hn::Set(di, 0xFFFF)));
+    r.c[1] = half_to_float(hn::And(hn::ShiftRight<16>(w0), hn::Set(di, 0xFFFF)));
+    r.c[2] = half_to_float(hn::And(w1, hn::Set(di, 0xFFFF)));
+    r.c[3] = half_to_float(hn::And(hn::ShiftRight<16>(w1), hn::Set(di, 0xFFFF)));
+  } else {
+    return decode_word<F>(hn::GatherOffset(di, ibase, off), keyed, key);
+  }
   return r;
 }
 
 // The same texel, one lane: the same operations, so the cube path's
 // texels equal the 2D path's.
 template <Format F>
-void fetch_scalar(const uint8_t* p, float c[4]) {
+void fetch_scalar(const uint8_t* p, float c[4], bool keyed = false, int32_t key = 0) {
   c[0] = c[1] = c[2] = 0.0f;
   c[3] = 1.0f;
   uint32_t w = 0;
   std::memcpy(&w, p, 4);
+  if (kKeyable<F> && keyed && (w & 0xFFFFFFu) == uint32_t(key)) w = 0;
   auto u8 = [&](int shift) { return float(int32_t((w >> shift) & 255)) * kInv255; };
   if constexpr (F == Format::kRGBA32_FLOAT) {
     std::memcpy(c, p, 16);
@@ -215,6 +243,10 @@ struct Ctx {
   int32_t layer_bytes = 0;
   int32_t last_level = 0;
   bool compare = false;
+  // SamplerDesc::color_key as the stored word's low 24 bits, on the
+  // formats it applies to.
+  bool keyed = false;
+  int32_t key = 0;
   VF border[4];
   uint64_t texels = 0;
 };
@@ -297,14 +329,78 @@ HWY_INLINE VI wrap(AddressMode m, VI i, VI n, MI* border) {
   }
 }
 
+// 4-byte texels that decode_word reads.
+template <Format F>
+constexpr bool kWordTexel = F == Format::kRGBA8_UNORM || F == Format::kBGRA8_UNORM || F == Format::kRGBA8_SRGB ||
+                            F == Format::kD24_UNORM_S8_UINT;
+
+// Lane l of a call is pixel (kBlockLaneX[l], kBlockLaneY[l]) of its
+// vector's rectangle of whole quads (contract.hpp's block layout), the
+// same for every width: one quad (SSE4), 4 x 2 (AVX2), 4 x 4 (AVX-512).
+HWY_ALIGN constexpr int32_t kLaneX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
+HWY_ALIGN constexpr int32_t kLaneY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
+
+// Where the lanes' texels are the pixels' own pattern (one texel a pixel,
+// unrotated, on one level and layer: blits, full-screen passes, text and
+// sprites drawn 1:1), their words are read as rows with plain loads
+// rather than a gather. False, reading nothing, otherwise.
+HWY_INLINE bool coherent_words(const uint8_t* base, VI level_off, VI row, VI i, VI j, VI* out) {
+  const DI di;
+  const int32_t i0 = hn::GetLane(i), j0 = hn::GetLane(j), o0 = hn::GetLane(level_off);
+  const VI lane_y = hn::Load(di, kLaneY);
+  const auto base_ok = hn::And(hn::Eq(i, hn::Add(hn::Set(di, i0), hn::Load(di, kLaneX))),
+                               hn::Eq(level_off, hn::Set(di, o0)));
+  // Rows run down the texture, or up it (v growing upwards, as OpenGL's
+  // texture coordinates usually do on screen).
+  int32_t dir = 1;
+  if (!hn::AllTrue(di, hn::And(base_ok, hn::Eq(j, hn::Add(hn::Set(di, j0), lane_y))))) {
+    if (!hn::AllTrue(di, hn::And(base_ok, hn::Eq(j, hn::Sub(hn::Set(di, j0), lane_y))))) return false;
+    dir = -1;
+  }
+  const int32_t stride = hn::GetLane(row);
+  const uint8_t* p = base + o0 + ptrdiff_t(j0) * stride + ptrdiff_t(i0) * 4;
+  const hn::Full128<int32_t> d4;
+  const hn::Full128<uint64_t> d64;
+  // Four texels of row y (SSE4 uses two: the rest is the next texels of
+  // the plane or its padding, read and dropped).
+  auto row_at = [&](int y) {
+    return hn::BitCast(d64, hn::LoadU(d4, reinterpret_cast<const int32_t*>(p + ptrdiff_t(dir * y) * stride)));
+  };
+  const auto r0 = row_at(0), r1 = row_at(1);
+  const auto q0 = hn::BitCast(d4, hn::InterleaveLower(d64, r0, r1));  // texels 0 1 of rows 0 1
+  // The lane count is the target's (Lanes is capped at 16 floats).
+#if HWY_TARGET <= HWY_AVX3
+  static_assert(hn::MaxLanes(DI()) == 16);
+  const auto r2 = row_at(2), r3 = row_at(3);
+  const hn::Half<DI> dh;
+  const auto lo = hn::Combine(dh, hn::BitCast(d4, hn::InterleaveUpper(d64, r0, r1)), q0);
+  const auto hi = hn::Combine(dh, hn::BitCast(d4, hn::InterleaveUpper(d64, r2, r3)),
+                              hn::BitCast(d4, hn::InterleaveLower(d64, r2, r3)));
+  *out = hn::Combine(di, hi, lo);
+#elif HWY_TARGET == HWY_AVX2
+  static_assert(hn::MaxLanes(DI()) == 8);
+  *out = hn::Combine(di, hn::BitCast(d4, hn::InterleaveUpper(d64, r0, r1)), q0);
+#else
+  static_assert(hn::MaxLanes(DI()) == 4);
+  *out = q0;
+#endif
+  return true;
+}
+
 // One texel per lane at (i, j) of each lane's level, with the border and
 // the depth comparison applied.
 template <Format F>
 HWY_INLINE Rgba tap(Ctx& c, VI level_off, VI row, VI i, VI j, MI border, VF ref) {
   const D d;
   const DI di;
-  const VI off = hn::Add(hn::Add(level_off, hn::Mul(j, row)), hn::Mul(i, hn::Set(di, kBpp<F>)));
-  Rgba r = fetch<F>(c.base, off);
+  Rgba r;
+  VI words;
+  if (kWordTexel<F> && hn::AllFalse(di, border) && coherent_words(c.base, level_off, row, i, j, &words)) {
+    r = decode_word<F>(words, c.keyed, c.key);
+  } else {
+    const VI off = hn::Add(hn::Add(level_off, hn::Mul(j, row)), hn::Mul(i, hn::Set(di, kBpp<F>)));
+    r = fetch<F>(c.base, off, c.keyed, c.key);
+  }
   if (!hn::AllFalse(di, border)) {
     const MF b = hn::RebindMask(d, border);
     for (int k = 0; k < 4; ++k) r.c[k] = hn::IfThenElse(b, c.border[k], r.c[k]);
@@ -325,12 +421,17 @@ HWY_INLINE Rgba tap(Ctx& c, VI level_off, VI row, VI i, VI j, MI border, VF ref)
 // by at most 255 / 512 of a step per axis, so it stays within one 8-bit
 // step of the exact filter.
 template <Format F>
-HWY_INLINE Rgba bilinear_rgba8(const uint8_t* base, VI o00, VI o10, VI o01, VI o11, VF a, VF b) {
+HWY_INLINE Rgba bilinear_rgba8(const uint8_t* base, VI o00, VI o10, VI o01, VI o11, VF a, VF b, bool keyed,
+                               int32_t key) {
   const D d;
   const DI di;
   const int32_t* ibase = reinterpret_cast<const int32_t*>(base);
-  const VI w00 = hn::GatherOffset(di, ibase, o00), w10 = hn::GatherOffset(di, ibase, o10);
-  const VI w01 = hn::GatherOffset(di, ibase, o01), w11 = hn::GatherOffset(di, ibase, o11);
+  VI w00 = hn::GatherOffset(di, ibase, o00), w10 = hn::GatherOffset(di, ibase, o10);
+  VI w01 = hn::GatherOffset(di, ibase, o01), w11 = hn::GatherOffset(di, ibase, o11);
+  if (keyed) {
+    w00 = apply_key(w00, key), w10 = apply_key(w10, key);
+    w01 = apply_key(w01, key), w11 = apply_key(w11, key);
+  }
   const VI ia = hn::ConvertTo(di, hn::Round(hn::Mul(a, hn::Set(d, 256.0f))));
   const VI ib = hn::ConvertTo(di, hn::Round(hn::Mul(b, hn::Set(d, 256.0f))));
   const VI m = hn::Set(di, 255);
@@ -393,6 +494,16 @@ Rgba filter_level(Ctx& c, VF u, VF v, VI level, bool uniform, int32_t level0, VI
   const VI one = hn::Set(di, 1);
   const VI ia = wrap(au, i0, w, &bi0), ib = wrap(au, hn::Add(i0, one), w, &bi1);
   const VI ja = wrap(av, j0, h, &bj0), jb = wrap(av, hn::Add(j0, one), h, &bj1);
+  // Every lane at a texel centre (a texel a pixel, aligned): the filter is
+  // its first texel exactly, whose neighbours have weight 0. Not for float
+  // formats, where a neighbour's infinity or NaN would show through.
+  if constexpr (!is_float_format(F) && !kIsDepth<F>) {
+    const MF zero_weights = hn::And(hn::Eq(a, hn::Zero(d)), hn::Eq(b, hn::Zero(d)));
+    if (hn::AllTrue(d, zero_weights)) {
+      c.texels += hn::Lanes(d);
+      return tap<F>(c, level_off, row, ia, ja, hn::Or(bi0, bj0), ref);
+    }
+  }
   c.texels += 4 * hn::Lanes(d);
   if constexpr (F == Format::kRGBA8_UNORM || F == Format::kBGRA8_UNORM) {
     const MI border = hn::Or(hn::Or(bi0, bi1), hn::Or(bj0, bj1));
@@ -401,7 +512,8 @@ Rgba filter_level(Ctx& c, VF u, VF v, VI level, bool uniform, int32_t level0, VI
       const VI bpp = hn::Set(di, kBpp<F>);
       const VI ra = hn::Add(level_off, hn::Mul(ja, row)), rb = hn::Add(level_off, hn::Mul(jb, row));
       const VI xa = hn::Mul(ia, bpp), xb = hn::Mul(ib, bpp);
-      return bilinear_rgba8<F>(c.base, hn::Add(ra, xa), hn::Add(ra, xb), hn::Add(rb, xa), hn::Add(rb, xb), a, b);
+      return bilinear_rgba8<F>(c.base, hn::Add(ra, xa), hn::Add(ra, xb), hn::Add(rb, xa), hn::Add(rb, xb), a, b,
+                               c.keyed, c.key);
     }
   }
   const Rgba t00 = tap<F>(c, level_off, row, ia, ja, hn::Or(bi0, bj0), ref);
@@ -608,7 +720,7 @@ template <Format F>
 void cube_texel_value(const Ctx& c, int level, int face, int32_t i, int32_t j, float ref, float out[4]) {
   const uint8_t* p = c.base + size_t(face) * size_t(c.layer_bytes) + size_t(c.offset[level]) +
                      (size_t(j) * size_t(c.width[level]) + size_t(i)) * kBpp<F>;
-  fetch_scalar<F>(p, out);
+  fetch_scalar<F>(p, out, c.keyed, c.key);
   if constexpr (kIsDepth<F>) {
     if (c.compare) out[0] = compare_holds(c.s->compare, ref, out[0]) ? 1.0f : 0.0f;
   }
@@ -923,6 +1035,14 @@ void Sample(const TextureBinding& t, const SamplerBinding& sb, const SampleArgs&
   c.layer_bytes = t.layer_bytes;
   c.last_level = int32_t(t.levels) - 1;
   c.compare = kIsDepth<F> && a.compare && c.s->compare_enable && a.reference != nullptr;
+  if constexpr (kKeyable<F>) {
+    if (c.s->color_key_enable) {
+      const auto& k = c.s->color_key;
+      c.keyed = true;
+      c.key = F == Format::kBGRA8_UNORM ? int32_t(k[2]) | int32_t(k[1]) << 8 | int32_t(k[0]) << 16
+                                        : int32_t(k[0]) | int32_t(k[1]) << 8 | int32_t(k[2]) << 16;
+    }
+  }
   for (int k = 0; k < 4; ++k) c.border[k] = hn::Set(d, c.s->border_color[k]);
   const size_t n = hn::Lanes(d);
   for (size_t first = 0; first < a.lanes; first += n) {
