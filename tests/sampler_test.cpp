@@ -95,7 +95,10 @@ struct KernelResult {
   RefQuery query;  // as the kernel saw it, in float
 };
 
-KernelResult kernel_sample(const KernelTexture& k, const SamplerDesc& s, RefQuery q, Mode mode, uint32_t lanes) {
+// direct: the binding as draw() makes it (SamplerBinding::direct set, so
+// simple states take the kernel's direct path); otherwise the general path.
+KernelResult kernel_sample(const KernelTexture& k, const SamplerDesc& s, RefQuery q, Mode mode, uint32_t lanes,
+                           bool direct = false) {
   if (q.op == RefOp::kBias) mode = Mode::kQuad;  // a bias always takes the quad's derivatives
   float c[3][16], lod[16], grad[6][16], ref[16];
   int32_t ic[3][16];
@@ -142,7 +145,9 @@ KernelResult kernel_sample(const KernelTexture& k, const SamplerDesc& s, RefQuer
     }
   }
   float result[64];
-  k.binding.sample(k.binding, detail::SamplerBinding{s, true}, a, result);
+  detail::SamplerBinding sb{s, true};
+  if (direct) sb.direct = detail::direct_modes(s);
+  k.binding.sample(k.binding, sb, a, result);
   for (int ch = 0; ch < 4; ++ch) out.value[size_t(ch)] = result[size_t(ch) * lanes];
   return out;
 }
@@ -255,6 +260,11 @@ void run_random(TextureType type, const Format* formats, size_t count, bool dept
         RefQuery seen;
         for (size_t k = 0; k < targets.size(); ++k) {
           const KernelResult r = kernel_sample(kernels[k], s, q, mode, detail::sample_lanes_for(targets[k]));
+          const KernelResult rd =
+              kernel_sample(kernels[k], s, q, mode, detail::sample_lanes_for(targets[k]), /*direct=*/true);
+          for (int c = 0; c < 4; ++c)
+            ASSERT_EQ(std::memcmp(&r.value[size_t(c)], &rd.value[size_t(c)], sizeof(double)), 0)
+                << "the direct path differs from the general one: " << describe(tex, s, q);
           if (k == 0) {
             first = r.value, seen = r.query;
           } else {

@@ -788,6 +788,68 @@ TEST_F(TextureTest, TexelCentresSampleTheirTexels) {
           << "pixel " << x << "," << y;
 }
 
+// shader.hpp's sample() reads 8-bit RGBA at level 0 inline (SamplerBinding::
+// direct); a mip-linear sampler over the same texture, magnified so that
+// every lane is at level 0, takes the general kernel instead. Both must
+// give the same bytes: rotated, with uv on both sides of zero (repeat's
+// reduction), on clamp, and on a size that is not a power of two.
+TEST_F(TextureTest, InlineSamplingEqualsTheKernel) {
+  struct Case {
+    uint32_t w, h;
+    Format format;
+    AddressMode address;
+  };
+  const Case cases[] = {{8, 8, Format::kRGBA8_UNORM, AddressMode::kRepeat},
+                        {16, 4, Format::kBGRA8_UNORM, AddressMode::kRepeat},
+                        {8, 8, Format::kRGBA8_UNORM, AddressMode::kMirroredRepeat},
+                        {6, 5, Format::kRGBA8_UNORM, AddressMode::kRepeat},
+                        {8, 8, Format::kBGRA8_UNORM, AddressMode::kClampToEdge}};
+  constexpr uint32_t kTarget = 64;
+  // A quad turned by about 23 degrees, uv from -1.37 to 1.61: about five
+  // pixels a texel.
+  auto turned = [](float c, float s) {
+    std::vector<TexVertex> v;
+    const float uv[4][2] = {{-1.37f, -1.21f}, {1.61f, -1.21f}, {1.61f, 1.45f}, {-1.37f, 1.45f}};
+    const float corner[4][2] = {{-40, -40}, {40, -40}, {40, 40}, {-40, 40}};
+    TexVertex q[4];
+    for (int i = 0; i < 4; ++i)
+      q[i] = {32 + c * corner[i][0] - s * corner[i][1], 32 + s * corner[i][0] + c * corner[i][1], 0, 1, 1, 1, 1,
+              uv[i][0], uv[i][1]};
+    v = {q[0], q[1], q[2], q[0], q[2], q[3]};
+    return v;
+  };
+  const auto geometry = turned(0.9205f, 0.3907f);
+  for (const Case& k : cases) {
+    SCOPED_TRACE(std::to_string(k.w) + "x" + std::to_string(k.h) + " " + to_string(k.format) + " address " +
+                 std::to_string(int(k.address)));
+    std::vector<uint8_t> texels;
+    for (uint32_t i = 0; i < k.w * k.h; ++i)
+      texels.insert(texels.end(), {uint8_t(37 * i), uint8_t(255 - 11 * i), uint8_t(91 + 23 * i), uint8_t(200 + i)});
+    const Texture t = texture({.width = k.w, .height = k.h, .format = k.format, .mip_levels = 0});
+    ASSERT_TRUE(dev().write_texture(t, bytes_of(texels)));
+    ASSERT_TRUE(dev().generate_mipmaps(t));
+    for (Filter f : {Filter::kNearest, Filter::kLinear}) {
+      SCOPED_TRACE(f == Filter::kNearest ? "nearest" : "linear");
+      SamplerDesc desc{.mag_filter = f, .min_filter = f, .mipmap_mode = MipmapMode::kNone,
+                       .address_u = k.address, .address_v = k.address};
+      const Sampler inline_sampler = must(dev().create_sampler(desc));
+      desc.mipmap_mode = MipmapMode::kLinear;
+      const Sampler kernel_sampler = must(dev().create_sampler(desc));
+      dev().reset_stats();
+      const Bytes a = render_rgba8(kTarget, kTarget, {0, 0, 0, 0}, {{geometry, t, inline_sampler}});
+      const uint64_t inline_texels = dev().stats().texels_fetched;
+      dev().reset_stats();
+      const Bytes b = render_rgba8(kTarget, kTarget, {0, 0, 0, 0}, {{geometry, t, kernel_sampler}});
+      EXPECT_EQ(a, b);
+      EXPECT_EQ(inline_texels, dev().stats().texels_fetched);
+      EXPECT_GT(inline_texels, 0u);
+      EXPECT_TRUE(dev().destroy(inline_sampler));
+      EXPECT_TRUE(dev().destroy(kernel_sampler));
+    }
+    EXPECT_TRUE(dev().destroy(t));
+  }
+}
+
 TEST_F(TextureTest, EmptySlotsSampleZero) {
   const Color clear{0.2f, 0.4f, 0.6f, 1.0f};
   const Bytes zero(4 * 4 * 4, std::byte{0});

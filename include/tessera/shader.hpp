@@ -28,6 +28,7 @@
 #include <cstring>
 #include <functional>
 #include <type_traits>
+#include <utility>
 
 #include "tessera/detail/contract.hpp"
 #include "tessera/math.hpp"
@@ -138,6 +139,8 @@ constexpr ShaderFeatures features_of() {
 #endif
 
 #include <hwy/highway.h>
+
+#include "tessera/detail/texel_ops.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace tessera::HWY_NAMESPACE {
@@ -860,6 +863,23 @@ Vec4<D> sample_impl(const TextureRef& t, const SamplerRef& s, const V& coord, te
 // The texture at coord, its level of detail from the quad's derivatives.
 template <class D>
 Vec4<D> sample(const TextureRef& t, const SamplerRef& s, const Vec2<D>& uv) {
+  // 8-bit RGBA at level 0 with one filter (SamplerBinding::direct) is read
+  // here inline, without the kernel's call: the same operations, so the
+  // same bits.
+  if constexpr (std::is_same_v<D, Lanes>) {
+    namespace tx = tessera::detail::HWY_NAMESPACE::texel;
+    const uint8_t sd = s.direct;
+    if (t.direct != 0 && (sd & (tessera::detail::kDirectNearest | tessera::detail::kDirectLinear)) != 0 &&
+        (t.levels == 1 || (sd & tessera::detail::kDirectAnyLevels) != 0)) {
+      const auto au = s.desc.address_u, av = s.desc.address_v;
+      uint64_t& texels = tessera::detail::t_texels_sampled;
+      tx::Rgba r = (sd & tessera::detail::kDirectLinear) != 0
+                       ? tx::sample_direct<false, true>(t, au, av, uv.x.v, uv.y.v, texels)
+                       : tx::sample_direct<false, false>(t, au, av, uv.x.v, uv.y.v, texels);
+      if (t.direct == 2) std::swap(r.c[0], r.c[2]);  // BGRA8
+      return Vec4<D>(Float<D>(r.c[0]), Float<D>(r.c[1]), Float<D>(r.c[2]), Float<D>(r.c[3]));
+    }
+  }
   return sample_impl<D>(t, s, uv, tessera::detail::SampleOp::kImplicit, nullptr, nullptr, nullptr, nullptr);
 }
 template <class D>

@@ -620,6 +620,7 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
         return invalid(ErrorCode::kInvalidHandle, "draw: sampler " + std::to_string(i) + " is stale or unknown");
       sb.desc = s->desc;
       sb.valid = true;
+      sb.direct = detail::direct_modes(s->desc);
     }
   }
 

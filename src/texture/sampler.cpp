@@ -31,10 +31,10 @@
 #ifndef TESSERA_SAMPLER_COUNTER_
 #define TESSERA_SAMPLER_COUNTER_
 namespace tessera::detail {
+constinit thread_local uint64_t t_texels_sampled = 0;
 namespace {
-thread_local uint64_t t_texel_count = 0;
-}
-inline uint64_t& texel_counter() { return t_texel_count; }
+inline uint64_t& texel_counter() { return t_texels_sampled; }
+}  // namespace
 }  // namespace tessera::detail
 #endif
 
@@ -43,16 +43,20 @@ namespace tessera::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 namespace sl = tessera::HWY_NAMESPACE;
 
-using D = sl::Lanes;
-using DI = hn::RebindToSigned<D>;
-using VF = hn::Vec<D>;
-using VI = hn::Vec<DI>;
-using MF = hn::Mask<D>;
-using MI = hn::Mask<DI>;
-
-struct Rgba {
-  VF c[4];
-};
+using texel::D;
+using texel::DI;
+using texel::MF;
+using texel::MI;
+using texel::Rgba;
+using texel::VF;
+using texel::VI;
+using texel::apply_key;
+using texel::coherent_words;
+using texel::reduce;
+using texel::sanitize;
+using texel::unorm_bits;
+using texel::wrap;
+static_assert(std::is_same_v<D, sl::Lanes>);
 
 // ---- Texel formats --------------------------------------------------------------
 
@@ -68,13 +72,6 @@ template <Format F>
 constexpr bool kUnormDepth = F == Format::kD16_UNORM || F == Format::kD24_UNORM_S8_UINT;
 template <Format F>
 constexpr bool kKeyable = F == Format::kRGBA8_UNORM || F == Format::kBGRA8_UNORM || F == Format::kRGBA8_SRGB;
-
-// Colour-keyed words (their low 24 bits equal to key) become 0: transparent
-// black in every 8-bit format.
-HWY_INLINE VI apply_key(VI w, int32_t key) {
-  const DI di;
-  return hn::IfThenZeroElse(hn::Eq(hn::And(w, hn::Set(di, 0xFFFFFF)), hn::Set(di, key)), w);
-}
 
 // A half (the low 16 bits) widened to float, exactly, with integer
 // operations: every target gives the same bits.
@@ -107,12 +104,6 @@ float half_to_float_scalar(uint32_t h) {
   return mag;
 }
 
-HWY_INLINE VF unorm_bits(VI w, int32_t mask, float scale) {
-  const D d;
-  const DI di;
-  return hn::Mul(hn::ConvertTo(d, hn::And(w, hn::Set(di, mask))), hn::Set(d, scale));
-}
-
 // A 1-, 2- or 4-byte texel as the 32-bit word it starts (the bytes past a
 // small texel are ignored), decoded.
 template <Format F>
@@ -128,12 +119,7 @@ HWY_INLINE Rgba decode_word(VI w, bool keyed, int32_t key) {
   {
     const float k = kInv255;
     if constexpr (F == Format::kRGBA8_UNORM || F == Format::kBGRA8_UNORM) {
-      const VF c0 = unorm_bits(w, 255, k);
-      const VF c2 = unorm_bits(hn::ShiftRight<16>(w), 255, k);
-      r.c[0] = F == Format::kRGBA8_UNORM ? c0 : c2;
-      r.c[1] = unorm_bits(hn::ShiftRight<8>(w), 255, k);
-      r.c[2] = F == Format::kRGBA8_UNORM ? c2 : c0;
-      r.c[3] = unorm_bits(hn::ShiftRight<24>(w), 255, k);
+      r = texel::decode_rgba8<F == Format::kBGRA8_UNORM>(w);
     } else if constexpr (F == Format::kRGBA8_SRGB) {
       r.c[0] = hn::GatherIndex(d, kSrgbDecode, hn::And(w, hn::Set(di, 255)));
       r.c[1] = hn::GatherIndex(d, kSrgbDecode, hn::And(hn::ShiftRight<8>(w), hn::Set(di, 255)));
@@ -280,112 +266,10 @@ HWY_INLINE VF compare_vec(Compare op, VF ref, VF d) {
   return one;
 }
 
-// NaN to 0, then within +-2^24 (every float there converts to an int32
-// exactly, and every index stays far from overflow).
-HWY_INLINE VF sanitize(VF x) {
-  const D d;
-  x = hn::IfThenZeroElse(hn::IsNaN(x), x);
-  return hn::Min(hn::Max(x, hn::Set(d, -16777216.0f)), hn::Set(d, 16777216.0f));
-}
-
-// Repeat and mirrored repeat: the coordinate within one period (exact).
-HWY_INLINE VF reduce(AddressMode m, VF u) {
-  const D d;
-  u = hn::IfThenZeroElse(hn::IsNaN(u), u);
-  if (m == AddressMode::kRepeat) return hn::Sub(u, hn::Floor(u));
-  if (m == AddressMode::kMirroredRepeat) {
-    return hn::Sub(u, hn::Mul(hn::Set(d, 2.0f), hn::Floor(hn::Mul(u, hn::Set(d, 0.5f)))));
-  }
-  return u;
-}
-
-// A texel index wrapped into [0, n) (types.hpp's AddressMode); *border
-// gets the lanes that read the border colour instead.
-HWY_INLINE VI wrap(AddressMode m, VI i, VI n, MI* border) {
-  const DI di;
-  const VI zero = hn::Zero(di), one = hn::Set(di, 1);
-  const VI last = hn::Sub(n, one);
-  switch (m) {
-    case AddressMode::kRepeat: {  // i in [-1, n] after reduce()
-      i = hn::IfThenElse(hn::Lt(i, zero), hn::Add(i, n), i);
-      i = hn::IfThenElse(hn::Lt(i, n), i, hn::Sub(i, n));
-      return hn::Min(hn::Max(i, zero), last);  // never needed for reduced input; keeps any lane inside
-    }
-    case AddressMode::kMirroredRepeat: {  // i in [-1, 2n]
-      const VI n2 = hn::Add(n, n);
-      i = hn::IfThenElse(hn::Lt(i, zero), hn::Add(i, n2), i);
-      i = hn::IfThenElse(hn::Lt(i, n2), i, hn::Sub(i, n2));
-      i = hn::IfThenElse(hn::Lt(i, n), i, hn::Sub(hn::Sub(n2, one), i));
-      return hn::Min(hn::Max(i, zero), last);
-    }
-    case AddressMode::kClampToBorder:
-      *border = hn::Or(*border, hn::Or(hn::Lt(i, zero), hn::Gt(i, last)));
-      return hn::Min(hn::Max(i, zero), last);
-    case AddressMode::kMirrorClampToEdge:
-      i = hn::IfThenElse(hn::Lt(i, zero), hn::Sub(hn::Set(di, -1), i), i);
-      return hn::Min(i, last);
-    case AddressMode::kClampToEdge:
-    default: return hn::Min(hn::Max(i, zero), last);
-  }
-}
-
 // 4-byte texels that decode_word reads.
 template <Format F>
 constexpr bool kWordTexel = F == Format::kRGBA8_UNORM || F == Format::kBGRA8_UNORM || F == Format::kRGBA8_SRGB ||
                             F == Format::kD24_UNORM_S8_UINT;
-
-// Lane l of a call is pixel (kBlockLaneX[l], kBlockLaneY[l]) of its
-// vector's rectangle of whole quads (contract.hpp's block layout), the
-// same for every width: one quad (SSE4), 4 x 2 (AVX2), 4 x 4 (AVX-512).
-HWY_ALIGN constexpr int32_t kLaneX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
-HWY_ALIGN constexpr int32_t kLaneY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
-
-// Where the lanes' texels are the pixels' own pattern (one texel a pixel,
-// unrotated, on one level and layer: blits, full-screen passes, text and
-// sprites drawn 1:1), their words are read as rows with plain loads
-// rather than a gather. False, reading nothing, otherwise.
-HWY_INLINE bool coherent_words(const uint8_t* base, VI level_off, VI row, VI i, VI j, VI* out) {
-  const DI di;
-  const int32_t i0 = hn::GetLane(i), j0 = hn::GetLane(j), o0 = hn::GetLane(level_off);
-  const VI lane_y = hn::Load(di, kLaneY);
-  const auto base_ok = hn::And(hn::Eq(i, hn::Add(hn::Set(di, i0), hn::Load(di, kLaneX))),
-                               hn::Eq(level_off, hn::Set(di, o0)));
-  // Rows run down the texture, or up it (v growing upwards, as OpenGL's
-  // texture coordinates usually do on screen).
-  int32_t dir = 1;
-  if (!hn::AllTrue(di, hn::And(base_ok, hn::Eq(j, hn::Add(hn::Set(di, j0), lane_y))))) {
-    if (!hn::AllTrue(di, hn::And(base_ok, hn::Eq(j, hn::Sub(hn::Set(di, j0), lane_y))))) return false;
-    dir = -1;
-  }
-  const int32_t stride = hn::GetLane(row);
-  const uint8_t* p = base + o0 + ptrdiff_t(j0) * stride + ptrdiff_t(i0) * 4;
-  const hn::Full128<int32_t> d4;
-  const hn::Full128<uint64_t> d64;
-  // Four texels of row y (SSE4 uses two: the rest is the next texels of
-  // the plane or its padding, read and dropped).
-  auto row_at = [&](int y) {
-    return hn::BitCast(d64, hn::LoadU(d4, reinterpret_cast<const int32_t*>(p + ptrdiff_t(dir * y) * stride)));
-  };
-  const auto r0 = row_at(0), r1 = row_at(1);
-  const auto q0 = hn::BitCast(d4, hn::InterleaveLower(d64, r0, r1));  // texels 0 1 of rows 0 1
-  // The lane count is the target's (Lanes is capped at 16 floats).
-#if HWY_TARGET <= HWY_AVX3
-  static_assert(hn::MaxLanes(DI()) == 16);
-  const auto r2 = row_at(2), r3 = row_at(3);
-  const hn::Half<DI> dh;
-  const auto lo = hn::Combine(dh, hn::BitCast(d4, hn::InterleaveUpper(d64, r0, r1)), q0);
-  const auto hi = hn::Combine(dh, hn::BitCast(d4, hn::InterleaveUpper(d64, r2, r3)),
-                              hn::BitCast(d4, hn::InterleaveLower(d64, r2, r3)));
-  *out = hn::Combine(di, hi, lo);
-#elif HWY_TARGET == HWY_AVX2
-  static_assert(hn::MaxLanes(DI()) == 8);
-  *out = hn::Combine(di, hn::BitCast(d4, hn::InterleaveUpper(d64, r0, r1)), q0);
-#else
-  static_assert(hn::MaxLanes(DI()) == 4);
-  *out = q0;
-#endif
-  return true;
-}
 
 // One texel per lane at (i, j) of each lane's level, with the border and
 // the depth comparison applied.
@@ -415,85 +299,36 @@ HWY_INLINE Rgba tap(Ctx& c, VI level_off, VI row, VI i, VI j, MI border, VF ref)
   return r;
 }
 
-// 8-bit RGBA texels (RGBA8, BGRA8) filtered in integers: 8-bit weights
-// (a * 256 rounded), each channel's bilinear sum exact in 32 bits, one
-// conversion to float at the end. Rounding the weights moves the result
-// by at most 255 / 512 of a step per axis, so it stays within one 8-bit
-// step of the exact filter.
-template <Format F>
-HWY_INLINE Rgba bilinear_rgba8(const uint8_t* base, VI o00, VI o10, VI o01, VI o11, VF a, VF b, bool keyed,
-                               int32_t key) {
-  const D d;
-  const DI di;
-  const int32_t* ibase = reinterpret_cast<const int32_t*>(base);
-  VI w00 = hn::GatherOffset(di, ibase, o00), w10 = hn::GatherOffset(di, ibase, o10);
-  VI w01 = hn::GatherOffset(di, ibase, o01), w11 = hn::GatherOffset(di, ibase, o11);
-  if (keyed) {
-    w00 = apply_key(w00, key), w10 = apply_key(w10, key);
-    w01 = apply_key(w01, key), w11 = apply_key(w11, key);
-  }
-  const VI ia = hn::ConvertTo(di, hn::Round(hn::Mul(a, hn::Set(d, 256.0f))));
-  const VI ib = hn::ConvertTo(di, hn::Round(hn::Mul(b, hn::Set(d, 256.0f))));
-  const VI m = hn::Set(di, 255);
-  const VF scale = hn::Set(d, 1.0f / (255.0f * 65536.0f));
-  auto channel = [&](VI c00, VI c10, VI c01, VI c11) {
-    const VI top = hn::Add(hn::ShiftLeft<8>(c00), hn::Mul(hn::Sub(c10, c00), ia));
-    const VI bottom = hn::Add(hn::ShiftLeft<8>(c01), hn::Mul(hn::Sub(c11, c01), ia));
-    const VI v = hn::Add(hn::ShiftLeft<8>(top), hn::Mul(hn::Sub(bottom, top), ib));
-    return hn::Mul(hn::ConvertTo(d, v), scale);
-  };
-  Rgba r;
-  const VF c0 = channel(hn::And(w00, m), hn::And(w10, m), hn::And(w01, m), hn::And(w11, m));
-  r.c[1] = channel(hn::And(hn::ShiftRight<8>(w00), m), hn::And(hn::ShiftRight<8>(w10), m),
-                   hn::And(hn::ShiftRight<8>(w01), m), hn::And(hn::ShiftRight<8>(w11), m));
-  const VF c2 = channel(hn::And(hn::ShiftRight<16>(w00), m), hn::And(hn::ShiftRight<16>(w10), m),
-                        hn::And(hn::ShiftRight<16>(w01), m), hn::And(hn::ShiftRight<16>(w11), m));
-  r.c[3] = channel(hn::And(hn::ShiftRight<24>(w00), m), hn::And(hn::ShiftRight<24>(w10), m),
-                   hn::And(hn::ShiftRight<24>(w01), m), hn::And(hn::ShiftRight<24>(w11), m));
-  r.c[0] = F == Format::kRGBA8_UNORM ? c0 : c2;
-  r.c[2] = F == Format::kRGBA8_UNORM ? c2 : c0;
-  return r;
-}
-
 // The filtered value at (u, v) of each lane's level: nearest where `lin`
 // is false, bilinear where it is true. layer_off: each lane's layer, in
 // bytes. `uniform`: every lane's level is `level0`, read without gathers.
+// filter_at is the body: each lane's level size (w, h) and byte offset
+// given; any_linear: some lane of lin is set.
 template <Format F>
-Rgba filter_level(Ctx& c, VF u, VF v, VI level, bool uniform, int32_t level0, VI layer_off, MF lin, VF ref) {
+HWY_INLINE Rgba filter_at(Ctx& c, VF u, VF v, VI w, VI h, VI level_off, MF lin, bool any_linear, VF ref) {
   const D d;
   const DI di;
-  VI w, h, level_off;
-  if (uniform) {
-    w = hn::Set(di, c.width[level0]);
-    h = hn::Set(di, c.height[level0]);
-    level_off = hn::Add(hn::Set(di, c.offset[level0]), layer_off);
-  } else {
-    w = hn::GatherIndex(di, c.width, level);
-    h = hn::GatherIndex(di, c.height, level);
-    level_off = hn::Add(hn::GatherIndex(di, c.offset, level), layer_off);
-  }
   const VI row = hn::Mul(w, hn::Set(di, kBpp<F>));
   const AddressMode au = c.s->address_u, av = c.s->address_v;
-  const VF x = sanitize(hn::Mul(reduce(au, u), hn::ConvertTo(d, w)));
-  const VF y = sanitize(hn::Mul(reduce(av, v), hn::ConvertTo(d, h)));
   const VF half = hn::IfThenElseZero(lin, hn::Set(d, 0.5f));
-  const VF xs = hn::Sub(x, half), ys = hn::Sub(y, half);
-  const VF fx = hn::Floor(xs), fy = hn::Floor(ys);
-  const VI i0 = hn::ConvertTo(di, fx), j0 = hn::ConvertTo(di, fy);
+  const VF wf = hn::ConvertTo(d, w), hf = hn::ConvertTo(d, h);
+  const bool pow2 = c.t->pow2;
   MI b00 = hn::FirstN(di, 0);
-  const bool any_linear = !hn::AllFalse(d, lin);
   if (!any_linear) {
     MI bi = b00, bj = b00;
-    const VI i = wrap(au, i0, w, &bi), j = wrap(av, j0, h, &bj);
+    VI i, j;
+    texel::axis<false>(au, pow2, u, w, wf, half, &i, nullptr, nullptr, &bi, nullptr);
+    texel::axis<false>(av, pow2, v, h, hf, half, &j, nullptr, nullptr, &bj, nullptr);
     c.texels += hn::Lanes(d);
     return tap<F>(c, level_off, row, i, j, hn::Or(bi, bj), ref);
   }
-  const VF a = hn::IfThenElseZero(lin, hn::Sub(xs, fx));
-  const VF b = hn::IfThenElseZero(lin, hn::Sub(ys, fy));
   MI bi0 = b00, bi1 = b00, bj0 = b00, bj1 = b00;
-  const VI one = hn::Set(di, 1);
-  const VI ia = wrap(au, i0, w, &bi0), ib = wrap(au, hn::Add(i0, one), w, &bi1);
-  const VI ja = wrap(av, j0, h, &bj0), jb = wrap(av, hn::Add(j0, one), h, &bj1);
+  VI ia, ib, ja, jb;
+  VF a, b;
+  texel::axis<true>(au, pow2, u, w, wf, half, &ia, &ib, &a, &bi0, &bi1);
+  texel::axis<true>(av, pow2, v, h, hf, half, &ja, &jb, &b, &bj0, &bj1);
+  a = hn::IfThenElseZero(lin, a);
+  b = hn::IfThenElseZero(lin, b);
   // Every lane at a texel centre (a texel a pixel, aligned): the filter is
   // its first texel exactly, whose neighbours have weight 0. Not for float
   // formats, where a neighbour's infinity or NaN would show through.
@@ -512,7 +347,7 @@ Rgba filter_level(Ctx& c, VF u, VF v, VI level, bool uniform, int32_t level0, VI
       const VI bpp = hn::Set(di, kBpp<F>);
       const VI ra = hn::Add(level_off, hn::Mul(ja, row)), rb = hn::Add(level_off, hn::Mul(jb, row));
       const VI xa = hn::Mul(ia, bpp), xb = hn::Mul(ib, bpp);
-      return bilinear_rgba8<F>(c.base, hn::Add(ra, xa), hn::Add(ra, xb), hn::Add(rb, xa), hn::Add(rb, xb), a, b,
+      return texel::bilinear_rgba8<F == Format::kBGRA8_UNORM>(c.base, hn::Add(ra, xa), hn::Add(ra, xb), hn::Add(rb, xa), hn::Add(rb, xb), a, b,
                                c.keyed, c.key);
     }
   }
@@ -532,6 +367,18 @@ Rgba filter_level(Ctx& c, VF u, VF v, VI level, bool uniform, int32_t level0, VI
   // texel is infinite or NaN).
   for (int k = 0; k < 4; ++k) r.c[k] = hn::IfThenElse(lin, r.c[k], t00.c[k]);
   return r;
+}
+template <Format F>
+Rgba filter_level(Ctx& c, VF u, VF v, VI level, bool uniform, int32_t level0, VI layer_off, MF lin, VF ref) {
+  const DI di;
+  if (uniform) {
+    const VI off = hn::Add(hn::Set(di, c.offset[level0]), layer_off);
+    return filter_at<F>(c, u, v, hn::Set(di, c.width[level0]), hn::Set(di, c.height[level0]), off, lin,
+                        !hn::AllFalse(D(), lin), ref);
+  }
+  const VI off = hn::Add(hn::GatherIndex(di, c.offset, level), layer_off);
+  return filter_at<F>(c, u, v, hn::GatherIndex(di, c.width, level), hn::GatherIndex(di, c.height, level), off, lin,
+                      !hn::AllFalse(D(), lin), ref);
 }
 
 // Which levels and filters each lane uses at level of detail lambda.
@@ -1017,6 +864,34 @@ void sample_vector(Ctx& c, const SampleArgs& a, size_t first, float* out) {
   for (int k = 0; k < 4; ++k) hn::StoreU(r.c[k], d, out + k * lanes + first);
 }
 
+// The common case straight through, without the level of detail: a 2D
+// texture (or layer 0 of an array) of 8-bit RGBA read at level 0 with one
+// filter, where lambda would change nothing (no mipmaps or a single level,
+// no anisotropy, the min filter equal to the mag filter), and no border,
+// colour key or comparison. Its results are sample_vector's exactly.
+template <Format F>
+constexpr bool kDirect = F == Format::kRGBA8_UNORM || F == Format::kBGRA8_UNORM || F == Format::kRGBA8_SRGB;
+
+bool takes_direct(const TextureBinding& t, const SamplerBinding& sb, const SampleArgs& a) {
+  return a.op != SampleOp::kGather && a.op != SampleOp::kFetch && t.type == TextureType::k2D &&
+         (t.layers == 1 || a.coord[2] == nullptr) && (sb.direct & (kDirectNearest | kDirectLinear)) != 0 &&
+         (t.levels == 1 || (sb.direct & kDirectAnyLevels) != 0);
+}
+
+template <Format F, bool kLinear>
+void sample_direct(Ctx& c, const SampleArgs& a, float* out) {
+  const D d;
+  const DI di;
+  const VI w = hn::Set(di, c.width[0]), h = hn::Set(di, c.height[0]), off = hn::Set(di, c.offset[0]);
+  const MF lin = hn::FirstN(d, kLinear ? hn::Lanes(d) : 0);
+  const size_t lanes = a.lanes;
+  for (size_t first = 0; first < lanes; first += hn::Lanes(d)) {
+    const VF u = hn::LoadU(d, a.coord[0] + first), v = hn::LoadU(d, a.coord[1] + first);
+    const Rgba r = filter_at<F>(c, u, v, w, h, off, lin, kLinear, hn::Zero(d));
+    for (int k = 0; k < 4; ++k) hn::StoreU(r.c[k], d, out + k * lanes + first);
+  }
+}
+
 template <Format F>
 void Sample(const TextureBinding& t, const SamplerBinding& sb, const SampleArgs& a, float* out) {
   const D d;
@@ -1034,6 +909,17 @@ void Sample(const TextureBinding& t, const SamplerBinding& sb, const SampleArgs&
   c.offset = t.level_offset;
   c.layer_bytes = t.layer_bytes;
   c.last_level = int32_t(t.levels) - 1;
+  if constexpr (kDirect<F>) {
+    if (sb.valid && takes_direct(t, sb, a)) {
+      if ((sb.direct & kDirectLinear) != 0) {
+        sample_direct<F, true>(c, a, out);
+      } else {
+        sample_direct<F, false>(c, a, out);
+      }
+      *(a.texels != nullptr ? a.texels : &texel_counter()) += c.texels;
+      return;
+    }
+  }
   c.compare = kIsDepth<F> && a.compare && c.s->compare_enable && a.reference != nullptr;
   if constexpr (kKeyable<F>) {
     if (c.s->color_key_enable) {
@@ -1098,12 +984,27 @@ void fill_level_tables(TextureBinding& b) {
     b.level_offset[l] = int32_t(b.level[k].data - b.level[0].data);
   }
   b.layer_bytes = int32_t(b.level[0].layer_bytes);
+  auto is_pow2 = [](uint32_t n) { return n != 0 && (n & (n - 1)) == 0; };
+  b.pow2 = b.levels > 0 && is_pow2(b.level[0].width) && is_pow2(b.level[0].height);
+  const bool plain = b.type == TextureType::k2D && b.levels > 0;
+  b.direct = !plain                                ? 0
+             : b.format == Format::kRGBA8_UNORM ? 1
+             : b.format == Format::kBGRA8_UNORM ? 2
+                                                : 0;
 }
 
 uint64_t take_texel_count() {
-  const uint64_t n = t_texel_count;
-  t_texel_count = 0;
+  const uint64_t n = t_texels_sampled;
+  t_texels_sampled = 0;
   return n;
+}
+
+uint8_t direct_modes(const SamplerDesc& s) {
+  if (s.max_anisotropy > 1.0f || s.mag_filter != s.min_filter || s.color_key_enable ||
+      s.address_u == AddressMode::kClampToBorder || s.address_v == AddressMode::kClampToBorder)
+    return 0;
+  const uint8_t filter = s.min_filter == Filter::kLinear ? kDirectLinear : kDirectNearest;
+  return uint8_t(filter | (s.mipmap_mode == MipmapMode::kNone ? kDirectAnyLevels : 0));
 }
 
 namespace {

@@ -25,8 +25,10 @@ SampleFn empty_sample_fn(int64_t target);
 uint32_t sample_lanes_for(int64_t target);
 
 // Fills binding's level tables (level_width ... layer_bytes) from its
-// level views.
+// level views, and its direct kind from its format and type.
 void fill_level_tables(TextureBinding& binding);
+// SamplerBinding::direct for a sampler.
+uint8_t direct_modes(const SamplerDesc& sampler);
 
 // Texels the kernels have read on this thread since the last call (the
 // back end adds them to its worker's FrameStats after each tile).

@@ -315,12 +315,30 @@ struct TextureBinding {
   alignas(64) int32_t level_height[16] = {};
   alignas(64) int32_t level_offset[16] = {};
   int32_t layer_bytes = 0;
+  // The inline path of shader.hpp's sample() (detail/texel_ops.hpp) reads
+  // this texture: 1 for RGBA8_UNORM, 2 for BGRA8_UNORM, of type 2D; else 0.
+  uint8_t direct = 0;
+  bool pow2 = false;  // level 0's width and height are powers of two (so every level's are)
 };
+
+// SamplerBinding::direct's bits: the inline path may read with this sampler.
+inline constexpr uint8_t kDirectNearest = 1;  // min and mag filter nearest
+inline constexpr uint8_t kDirectLinear = 2;   // min and mag filter linear
+inline constexpr uint8_t kDirectAnyLevels = 4;  // mipmap mode none: level 0 of any chain
 
 struct SamplerBinding {
   SamplerDesc desc{};
   bool valid = false;  // an empty slot samples zero
+  // Where lambda changes nothing (one filter for both, no anisotropy; no
+  // mipmaps, or a texture of one level) and nothing needs the general
+  // kernel (no border, no colour key): kDirectNearest or kDirectLinear,
+  // with kDirectAnyLevels where the mipmap mode is none. Else 0.
+  uint8_t direct = 0;
 };
+
+// Texels read by sampling on this thread since the back end last took the
+// count (texture/sampler.hpp's take_texel_count).
+extern constinit thread_local uint64_t t_texels_sampled;
 
 struct FragmentJob {
   const TriangleSetup* tri = nullptr;

@@ -1,0 +1,312 @@
+// The texel addressing and 8-bit filtering that both sampling paths share:
+// the kernels of src/texture/sampler.cpp, and the direct path that
+// shader.hpp's sample() takes inline for the commonest case (8-bit RGBA
+// read at level 0 with one filter, TextureBinding::direct and
+// SamplerBinding::direct). One set of operations, so the two paths give
+// the same bits. Included once per SIMD target, by shader.hpp.
+
+#if defined(TESSERA_TEXEL_OPS_HPP_TARGET_) == defined(HWY_TARGET_TOGGLE)
+#ifdef TESSERA_TEXEL_OPS_HPP_TARGET_
+#undef TESSERA_TEXEL_OPS_HPP_TARGET_
+#else
+#define TESSERA_TEXEL_OPS_HPP_TARGET_
+#endif
+
+#include <hwy/highway.h>
+
+#include <cstdint>
+
+#include "tessera/detail/contract.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace tessera::detail::HWY_NAMESPACE::texel {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// The shader's lane type (shader.hpp's Lanes), and its integer twin.
+using D = hn::CappedTag<float, 16>;
+using DI = hn::RebindToSigned<D>;
+using VF = hn::Vec<D>;
+using VI = hn::Vec<DI>;
+using MF = hn::Mask<D>;
+using MI = hn::Mask<DI>;
+
+struct Rgba {
+  VF c[4];
+};
+
+HWY_INLINE VF unorm_bits(VI w, int32_t mask, float scale) {
+  const D d;
+  const DI di;
+  return hn::Mul(hn::ConvertTo(d, hn::And(w, hn::Set(di, mask))), hn::Set(d, scale));
+}
+
+// Colour-keyed words (their low 24 bits equal to key) become 0: transparent
+// black in every 8-bit format.
+HWY_INLINE VI apply_key(VI w, int32_t key) {
+  const DI di;
+  return hn::IfThenZeroElse(hn::Eq(hn::And(w, hn::Set(di, 0xFFFFFF)), hn::Set(di, key)), w);
+}
+
+// RGBA8 (bytes R G B A) or BGRA8 words as RGBA floats, b * kInv255.
+template <bool kBgra>
+HWY_INLINE Rgba decode_rgba8(VI w) {
+  Rgba r;
+  const VF c0 = unorm_bits(w, 255, kInv255);
+  const VF c2 = unorm_bits(hn::ShiftRight<16>(w), 255, kInv255);
+  r.c[0] = kBgra ? c2 : c0;
+  r.c[1] = unorm_bits(hn::ShiftRight<8>(w), 255, kInv255);
+  r.c[2] = kBgra ? c0 : c2;
+  r.c[3] = unorm_bits(hn::ShiftRight<24>(w), 255, kInv255);
+  return r;
+}
+
+// NaN to 0, then within +-2^24 (every float there converts to an int32
+// exactly, and every index stays far from overflow).
+HWY_INLINE VF sanitize(VF x) {
+  const D d;
+  x = hn::IfThenZeroElse(hn::IsNaN(x), x);
+  return hn::Min(hn::Max(x, hn::Set(d, -16777216.0f)), hn::Set(d, 16777216.0f));
+}
+
+// Repeat and mirrored repeat: the coordinate within one period (exact).
+HWY_INLINE VF reduce(AddressMode m, VF u) {
+  const D d;
+  u = hn::IfThenZeroElse(hn::IsNaN(u), u);
+  if (m == AddressMode::kRepeat) return hn::Sub(u, hn::Floor(u));
+  if (m == AddressMode::kMirroredRepeat) {
+    return hn::Sub(u, hn::Mul(hn::Set(d, 2.0f), hn::Floor(hn::Mul(u, hn::Set(d, 0.5f)))));
+  }
+  return u;
+}
+
+// A texel index wrapped into [0, n) (types.hpp's AddressMode); *border
+// gets the lanes that read the border colour instead.
+HWY_INLINE VI wrap(AddressMode m, VI i, VI n, MI* border) {
+  const DI di;
+  const VI zero = hn::Zero(di), one = hn::Set(di, 1);
+  const VI last = hn::Sub(n, one);
+  switch (m) {
+    case AddressMode::kRepeat: {  // i in [-1, n] after reduce()
+      i = hn::IfThenElse(hn::Lt(i, zero), hn::Add(i, n), i);
+      i = hn::IfThenElse(hn::Lt(i, n), i, hn::Sub(i, n));
+      return hn::Min(hn::Max(i, zero), last);  // never needed for reduced input; keeps any lane inside
+    }
+    case AddressMode::kMirroredRepeat: {  // i in [-1, 2n]
+      const VI n2 = hn::Add(n, n);
+      i = hn::IfThenElse(hn::Lt(i, zero), hn::Add(i, n2), i);
+      i = hn::IfThenElse(hn::Lt(i, n2), i, hn::Sub(i, n2));
+      i = hn::IfThenElse(hn::Lt(i, n), i, hn::Sub(hn::Sub(n2, one), i));
+      return hn::Min(hn::Max(i, zero), last);
+    }
+    case AddressMode::kClampToBorder:
+      *border = hn::Or(*border, hn::Or(hn::Lt(i, zero), hn::Gt(i, last)));
+      return hn::Min(hn::Max(i, zero), last);
+    case AddressMode::kMirrorClampToEdge:
+      i = hn::IfThenElse(hn::Lt(i, zero), hn::Sub(hn::Set(di, -1), i), i);
+      return hn::Min(i, last);
+    case AddressMode::kClampToEdge:
+    default: return hn::Min(hn::Max(i, zero), last);
+  }
+}
+
+// One axis of a lookup on a level of n texels (nf = n as float): the
+// texel i0 of each lane and, with kPair, the next one i1 (for bilinear)
+// and frac, the weight of i1 before the caller masks it. half: 0.5 on the
+// lanes that filter linearly, 0 on the others. *border0 and *border1 as
+// wrap() gives them for i0 and i1.
+//
+// The general form reduces u to one period, scales, clamps, converts and
+// wraps. On a power-of-two n with repeat, lanes with |u * n| < 2^22 take
+// a shorter form: u * n is exact there, so floor(u * n - half) mod n is
+// the index, read from the float's low bits through the 1.5 * 2^23 bias,
+// and the fraction needs no reduction (whose u - floor(u) rounds for
+// small negative u). Which form a lane takes depends on that lane alone,
+// so results do not depend on the vector width.
+template <bool kPair>
+HWY_INLINE void axis(AddressMode m, bool pow2, VF u, VI n, VF nf, VF half, VI* i0, VI* i1, VF* frac, MI* border0,
+                     MI* border1) {
+  const D d;
+  const DI di;
+  const VI one = hn::Set(di, 1);
+  VI f0, f1;
+  VF ffrac;
+  MF fast = hn::FirstN(d, 0);
+  if (m == AddressMode::kRepeat && pow2) {
+    const VF x = hn::Mul(u, nf);
+    fast = hn::Lt(hn::Abs(x), hn::Set(d, 4194304.0f));  // false on NaN
+    const VF xs = hn::Sub(x, half);
+    const VF fx = hn::Floor(xs);
+    const VI bits = hn::BitCast(di, hn::Add(fx, hn::Set(d, 12582912.0f)));
+    const VI mask = hn::Sub(n, one);
+    f0 = hn::And(bits, mask);
+    if constexpr (kPair) {
+      f1 = hn::And(hn::Add(bits, one), mask);
+      ffrac = hn::Sub(xs, fx);
+    }
+    if (hn::AllTrue(d, fast)) {
+      *i0 = f0;
+      if constexpr (kPair) *i1 = f1, *frac = ffrac;
+      return;
+    }
+  }
+  const VF xs = hn::Sub(sanitize(hn::Mul(reduce(m, u), nf)), half);
+  const VF fx = hn::Floor(xs);
+  const VI i = hn::ConvertTo(di, fx);
+  *i0 = wrap(m, i, n, border0);
+  if constexpr (kPair) {
+    *i1 = wrap(m, hn::Add(i, one), n, border1);
+    *frac = hn::Sub(xs, fx);
+  }
+  if (!hn::AllFalse(d, fast)) {
+    const MI fi = hn::RebindMask(di, fast);
+    *i0 = hn::IfThenElse(fi, f0, *i0);
+    if constexpr (kPair) {
+      *i1 = hn::IfThenElse(fi, f1, *i1);
+      *frac = hn::IfThenElse(fast, ffrac, *frac);
+    }
+  }
+}
+
+// Lane l of a call is pixel (kLaneX[l], kLaneY[l]) of its vector's
+// rectangle of whole quads (contract.hpp's block layout), the same for
+// every width: one quad (SSE4), 4 x 2 (AVX2), 4 x 4 (AVX-512).
+HWY_ALIGN constexpr int32_t kLaneX[16] = {0, 1, 0, 1, 2, 3, 2, 3, 0, 1, 0, 1, 2, 3, 2, 3};
+HWY_ALIGN constexpr int32_t kLaneY[16] = {0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3};
+
+// Where the lanes' texels are the pixels' own pattern (one texel a pixel,
+// unrotated, on one level and layer: blits, full-screen passes, text and
+// sprites drawn 1:1), their 4-byte words are read as rows with plain loads
+// rather than a gather. False, reading nothing, otherwise. row: each
+// lane's row pitch in bytes.
+HWY_INLINE bool coherent_words(const uint8_t* base, VI level_off, VI row, VI i, VI j, VI* out) {
+  const DI di;
+  const int32_t i0 = hn::GetLane(i), j0 = hn::GetLane(j), o0 = hn::GetLane(level_off);
+  const VI lane_y = hn::Load(di, kLaneY);
+  const auto base_ok = hn::And(hn::Eq(i, hn::Add(hn::Set(di, i0), hn::Load(di, kLaneX))),
+                               hn::Eq(level_off, hn::Set(di, o0)));
+  // Rows run down the texture, or up it (v growing upwards, as OpenGL's
+  // texture coordinates usually do on screen).
+  int32_t dir = 1;
+  if (!hn::AllTrue(di, hn::And(base_ok, hn::Eq(j, hn::Add(hn::Set(di, j0), lane_y))))) {
+    if (!hn::AllTrue(di, hn::And(base_ok, hn::Eq(j, hn::Sub(hn::Set(di, j0), lane_y))))) return false;
+    dir = -1;
+  }
+  const int32_t stride = hn::GetLane(row);
+  const uint8_t* p = base + o0 + ptrdiff_t(j0) * stride + ptrdiff_t(i0) * 4;
+  const hn::Full128<int32_t> d4;
+  const hn::Full128<uint64_t> d64;
+  // Four texels of row y (SSE4 uses two: the rest is the next texels of
+  // the plane or its padding, read and dropped).
+  auto row_at = [&](int y) {
+    return hn::BitCast(d64, hn::LoadU(d4, reinterpret_cast<const int32_t*>(p + ptrdiff_t(dir * y) * stride)));
+  };
+  const auto r0 = row_at(0), r1 = row_at(1);
+  const auto q0 = hn::BitCast(d4, hn::InterleaveLower(d64, r0, r1));  // texels 0 1 of rows 0 1
+  // The lane count is the target's (Lanes is capped at 16 floats).
+#if HWY_TARGET <= HWY_AVX3
+  static_assert(hn::MaxLanes(DI()) == 16);
+  const auto r2 = row_at(2), r3 = row_at(3);
+  const hn::Half<DI> dh;
+  const auto lo = hn::Combine(dh, hn::BitCast(d4, hn::InterleaveUpper(d64, r0, r1)), q0);
+  const auto hi = hn::Combine(dh, hn::BitCast(d4, hn::InterleaveUpper(d64, r2, r3)),
+                              hn::BitCast(d4, hn::InterleaveLower(d64, r2, r3)));
+  *out = hn::Combine(di, hi, lo);
+#elif HWY_TARGET == HWY_AVX2
+  static_assert(hn::MaxLanes(DI()) == 8);
+  *out = hn::Combine(di, hn::BitCast(d4, hn::InterleaveUpper(d64, r0, r1)), q0);
+#else
+  static_assert(hn::MaxLanes(DI()) == 4);
+  *out = q0;
+#endif
+  return true;
+}
+
+// 8-bit RGBA texels (RGBA8, BGRA8) filtered in integers: 8-bit weights
+// (a * 256 rounded), each channel's bilinear sum exact in 32 bits, one
+// conversion to float at the end. Rounding the weights moves the result
+// by at most 255 / 512 of a step per axis, so it stays within one 8-bit
+// step of the exact filter. o00 ... o11: byte offsets from base.
+template <bool kBgra>
+HWY_INLINE Rgba bilinear_rgba8(const uint8_t* base, VI o00, VI o10, VI o01, VI o11, VF a, VF b, bool keyed,
+                               int32_t key) {
+  const D d;
+  const DI di;
+  const int32_t* ibase = reinterpret_cast<const int32_t*>(base);
+  VI w00 = hn::GatherOffset(di, ibase, o00), w10 = hn::GatherOffset(di, ibase, o10);
+  VI w01 = hn::GatherOffset(di, ibase, o01), w11 = hn::GatherOffset(di, ibase, o11);
+  if (keyed) {
+    w00 = apply_key(w00, key), w10 = apply_key(w10, key);
+    w01 = apply_key(w01, key), w11 = apply_key(w11, key);
+  }
+  const VI ia = hn::ConvertTo(di, hn::Round(hn::Mul(a, hn::Set(d, 256.0f))));
+  const VI ib = hn::ConvertTo(di, hn::Round(hn::Mul(b, hn::Set(d, 256.0f))));
+  const VI m = hn::Set(di, 255);
+  const VF scale = hn::Set(d, 1.0f / (255.0f * 65536.0f));
+  auto channel = [&](VI c00, VI c10, VI c01, VI c11) {
+    const VI top = hn::Add(hn::ShiftLeft<8>(c00), hn::Mul(hn::Sub(c10, c00), ia));
+    const VI bottom = hn::Add(hn::ShiftLeft<8>(c01), hn::Mul(hn::Sub(c11, c01), ia));
+    const VI v = hn::Add(hn::ShiftLeft<8>(top), hn::Mul(hn::Sub(bottom, top), ib));
+    return hn::Mul(hn::ConvertTo(d, v), scale);
+  };
+  Rgba r;
+  const VF c0 = channel(hn::And(w00, m), hn::And(w10, m), hn::And(w01, m), hn::And(w11, m));
+  r.c[1] = channel(hn::And(hn::ShiftRight<8>(w00), m), hn::And(hn::ShiftRight<8>(w10), m),
+                   hn::And(hn::ShiftRight<8>(w01), m), hn::And(hn::ShiftRight<8>(w11), m));
+  const VF c2 = channel(hn::And(hn::ShiftRight<16>(w00), m), hn::And(hn::ShiftRight<16>(w10), m),
+                        hn::And(hn::ShiftRight<16>(w01), m), hn::And(hn::ShiftRight<16>(w11), m));
+  r.c[3] = channel(hn::And(hn::ShiftRight<24>(w00), m), hn::And(hn::ShiftRight<24>(w10), m),
+                   hn::And(hn::ShiftRight<24>(w01), m), hn::And(hn::ShiftRight<24>(w11), m));
+  r.c[0] = kBgra ? c2 : c0;
+  r.c[2] = kBgra ? c0 : c2;
+  return r;
+}
+
+// The direct path: level 0 of a 2D texture of 8-bit RGBA words (RGBA8,
+// BGRA8 with kBgra), nearest or (kLinear) bilinear, any address mode but
+// the border. The operations and their order are sampler.cpp's
+// filter_at for that case, so the result is the kernel's to the bit.
+// texels: the count of texels read, as the kernels count them.
+template <bool kBgra, bool kLinear>
+HWY_INLINE Rgba sample_direct(const TextureBinding& t, AddressMode au, AddressMode av, VF u, VF v,
+                              uint64_t& texels) {
+  const D d;
+  const DI di;
+  const VI w = hn::Set(di, t.level_width[0]), h = hn::Set(di, t.level_height[0]);
+  const VI row = hn::ShiftLeft<2>(w);
+  const VI level_off = hn::Set(di, t.level_offset[0]);
+  const uint8_t* base = t.level[0].data;
+  const VF half = hn::Set(d, kLinear ? 0.5f : 0.0f);
+  const VF wf = hn::ConvertTo(d, w), hf = hn::ConvertTo(d, h);
+  auto tap = [&](VI i, VI j) {
+    VI words;
+    if (!coherent_words(base, level_off, row, i, j, &words)) {
+      const VI off = hn::Add(hn::Add(level_off, hn::Mul(j, row)), hn::ShiftLeft<2>(i));
+      words = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(base), off);
+    }
+    return decode_rgba8<kBgra>(words);
+  };
+  MI unused = hn::FirstN(di, 0);
+  VI ia, ib, ja, jb;
+  VF a, b;
+  axis<kLinear>(au, t.pow2, u, w, wf, half, &ia, &ib, &a, &unused, &unused);
+  axis<kLinear>(av, t.pow2, v, h, hf, half, &ja, &jb, &b, &unused, &unused);
+  if constexpr (!kLinear) {
+    texels += hn::Lanes(d);
+    return tap(ia, ja);
+  } else {
+    if (hn::AllTrue(d, hn::And(hn::Eq(a, hn::Zero(d)), hn::Eq(b, hn::Zero(d))))) {
+      texels += hn::Lanes(d);
+      return tap(ia, ja);
+    }
+    texels += 4 * hn::Lanes(d);
+    const VI ra = hn::Add(level_off, hn::Mul(ja, row)), rb = hn::Add(level_off, hn::Mul(jb, row));
+    const VI xa = hn::ShiftLeft<2>(ia), xb = hn::ShiftLeft<2>(ib);
+    return bilinear_rgba8<kBgra>(base, hn::Add(ra, xa), hn::Add(ra, xb), hn::Add(rb, xa), hn::Add(rb, xb), a, b,
+                                 false, 0);
+  }
+}
+
+}  // namespace tessera::detail::HWY_NAMESPACE::texel
+HWY_AFTER_NAMESPACE();
+
+#endif  // per-target guard
