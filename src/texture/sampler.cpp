@@ -376,9 +376,20 @@ Rgba filter_level(Ctx& c, VF u, VF v, VI level, bool uniform, int32_t level0, VI
     return filter_at<F>(c, u, v, hn::Set(di, c.width[level0]), hn::Set(di, c.height[level0]), off, lin,
                         !hn::AllFalse(D(), lin), ref);
   }
-  const VI off = hn::Add(hn::GatherIndex(di, c.offset, level), layer_off);
-  return filter_at<F>(c, u, v, hn::GatherIndex(di, c.width, level), hn::GatherIndex(di, c.height, level), off, lin,
-                      !hn::AllFalse(D(), lin), ref);
+  // The level tables have 16 entries: where a vector holds 16 lanes, one
+  // in-register permute reads a table (a gather costs several times more).
+  VI w, h, off;
+  if constexpr (hn::MaxLanes(di) == 16) {
+    const auto idx = hn::IndicesFromVec(di, level);
+    w = hn::TableLookupLanes(hn::Load(di, c.width), idx);
+    h = hn::TableLookupLanes(hn::Load(di, c.height), idx);
+    off = hn::TableLookupLanes(hn::Load(di, c.offset), idx);
+  } else {
+    w = hn::GatherIndex(di, c.width, level);
+    h = hn::GatherIndex(di, c.height, level);
+    off = hn::GatherIndex(di, c.offset, level);
+  }
+  return filter_at<F>(c, u, v, w, h, hn::Add(off, layer_off), lin, !hn::AllFalse(D(), lin), ref);
 }
 
 // Which levels and filters each lane uses at level of detail lambda.
@@ -397,7 +408,7 @@ struct LevelChoice {
     lo_uniform = hn::AllTrue(di, hn::Eq(lo, hn::Set(di, lo0)));
   }
 };
-LevelChoice choose_levels(const Ctx& c, VF lambda) {
+HWY_INLINE LevelChoice choose_levels(const Ctx& c, VF lambda) {
   const D d;
   const DI di;
   const SamplerDesc& s = *c.s;
@@ -432,7 +443,7 @@ LevelChoice choose_levels(const Ctx& c, VF lambda) {
 // The level(s) around lambda at (u, v): one level, or (1 - delta) of the
 // upper plus delta of the lower.
 template <Format F>
-Rgba filter_mips(Ctx& c, VF u, VF v, VI layer_off, const LevelChoice& ch, VF ref) {
+HWY_INLINE Rgba filter_mips(Ctx& c, VF u, VF v, VI layer_off, const LevelChoice& ch, VF ref) {
   Rgba r = filter_level<F>(c, u, v, ch.hi, ch.hi_uniform, ch.hi0, layer_off, ch.lin, ref);
   if (!ch.blend) return r;
   const D d;
@@ -488,7 +499,7 @@ Footprint footprint(const Ctx& c, VF dudx, VF dvdx, VF dudy, VF dvdy) {
 
 // lambda' = lambda + clamp(sampler bias + shader bias, -16, 16), then
 // clamped to [min_lod, max_lod]; NaN becomes min_lod.
-VF finish_lambda(const SamplerDesc& s, VF lambda, VF shader_bias) {
+HWY_INLINE VF finish_lambda(const SamplerDesc& s, VF lambda, VF shader_bias) {
   const D d;
   const VF bias = hn::Min(hn::Max(hn::Add(hn::Set(d, s.lod_bias), shader_bias), hn::Set(d, -16.0f)),
                           hn::Set(d, 16.0f));

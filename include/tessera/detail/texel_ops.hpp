@@ -221,6 +221,30 @@ HWY_INLINE bool coherent_words(const uint8_t* base, VI level_off, VI row, VI i, 
   return true;
 }
 
+// The 4-byte words at byte offsets o0 and o1 from base. Where every o1 is
+// o0 + 4 (the texel and its right neighbour, the common case of bilinear
+// filtering), each pair is one 8-byte element of a half-width gather:
+// half the loads. The plane's padding (kTexelPadding) covers the last
+// texel's pair.
+HWY_INLINE void gather_pair(const uint8_t* base, VI o0, VI o1, VI* w0, VI* w1) {
+  const DI di;
+  const int32_t* ibase = reinterpret_cast<const int32_t*>(base);
+  if constexpr (hn::MaxLanes(di) >= 8) {
+    if (hn::AllTrue(di, hn::Eq(o1, hn::Add(o0, hn::Set(di, 4))))) {
+      const hn::Half<DI> dh;
+      const hn::Repartition<int64_t, DI> d64;  // a pair per element
+      const int64_t* qbase = reinterpret_cast<const int64_t*>(base);
+      const VI lo = hn::BitCast(di, hn::GatherOffset(d64, qbase, hn::PromoteTo(d64, hn::LowerHalf(dh, o0))));
+      const VI hi = hn::BitCast(di, hn::GatherOffset(d64, qbase, hn::PromoteTo(d64, hn::UpperHalf(dh, o0))));
+      *w0 = hn::ConcatEven(di, hi, lo);
+      *w1 = hn::ConcatOdd(di, hi, lo);
+      return;
+    }
+  }
+  *w0 = hn::GatherOffset(di, ibase, o0);
+  *w1 = hn::GatherOffset(di, ibase, o1);
+}
+
 // 8-bit RGBA texels (RGBA8, BGRA8) filtered in integers: 8-bit weights
 // (a * 256 rounded), each channel's bilinear sum exact in 32 bits, one
 // conversion to float at the end. Rounding the weights moves the result
@@ -231,9 +255,9 @@ HWY_INLINE Rgba bilinear_rgba8(const uint8_t* base, VI o00, VI o10, VI o01, VI o
                                int32_t key) {
   const D d;
   const DI di;
-  const int32_t* ibase = reinterpret_cast<const int32_t*>(base);
-  VI w00 = hn::GatherOffset(di, ibase, o00), w10 = hn::GatherOffset(di, ibase, o10);
-  VI w01 = hn::GatherOffset(di, ibase, o01), w11 = hn::GatherOffset(di, ibase, o11);
+  VI w00, w10, w01, w11;
+  gather_pair(base, o00, o10, &w00, &w10);
+  gather_pair(base, o01, o11, &w01, &w11);
   if (keyed) {
     w00 = apply_key(w00, key), w10 = apply_key(w10, key);
     w01 = apply_key(w01, key), w11 = apply_key(w11, key);
