@@ -51,6 +51,11 @@ struct ShaderFeatures {
   bool writes_depth = false;        // FragmentOut::depth replaces the interpolated depth
   bool discards = false;            // FragmentOut::discard is read
   bool writes_sample_mask = false;  // FragmentOut::sample_mask is read
+  // Compile only the fragment kernels that apply fixed-function state
+  // (blending, alpha test, stencil, fog...) and run them for every draw:
+  // half the code and build time of the shader, at some fill rate on draws
+  // that use none of that state. For shaders many and cheap, as in tests.
+  bool one_kernel_per_layout = false;
 };
 
 namespace detail {
@@ -1140,7 +1145,7 @@ inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE:
     v = hn::Min(hn::Max(v, hn::Zero(d)), hn::Set(d, 1.0f));
 #endif
     v = hn::Add(hn::Mul(v, hn::Set(d, 255.0f)), hn::Set(d, 0.5f));
-    return hn::ConvertTo(di, v);
+    return texel::to_int_in_range(di, v);  // in [0.5, 255.5]
   };
   if constexpr (CL == ColorLayout::kRGBA32F) {
     // index = block * 16 + step; the block's planes start at block * 64.
@@ -1369,7 +1374,9 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
     }
   } else {
     // As store_color: clamp (NaN to 0), scale by 255, add 0.5, truncate.
-    auto to_u8 = [&](V x) { return hn::ConvertTo(di, hn::Add(hn::Mul(clamp01(x), hn::Set(d, 255.0f)), hn::Set(d, 0.5f))); };
+    auto to_u8 = [&](V x) {
+      return texel::to_int_in_range(di, hn::Add(hn::Mul(clamp01(x), hn::Set(d, 255.0f)), hn::Set(d, 0.5f)));
+    };
     const auto lanes_live = hn::RebindMask(di, live);
     if constexpr (CL == ColorLayout::kRGBA8) {
       hn::Vec<decltype(di)> q[4];
@@ -1459,7 +1466,8 @@ HWY_INLINE void blend_fast_rgba8(void* plane, size_t index, const tessera::HWY_N
     const V y = dst_one ? dv : hn::Mul(dv, inv_a);
     // Finite inputs in [0, 1]: the sum is never NaN.
     const V r = hn::Min(hn::Max(hn::Add(x, y), zero), one);
-    packed = hn::Or(packed, place(c, hn::ConvertTo(di, hn::Add(hn::Mul(r, hn::Set(d, 255.0f)), hn::Set(d, 0.5f)))));
+    packed = hn::Or(packed,
+                    place(c, texel::to_int_in_range(di, hn::Add(hn::Mul(r, hn::Set(d, 255.0f)), hn::Set(d, 0.5f)))));
   }
   hn::StoreU(hn::IfThenElse(hn::RebindMask(di, live), packed, old), di, p);
 }
@@ -1936,7 +1944,7 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
         const auto key_b = hn::Set(di, int32_t(st.chroma_key.key[2]));
         auto q = [&](const Float<Lanes>& x) {  // as store_color rounds
           auto v = hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(x.v), x.v), hn::Zero(d)), hn::Set(d, 1.0f));
-          return hn::ConvertTo(di, hn::Add(hn::Mul(v, hn::Set(d, 255.0f)), hn::Set(d, 0.5f)));
+          return texel::to_int_in_range(di, hn::Add(hn::Mul(v, hn::Set(d, 255.0f)), hn::Set(d, 0.5f)));
         };
         const auto keyed = hn::RebindMask(
             d, hn::And(hn::And(hn::Eq(q(out.color[0].x), key_r), hn::Eq(q(out.color[0].y), key_g)),
@@ -2081,15 +2089,6 @@ TargetKernels make_kernels(int64_t target) {
                  C2 = size_t(ColorLayout::kRGBA32F);
   constexpr auto Z0 = size_t(DepthLayout::kNone), Z1 = size_t(DepthLayout::kD32F),
                  Z2 = size_t(DepthLayout::kD24S8);
-  k.fragment[C0][Z0] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kNone, false>;
-  k.fragment[C0][Z1] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD32F, false>;
-  k.fragment[C0][Z2] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD24S8, false>;
-  k.fragment[C1][Z0] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kNone, false>;
-  k.fragment[C1][Z1] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD32F, false>;
-  k.fragment[C1][Z2] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD24S8, false>;
-  k.fragment[C2][Z0] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kNone, false>;
-  k.fragment[C2][Z1] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD32F, false>;
-  k.fragment[C2][Z2] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD24S8, false>;
   k.fragment_ff[C0][Z0] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kNone, true>;
   k.fragment_ff[C0][Z1] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD32F, true>;
   k.fragment_ff[C0][Z2] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD24S8, true>;
@@ -2099,6 +2098,20 @@ TargetKernels make_kernels(int64_t target) {
   k.fragment_ff[C2][Z0] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kNone, true>;
   k.fragment_ff[C2][Z1] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD32F, true>;
   k.fragment_ff[C2][Z2] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD24S8, true>;
+  if constexpr (features_of<S>().one_kernel_per_layout) {
+    for (size_t c = 0; c < size_t(ColorLayout::kCount); ++c)
+      for (size_t z = 0; z < size_t(DepthLayout::kCount); ++z) k.fragment[c][z] = k.fragment_ff[c][z];
+  } else {
+    k.fragment[C0][Z0] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kNone, false>;
+    k.fragment[C0][Z1] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD32F, false>;
+    k.fragment[C0][Z2] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD24S8, false>;
+    k.fragment[C1][Z0] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kNone, false>;
+    k.fragment[C1][Z1] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD32F, false>;
+    k.fragment[C1][Z2] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD24S8, false>;
+    k.fragment[C2][Z0] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kNone, false>;
+    k.fragment[C2][Z1] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD32F, false>;
+    k.fragment[C2][Z2] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD24S8, false>;
+  }
   return k;
 }
 

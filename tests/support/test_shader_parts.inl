@@ -10,6 +10,7 @@ struct PosColor {
 
 template <template <class> class Qualifier>
 struct ColorShader {
+  static constexpr ShaderFeatures kFeatures{.one_kernel_per_layout = true};
   using Uniforms = TestUniforms;
   template <class D>
   using Attributes = PosColor<D>;

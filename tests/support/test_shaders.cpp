@@ -22,7 +22,7 @@ using NoPerspColor = ColorShader<NoPerspective>;
 
 struct Probe {
   using Uniforms = TestUniforms;
-  static constexpr ShaderFeatures kFeatures{.color_outputs = 3};
+  static constexpr ShaderFeatures kFeatures{.color_outputs = 3, .one_kernel_per_layout = true};
   template <class D>
   using Attributes = PosColor<D>;
   template <class D>
@@ -50,6 +50,7 @@ struct Probe {
 
 // The vertex half the single-output shaders below share: colour through.
 struct PassColor {
+  static constexpr ShaderFeatures kFeatures{.one_kernel_per_layout = true};
   using Uniforms = TestUniforms;
   template <class D>
   using Attributes = PosColor<D>;
@@ -75,7 +76,7 @@ struct Derivs : PassColor {
 };
 
 struct Discard : PassColor {
-  static constexpr ShaderFeatures kFeatures{.discards = true};
+  static constexpr ShaderFeatures kFeatures{.discards = true, .one_kernel_per_layout = true};
   template <class D>
   static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms& u) {
     FragmentOut<D> out;
@@ -86,7 +87,7 @@ struct Discard : PassColor {
 };
 
 struct DepthOut : PassColor {
-  static constexpr ShaderFeatures kFeatures{.writes_depth = true};
+  static constexpr ShaderFeatures kFeatures{.writes_depth = true, .one_kernel_per_layout = true};
   template <class D>
   static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
     FragmentOut<D> out;
@@ -97,7 +98,7 @@ struct DepthOut : PassColor {
 };
 
 struct SampleMask : PassColor {
-  static constexpr ShaderFeatures kFeatures{.writes_sample_mask = true};
+  static constexpr ShaderFeatures kFeatures{.writes_sample_mask = true, .one_kernel_per_layout = true};
   template <class D>
   static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms& u) {
     FragmentOut<D> out;

@@ -14,6 +14,7 @@ using namespace tessera::HWY_NAMESPACE;
 #include "support/test_shader_parts.inl"
 
 struct Instanced {
+  static constexpr ShaderFeatures kFeatures{.one_kernel_per_layout = true};
   using Uniforms = TestUniforms;
   template <class D>
   struct Attributes {
@@ -39,7 +40,7 @@ struct Instanced {
 };
 
 struct Funcs : ColorShader<NoPerspective> {
-  static constexpr ShaderFeatures kFeatures{.color_outputs = 3};
+  static constexpr ShaderFeatures kFeatures{.color_outputs = 3, .one_kernel_per_layout = true};
   template <class D>
   static FragmentOut<D, 3> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
     FragmentOut<D, 3> out;
@@ -52,6 +53,7 @@ struct Funcs : ColorShader<NoPerspective> {
 };
 
 struct Solid {
+  static constexpr ShaderFeatures kFeatures{.one_kernel_per_layout = true};
   using Uniforms = TestUniforms;
   template <class D>
   struct Attributes {
@@ -84,7 +86,7 @@ struct PosTwoColors {
 };
 struct DualColor {
   using Uniforms = TestUniforms;
-  static constexpr ShaderFeatures kFeatures{.color_outputs = 2};
+  static constexpr ShaderFeatures kFeatures{.color_outputs = 2, .one_kernel_per_layout = true};
   template <class D>
   using Attributes = PosTwoColors<D>;
   template <class D>
@@ -110,7 +112,7 @@ struct DualColor {
 // Multisampling probes.
 struct CentroidProbe {
   using Uniforms = TestUniforms;
-  static constexpr ShaderFeatures kFeatures{.color_outputs = 2};
+  static constexpr ShaderFeatures kFeatures{.color_outputs = 2, .one_kernel_per_layout = true};
   template <class D>
   using Attributes = PosColor<D>;
   template <class D>
@@ -143,7 +145,7 @@ struct FragCoord : Solid {
 };
 
 struct SampleBits : Solid {
-  static constexpr ShaderFeatures kFeatures{.writes_sample_mask = true};
+  static constexpr ShaderFeatures kFeatures{.writes_sample_mask = true, .one_kernel_per_layout = true};
   template <class D>
   static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>&, const Uniforms& u) {
     FragmentOut<D> out;
@@ -157,7 +159,7 @@ struct SampleBits : Solid {
 // another's output shows it.
 struct EightColor {
   using Uniforms = TestUniforms;
-  static constexpr ShaderFeatures kFeatures{.color_outputs = 8};
+  static constexpr ShaderFeatures kFeatures{.color_outputs = 8, .one_kernel_per_layout = true};
   template <class D>
   using Attributes = PosColor<D>;
   template <class D>

@@ -34,6 +34,23 @@ struct Rgba {
   VF c[4];
 };
 
+// Truncation to int32 of floats known to lie within its range (no NaN):
+// the bare hardware conversion on x86, without the fix-up ConvertTo adds
+// for out-of-range lanes. The same result as ConvertTo on such input.
+template <class DIn, class V>
+HWY_INLINE hn::Vec<DIn> to_int_in_range(DIn di, V v) {
+#if HWY_ARCH_X86 && HWY_TARGET != HWY_EMU128 && HWY_TARGET != HWY_SCALAR
+#if HWY_TARGET <= HWY_AVX3
+  if constexpr (hn::MaxLanes(di) == 16) return hn::Vec<DIn>{_mm512_cvttps_epi32(v.raw)};
+#endif
+#if HWY_TARGET <= HWY_AVX2
+  if constexpr (hn::MaxLanes(di) == 8) return hn::Vec<DIn>{_mm256_cvttps_epi32(v.raw)};
+#endif
+  if constexpr (hn::MaxLanes(di) <= 4) return hn::Vec<DIn>{_mm_cvttps_epi32(v.raw)};
+#endif
+  return hn::ConvertTo(di, v);
+}
+
 HWY_INLINE VF unorm_bits(VI w, int32_t mask, float scale) {
   const D d;
   const DI di;
@@ -151,7 +168,7 @@ HWY_INLINE void axis(AddressMode m, bool pow2, VF u, VI n, VF nf, VF half, VI* i
   }
   const VF xs = hn::Sub(sanitize(hn::Mul(reduce(m, u), nf)), half);
   const VF fx = hn::Floor(xs);
-  const VI i = hn::ConvertTo(di, fx);
+  const VI i = to_int_in_range(di, fx);  // within +-(2^24 + 1)
   *i0 = wrap(m, i, n, border0);
   if constexpr (kPair) {
     *i1 = wrap(m, hn::Add(i, one), n, border1);
@@ -262,8 +279,8 @@ HWY_INLINE Rgba bilinear_rgba8(const uint8_t* base, VI o00, VI o10, VI o01, VI o
     w00 = apply_key(w00, key), w10 = apply_key(w10, key);
     w01 = apply_key(w01, key), w11 = apply_key(w11, key);
   }
-  const VI ia = hn::ConvertTo(di, hn::Round(hn::Mul(a, hn::Set(d, 256.0f))));
-  const VI ib = hn::ConvertTo(di, hn::Round(hn::Mul(b, hn::Set(d, 256.0f))));
+  const VI ia = to_int_in_range(di, hn::Round(hn::Mul(a, hn::Set(d, 256.0f))));  // a, b in [0, 1]
+  const VI ib = to_int_in_range(di, hn::Round(hn::Mul(b, hn::Set(d, 256.0f))));
   const VI m = hn::Set(di, 255);
   const VF scale = hn::Set(d, 1.0f / (255.0f * 65536.0f));
   auto channel = [&](VI c00, VI c10, VI c01, VI c11) {
