@@ -9,8 +9,8 @@ if(NOT TARGET tessera_scenes)
   return()
 endif()
 
-add_executable(tessera_micro micro_stages.cpp)
+add_executable(tessera_micro micro_stages.cpp micro_texel_order.cpp)
 # src/ for the stages' headers.
-target_include_directories(tessera_micro PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(tessera_micro PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tessera_micro PRIVATE tessera tessera_scenes benchmark::benchmark tessera_image_flags
   tessera_warnings)

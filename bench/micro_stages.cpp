@@ -3,7 +3,8 @@
 // fragment shading, each called directly on a fixed batch shaped like the
 // reference scenes' work, and a whole small frame through the Device. Each
 // group has a do-nothing baseline: the same loop over the same input with an
-// empty body, so the harness's own cost is visible. Run by hand
+// empty body, so the harness's own cost is visible. texel_order compares
+// linear and tiled texel storage (micro_texel_order.cpp). Run by hand
 // (tessera_micro), never by ctest; whole scenes are `tessera bench`'s job.
 #include <benchmark/benchmark.h>
 
@@ -27,6 +28,7 @@
 #include "tessera/program.hpp"
 
 #include "bench_shaders.hpp"
+#include "micro_texel_order.hpp"
 
 // The benchmark scenes' shader (apps/tessera/bench_shaders.cpp): attributes
 // {Vec3 pos, Vec4 color}, uniforms the mvp, colour interpolated.
@@ -697,6 +699,18 @@ void BM_Frame(benchmark::State& state, FrameScene (*make)(), int64_t target) {
   state.SetLabel(scene.unit);
 }
 
+// ---- Texel order ------------------------------------------------------------------
+
+// micro_texel_order.cpp: a frame of nearest reads, linear against 4 x 4
+// tiles, at `scale` texels a pixel along a floor turned by half a radian.
+void BM_TexelOrder(benchmark::State& state, bool tiled, float scale, int32_t size) {
+  std::vector<uint32_t> texels(size_t(size) * size);
+  for (size_t i = 0; i < texels.size(); ++i) texels[i] = uint32_t(i * 2654435761u);
+  const float c = 0.87758256f * scale, s = 0.47942554f * scale;  // cos, sin of 0.5
+  for (auto _ : state) benchmark::DoNotOptimize(tessera::bench::read_frame(texels.data(), size, tiled, c, s));
+  state.counters["texels/s"] = benchmark::Counter(1920.0 * 1080.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 // ---- Registration -------------------------------------------------------------
 
 void register_all() {
@@ -754,6 +768,14 @@ void register_all() {
     RegisterBenchmark(("frame/fill_8_quads/" + target_name(t)).c_str(), BM_Frame, fill_frame, t);
   }
   RegisterBenchmark("frame/baseline_empty", BM_Frame, empty_frame, ts.front());
+
+  for (int32_t size : {256, 2048})
+    for (float scale : {1.0f, 2.0f, 4.0f, 8.0f})
+      for (bool tiled : {false, true})
+        RegisterBenchmark(("texel_order/" + std::string(tiled ? "tiled4x4" : "linear") + "/" +
+                           std::to_string(int(scale)) + "_per_pixel/" + std::to_string(size))
+                              .c_str(),
+                          BM_TexelOrder, tiled, scale, size);
 }
 
 }  // namespace
