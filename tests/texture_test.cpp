@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <optional>
 #include <set>
@@ -991,9 +992,12 @@ TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
        .min_filter = Filter::kLinear,
        .mipmap_mode = MipmapMode::kLinear,
        .max_anisotropy = 16.0f},
+      // Without mipmaps: shader.hpp's inline path (SamplerBinding::direct).
+      {.mag_filter = Filter::kNearest, .min_filter = Filter::kNearest, .mipmap_mode = MipmapMode::kNone},
+      {.mag_filter = Filter::kLinear, .min_filter = Filter::kLinear, .mipmap_mode = MipmapMode::kNone},
   };
 
-  // Both samplers' images from one device configuration; empty on an error.
+  // Every sampler's image from one device configuration; empty on an error.
   auto render_on = [&](SimdTarget simd, uint32_t threads) -> std::vector<Bytes> {
     auto created = Device::create({.threads = threads, .simd = simd});
     if (!created) {
@@ -1034,27 +1038,30 @@ TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
   const std::vector<SimdTarget> targets = runnable_targets();
   ASSERT_FALSE(targets.empty());
   const std::vector<Bytes> reference = render_on(targets[0], 1);
-  ASSERT_EQ(reference.size(), 2u);
+  ASSERT_EQ(reference.size(), std::size(samplers));
   // The floor fills the lower part of the frame with many distinct colours
   // (a blank or flat image would match itself trivially).
-  for (const Bytes& image : reference) {
+  // Nearest gives only the crate's own colours, a few dozen.
+  for (size_t k = 0; k < reference.size(); ++k) {
     std::set<uint32_t> colors;
-    for (size_t i = 0; i < image.size(); i += 4) {
+    for (size_t i = 0; i < reference[k].size(); i += 4) {
       uint32_t c;
-      std::memcpy(&c, image.data() + i, 4);
+      std::memcpy(&c, reference[k].data() + i, 4);
       colors.insert(c);
     }
-    EXPECT_GT(colors.size(), 100u);
+    EXPECT_GT(colors.size(), k == 2 ? 20u : 100u) << k;
   }
   EXPECT_NE(reference[0], reference[1]) << "anisotropic filtering changed nothing";
   for (SimdTarget simd : targets) {
     for (uint32_t threads : {1u, 2u}) {
       const std::vector<Bytes> images = render_on(simd, threads);
-      ASSERT_EQ(images.size(), 2u);
-      for (size_t k = 0; k < 2; ++k) {
+      ASSERT_EQ(images.size(), std::size(samplers));
+      static constexpr const char* kNames[] = {"trilinear", "aniso16", "nearest", "bilinear"};
+      static_assert(std::size(kNames) == std::size(samplers));
+      for (size_t k = 0; k < images.size(); ++k) {
         const auto diff = std::mismatch(images[k].begin(), images[k].end(), reference[k].begin());
         EXPECT_TRUE(diff.first == images[k].end())
-            << to_string(simd) << ", " << threads << " threads, " << (k == 0 ? "trilinear" : "aniso16")
+            << to_string(simd) << ", " << threads << " threads, " << kNames[k]
             << ": first difference at pixel " << (diff.first - images[k].begin()) / 4;
       }
     }

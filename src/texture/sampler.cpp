@@ -299,11 +299,9 @@ HWY_INLINE Rgba tap(Ctx& c, VI level_off, VI row, VI i, VI j, MI border, VF ref)
   return r;
 }
 
-// The filtered value at (u, v) of each lane's level: nearest where `lin`
-// is false, bilinear where it is true. layer_off: each lane's layer, in
-// bytes. `uniform`: every lane's level is `level0`, read without gathers.
-// filter_at is the body: each lane's level size (w, h) and byte offset
-// given; any_linear: some lane of lin is set.
+// The filtered value at (u, v) on levels of size (w, h) per lane at byte
+// offsets level_off: nearest where `lin` is false, bilinear where it is
+// true. any_linear: some lane of lin is set.
 template <Format F>
 HWY_INLINE Rgba filter_at(Ctx& c, VF u, VF v, VI w, VI h, VI level_off, MF lin, bool any_linear, VF ref) {
   const D d;
@@ -347,8 +345,9 @@ HWY_INLINE Rgba filter_at(Ctx& c, VF u, VF v, VI w, VI h, VI level_off, MF lin, 
       const VI bpp = hn::Set(di, kBpp<F>);
       const VI ra = hn::Add(level_off, hn::Mul(ja, row)), rb = hn::Add(level_off, hn::Mul(jb, row));
       const VI xa = hn::Mul(ia, bpp), xb = hn::Mul(ib, bpp);
-      return texel::bilinear_rgba8<F == Format::kBGRA8_UNORM>(c.base, hn::Add(ra, xa), hn::Add(ra, xb), hn::Add(rb, xa), hn::Add(rb, xb), a, b,
-                               c.keyed, c.key);
+      return texel::bilinear_rgba8<F == Format::kBGRA8_UNORM>(c.base, hn::Add(ra, xa), hn::Add(ra, xb),
+                                                              hn::Add(rb, xa), hn::Add(rb, xb), a, b, c.keyed,
+                                                              c.key);
     }
   }
   const Rgba t00 = tap<F>(c, level_off, row, ia, ja, hn::Or(bi0, bj0), ref);
@@ -368,6 +367,8 @@ HWY_INLINE Rgba filter_at(Ctx& c, VF u, VF v, VI w, VI h, VI level_off, MF lin, 
   for (int k = 0; k < 4; ++k) r.c[k] = hn::IfThenElse(lin, r.c[k], t00.c[k]);
   return r;
 }
+// filter_at on each lane's level. layer_off: each lane's layer, in bytes.
+// `uniform`: every lane's level is `level0`, read without a table lookup.
 template <Format F>
 Rgba filter_level(Ctx& c, VF u, VF v, VI level, bool uniform, int32_t level0, VI layer_off, MF lin, VF ref) {
   const DI di;
