@@ -29,17 +29,34 @@ void add_quad(std::vector<Vertex>* out, const Vertex corners[4]) {
   for (int i : {0, 1, 2, 0, 2, 3}) out->push_back(corners[i]);
 }
 
+// A scene's kWidth x kHeight RGBA8 target, a D32F depth target where it
+// tests depth, and the pass that clears both (SCENES.md's common rules).
+struct FrameTargets {
+  Texture color{}, depth{};
+
+  Status create(Device& device, bool with_depth) {
+    auto c = device.create_texture({.width = kWidth, .height = kHeight, .format = Format::kRGBA8_UNORM});
+    if (!c) return c.error();
+    color = *c;
+    if (with_depth) {
+      auto d = device.create_texture({.width = kWidth, .height = kHeight, .format = Format::kD32_FLOAT});
+      if (!d) return d.error();
+      depth = *d;
+    }
+    return {};
+  }
+  PassDesc clearing_pass() const {
+    PassDesc pass;
+    pass.color[0] = {.texture = color, .clear = true, .clear_color = {0, 0, 0, 1}};
+    if (depth.valid()) pass.depth = {.texture = depth, .clear = true, .clear_depth = 1.0f};
+    return pass;
+  }
+};
+
 class GeometryScene : public BenchScene {
  public:
   Status prepare(Device& device) override {
-    auto c = device.create_texture({.width = kWidth, .height = kHeight, .format = Format::kRGBA8_UNORM});
-    if (!c) return c.error();
-    color_ = *c;
-    if (depth_test_) {
-      auto d = device.create_texture({.width = kWidth, .height = kHeight, .format = Format::kD32_FLOAT});
-      if (!d) return d.error();
-      depth_ = *d;
-    }
+    if (Status s = targets_.create(device, depth_test_); !s) return s;
     auto vb = device.create_buffer({std::as_bytes(std::span(vertices_))});
     if (!vb) return vb.error();
     vb_ = *vb;
@@ -55,10 +72,7 @@ class GeometryScene : public BenchScene {
   }
 
   Status frame(Device& device) override {
-    PassDesc pass;
-    pass.color[0] = {.texture = color_, .clear = true, .clear_color = {0, 0, 0, 1}};
-    if (depth_test_) pass.depth = {.texture = depth_, .clear = true, .clear_depth = 1.0f};
-    if (Status s = device.begin_pass(pass); !s) return s;
+    if (Status s = device.begin_pass(targets_.clearing_pass()); !s) return s;
     DrawDesc d;
     d.vertex_buffers[0] = {vb_, 0};
     if (!indices_.empty()) {
@@ -73,7 +87,7 @@ class GeometryScene : public BenchScene {
     return device.end_pass();
   }
 
-  Texture color() const override { return color_; }
+  Texture color() const override { return targets_.color; }
 
  protected:
   std::vector<Vertex> vertices_;
@@ -83,7 +97,7 @@ class GeometryScene : public BenchScene {
   bool depth_test_ = false;
 
  private:
-  Texture color_{}, depth_{};
+  FrameTargets targets_;
   Buffer vb_{}, ib_{};
   Pipeline pipe_{};
 };
@@ -195,14 +209,7 @@ struct TexVertex {
 class TexturedScene : public BenchScene {
  public:
   Status prepare(Device& device) override {
-    auto c = device.create_texture({.width = kWidth, .height = kHeight, .format = Format::kRGBA8_UNORM});
-    if (!c) return c.error();
-    color_ = *c;
-    if (pipeline_.depth.test) {
-      auto d = device.create_texture({.width = kWidth, .height = kHeight, .format = Format::kD32_FLOAT});
-      if (!d) return d.error();
-      depth_ = *d;
-    }
+    if (Status s = targets_.create(device, pipeline_.depth.test); !s) return s;
     auto t = make_crate(device, sampler_.mipmap_mode != MipmapMode::kNone);
     if (!t) return t.error();
     texture_ = *t;
@@ -222,10 +229,7 @@ class TexturedScene : public BenchScene {
   }
 
   Status frame(Device& device) override {
-    PassDesc pass;
-    pass.color[0] = {.texture = color_, .clear = true, .clear_color = {0, 0, 0, 1}};
-    if (pipeline_.depth.test) pass.depth = {.texture = depth_, .clear = true, .clear_depth = 1.0f};
-    if (Status s = device.begin_pass(pass); !s) return s;
+    if (Status s = device.begin_pass(targets_.clearing_pass()); !s) return s;
     DrawDesc d;
     d.vertex_buffers[0] = {vb_, 0};
     d.index_buffer = ib_;
@@ -238,7 +242,7 @@ class TexturedScene : public BenchScene {
     return device.end_pass();
   }
 
-  Texture color() const override { return color_; }
+  Texture color() const override { return targets_.color; }
 
  protected:
   void add_vertex(const TexVertex& v) { vertices_.push_back(v); }
@@ -249,7 +253,8 @@ class TexturedScene : public BenchScene {
   BenchUniforms uniforms_;
 
  private:
-  Texture color_{}, depth_{}, texture_{};
+  FrameTargets targets_;
+  Texture texture_{};
   Sampler sampler_handle_{};
   Buffer vb_{}, ib_{};
   Pipeline pipe_{};
