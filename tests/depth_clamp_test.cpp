@@ -84,8 +84,7 @@ TEST(DepthClamp, ClampsToANarrowViewportRange) {
 TEST(DepthClamp, ExtremeDepthIsDeterministicOnEveryTarget) {
   const auto v = quad(-3e38f, 3e38f);
   std::vector<float> first;
-  for (SimdTarget s : {SimdTarget::kAVX512, SimdTarget::kAVX2, SimdTarget::kSSE4, SimdTarget::kNEON}) {
-    if (!Device::create({.threads = 1, .simd = s})) continue;
+  for (SimdTarget s : device_targets()) {
     SCOPED_TRACE(to_string(s));
     const Out o = draw(v, true, 0, 1, s);
     for (float z : o.depth) ASSERT_TRUE(z >= 0.0f && z <= 1.0f) << z;

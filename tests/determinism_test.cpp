@@ -13,12 +13,6 @@
 namespace tessera::test {
 namespace {
 
-std::vector<SimdTarget> runnable_targets() {
-  std::vector<SimdTarget> out;
-  for (SimdTarget t : {SimdTarget::kAVX512, SimdTarget::kAVX2, SimdTarget::kSSE4, SimdTarget::kNEON})
-    if (Device::create({.threads = 1, .simd = t})) out.push_back(t);
-  return out;
-}
 
 struct Config {
   uint32_t threads;
@@ -33,7 +27,7 @@ struct Config {
 
 std::vector<Config> configs() {
   std::vector<Config> out;
-  for (SimdTarget s : runnable_targets())
+  for (SimdTarget s : device_targets())
     for (uint32_t threads : {1u, 2u, 3u, 8u})
       for (uint32_t tile : {16u, 32u, 48u, 64u, 128u}) out.push_back({threads, tile, s});
   return out;

@@ -33,12 +33,6 @@ T must(Result<T> r) {
   return r.ok() ? *r : T{};
 }
 
-std::vector<SimdTarget> runnable_targets() {
-  std::vector<SimdTarget> out;
-  for (SimdTarget t : {SimdTarget::kAVX512, SimdTarget::kAVX2, SimdTarget::kSSE4, SimdTarget::kNEON})
-    if (Device::create({.threads = 1, .simd = t})) out.push_back(t);
-  return out;
-}
 
 constexpr Format kNewFormats[] = {Format::kBGRA8_UNORM,  Format::kRGBA8_SRGB, Format::kRGB565_UNORM,
                                   Format::kRG8_UNORM,    Format::kRGBA16_FLOAT, Format::kD16_UNORM,
@@ -300,7 +294,7 @@ TEST(Formats, LoadAndStoreThroughAPassKeepEveryByte) {
       spec.depth_before = random_texels(rng, f, size_t(w) * h);
       d.pipeline.depth = {.test = true, .write = true, .compare = Compare::kNever};
     }
-    for (SimdTarget simd : runnable_targets()) {
+    for (SimdTarget simd : device_targets()) {
       for (uint32_t tile : {16u, 32u}) {
         const Output out = run(spec, {d}, simd, tile);
         ASSERT_TRUE(out.error.empty()) << out.error;
@@ -448,7 +442,7 @@ TEST(Srgb, EveryByteRoundTrips) {
   for (size_t i = 0; i < cells.size(); ++i)
     cells[i].color = {detail::kSrgbDecode[i], detail::kSrgbDecode[255 - i], detail::kSrgbDecode[(i * 7) & 0xFF],
                       float(i) / 255.0f};
-  for (SimdTarget simd : runnable_targets()) {
+  for (SimdTarget simd : device_targets()) {
     PassSpec spec;
     spec.colors = {Format::kRGBA8_SRGB};
     spec.before = {bytes};
@@ -496,7 +490,7 @@ TEST(Srgb, ShaderValuesEncodeCorrectlyRounded) {
     const double u = rng.uniform(0.0, 1.0);
     values.push_back(float(rng.coin() ? u : u * u * u));
   }
-  for (SimdTarget simd : runnable_targets()) {
+  for (SimdTarget simd : device_targets()) {
     for (size_t base = 0; base < values.size(); base += kSize * kSize * 3) {
       std::vector<Cell> cells(kSize * kSize);
       for (size_t i = 0; i < cells.size(); ++i)
@@ -520,7 +514,7 @@ TEST(Srgb, ShaderValuesEncodeCorrectlyRounded) {
 // Blending is in linear: 50% black over white is linear 0.5, byte 188; the
 // same on RGBA8_UNORM is 128. Alpha blends as it is.
 TEST(Srgb, BlendsInLinear) {
-  for (SimdTarget simd : runnable_targets()) {
+  for (SimdTarget simd : device_targets()) {
     for (Format f : {Format::kRGBA8_SRGB, Format::kRGBA8_UNORM}) {
       PassSpec spec;
       spec.colors = {f};
@@ -559,7 +553,7 @@ TEST(Srgb, LogicOpsPassSrgbThrough) {
 // ---- BGRA8 and RG8 ----------------------------------------------------------
 
 TEST(Bgra8, BytesAreBlueGreenRedAlpha) {
-  for (SimdTarget simd : runnable_targets()) {
+  for (SimdTarget simd : device_targets()) {
     PassSpec spec;
     spec.colors = {Format::kBGRA8_UNORM};
     // The destination: bytes B=10, G=20, R=30, A=40 everywhere.
@@ -581,7 +575,7 @@ TEST(Bgra8, BytesAreBlueGreenRedAlpha) {
 }
 
 TEST(Rg8, BlueIsZeroAndAlphaOne) {
-  for (SimdTarget simd : runnable_targets()) {
+  for (SimdTarget simd : device_targets()) {
     PassSpec spec;
     spec.colors = {Format::kRG8_UNORM, Format::kRGBA8_UNORM};
     spec.clear_color = {0.2f, 0.4f, 0.6f, 0.0f};
@@ -611,7 +605,7 @@ TEST(Rgb565, RoundsEachChannel) {
   Rng rng(0x565);
   std::vector<Cell> cells(kSize * kSize);
   for (auto& c : cells) c.color = {float(rng.uniform(-0.1, 1.1)), float(rng.uniform(0, 1)), float(rng.uniform(0, 1)), 0.3f};
-  for (SimdTarget simd : runnable_targets()) {
+  for (SimdTarget simd : device_targets()) {
     PassSpec spec;
     spec.colors = {Format::kRGB565_UNORM};
     const Output out = run(spec, {DrawItem{FlatColor_program(), {}, cell_vertices(cells, 1)}}, simd);
@@ -649,7 +643,7 @@ TEST(Rgb565, OrderedDitherPattern) {
   // 5-bit value 10.3 and 6-bit value 40.7: grey levels between steps.
   const float r = 10.3f / 31.0f, g = 40.7f / 63.0f, b = 0.0f;
   std::vector<std::byte> first;
-  for (SimdTarget simd : runnable_targets()) {
+  for (SimdTarget simd : device_targets()) {
     for (uint32_t tile : {16u, 32u, 64u}) {
       for (uint32_t threads : {1u, 2u}) {
         PassSpec spec;
@@ -743,7 +737,7 @@ TEST(Rgba16f, RoundsToNearestHalf) {
   std::vector<Cell> cells((kCount + 3) / 4 + 1);
   for (size_t i = 0; i < kCount; ++i) cells[i / 4].color[i % 4] = cases[i].in;
   cells.back().color = {std::numeric_limits<float>::quiet_NaN(), -std::numeric_limits<float>::quiet_NaN(), 0, 0};
-  for (SimdTarget simd : runnable_targets()) {
+  for (SimdTarget simd : device_targets()) {
     PassSpec spec;
     spec.colors = {Format::kRGBA16_FLOAT};
     const Output out = run(spec, {DrawItem{FlatColor_program(), {}, cell_vertices(cells, 1)}}, simd);
@@ -811,7 +805,7 @@ TEST(D16, DepthTestAtSixteenBits) {
     near[i] = {{0, 1, 0, 1}, 2 * (z - delta) - 1};
   }
   for (Format f : {Format::kD16_UNORM, Format::kD24_UNORM_S8_UINT}) {
-    for (SimdTarget simd : runnable_targets()) {
+    for (SimdTarget simd : device_targets()) {
       PassSpec spec;
       spec.depth = f;
       PipelineDesc pd;
@@ -867,7 +861,7 @@ TEST(D16, DepthBiasUsesSixteenBitResolution) {
 // depth tested in float; the same as on D24S8.
 TEST(D32fS8, StencilMasksADraw) {
   for (Format f : {Format::kD32_FLOAT_S8_UINT, Format::kD24_UNORM_S8_UINT}) {
-    for (SimdTarget simd : runnable_targets()) {
+    for (SimdTarget simd : device_targets()) {
       PassSpec spec;
       spec.depth = f;
       spec.clear_depth = 0.75f;
@@ -929,7 +923,7 @@ TEST(Formats, EightMixedTargetsInOnePass) {
     if (t % 2 == 1) d.pipeline.blend[size_t(t)] = kBlendAlpha;
     if (t == 6) d.pipeline.blend[size_t(t)].write_mask = kWriteR | kWriteA;
   }
-  for (SimdTarget simd : runnable_targets()) {
+  for (SimdTarget simd : device_targets()) {
     const Output out = run(spec, {d}, simd);
     ASSERT_TRUE(out.error.empty()) << out.error;
     for (int t = 0; t < 8; ++t) {
@@ -969,7 +963,7 @@ TEST(Formats, EightPlainTargetsInOnePass) {
   for (auto& c : cells)
     c.color = {float(rng.uniform(0, 1)), float(rng.uniform(0, 1)), float(rng.uniform(0, 1)), float(rng.uniform(0, 1))};
   for (Format f : {Format::kRGBA8_UNORM, Format::kRGBA32_FLOAT}) {
-    for (SimdTarget simd : runnable_targets()) {
+    for (SimdTarget simd : device_targets()) {
       PassSpec spec;
       spec.colors.assign(8, f);
       const Output out = run(spec, {DrawItem{EightColor_program(), {}, cell_vertices(cells)}}, simd);

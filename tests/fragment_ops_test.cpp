@@ -64,12 +64,6 @@ T must(Result<T> r) {
   return r.ok() ? *r : T{};
 }
 
-std::vector<SimdTarget> runnable_targets() {
-  std::vector<SimdTarget> out;
-  for (SimdTarget t : {SimdTarget::kAVX512, SimdTarget::kAVX2, SimdTarget::kSSE4, SimdTarget::kNEON})
-    if (Device::create({.threads = 1, .simd = t})) out.push_back(t);
-  return out;
-}
 
 using Color = std::array<float, 4>;
 
@@ -244,7 +238,7 @@ struct Blender {
 };
 
 TEST(Blend, EveryFactorAndOpMatchesTheReference) {
-  const auto targets = runnable_targets();
+  const auto targets = device_targets();
   ASSERT_FALSE(targets.empty());
   for (Target target : kBlendTargets) {
     const Format f = target.format;
@@ -305,7 +299,7 @@ TEST(Blend, StraightLineFormsMatchTheReference) {
   const Color constant{0, 0, 0, 0};
   const BlendFactor srcs[] = {BlendFactor::kSrcAlpha, BlendFactor::kOne};
   const BlendFactor dsts[] = {BlendFactor::kOneMinusSrcAlpha, BlendFactor::kOne};
-  for (SimdTarget simd : runnable_targets()) {
+  for (SimdTarget simd : device_targets()) {
     Blender blender = Blender::make(simd, f, cells);
     for (int form = 0; form < 32; ++form) {
       BlendState bs;
@@ -334,7 +328,7 @@ TEST(Blend, StraightLineFormsMatchTheReference) {
 // their own bits, BGRA8 on its channels; sRGB targets take neither the op
 // nor blending (Vulkan): the shader's colour is stored encoded.
 TEST(Blend, EveryLogicOpOnUnormTargets) {
-  const auto targets = runnable_targets();
+  const auto targets = device_targets();
   for (Target target : kBlendTargets) {
     const Format f = target.format;
     const uint64_t seed = 0x10610 + uint64_t(f) + (target.dither ? 100 : 0);

@@ -32,12 +32,6 @@ std::vector<std::array<int, 2>> standard_positions(uint32_t samples) {
   }
 }
 
-std::vector<SimdTarget> runnable_targets() {
-  std::vector<SimdTarget> out;
-  for (SimdTarget t : {SimdTarget::kAVX512, SimdTarget::kAVX2, SimdTarget::kSSE4, SimdTarget::kNEON})
-    if (Device::create({.threads = 1, .simd = t})) out.push_back(t);
-  return out;
-}
 
 // A vertex of the {Vec4 pos, Vec4 color} shaders in window pixels.
 void push_vertex(std::vector<float>& v, float x, float y, float z, std::array<float, 4> c) {
@@ -419,7 +413,7 @@ TEST(Msaa, SameBytesForAnyThreadCountAndSimdTarget) {
     ASSERT_FALSE(base.empty());
     EXPECT_EQ(busy_scene({.threads = 3}, 4, per_sample), base) << "3 threads";
     EXPECT_EQ(busy_scene({.threads = 2, .tile_size = 16}, 4, per_sample), base) << "16-pixel tiles";
-    for (SimdTarget t : runnable_targets())
+    for (SimdTarget t : device_targets())
       EXPECT_EQ(busy_scene({.threads = 2, .simd = t}, 4, per_sample), base) << to_string(t);
   }
 }

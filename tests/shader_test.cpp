@@ -29,17 +29,11 @@ DrawSpec sweep() {
   return d;
 }
 
-std::vector<SimdTarget> targets() {
-  std::vector<SimdTarget> out;
-  for (SimdTarget t : {SimdTarget::kAVX512, SimdTarget::kAVX2, SimdTarget::kSSE4, SimdTarget::kNEON})
-    if (Device::create({.threads = 1, .simd = t})) out.push_back(t);
-  return out;
-}
 
 TEST(ShaderMath, MatchesDoublePrecisionOnEveryTarget) {
   const DrawSpec d = sweep();
   std::vector<std::vector<std::byte>> first;
-  for (SimdTarget target : targets()) {
+  for (SimdTarget target : device_targets()) {
     SCOPED_TRACE(to_string(target));
     auto device = Device::create({.threads = 1, .simd = target});
     ASSERT_TRUE(device.ok());

@@ -66,12 +66,6 @@ Rgba8 texel_at(const Bytes& level, uint32_t width, uint32_t x, uint32_t y) {
   return t;
 }
 
-std::vector<SimdTarget> runnable_targets() {
-  std::vector<SimdTarget> out;
-  for (SimdTarget t : {SimdTarget::kAVX512, SimdTarget::kAVX2, SimdTarget::kSSE4, SimdTarget::kNEON})
-    if (Device::create({.threads = 1, .simd = t})) out.push_back(t);
-  return out;
-}
 
 // IEC 61966-2-1 in double, independent of the library's tables.
 double srgb_decode(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
@@ -1035,7 +1029,7 @@ TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
     return images;
   };
 
-  const std::vector<SimdTarget> targets = runnable_targets();
+  const std::vector<SimdTarget> targets = device_targets();
   ASSERT_FALSE(targets.empty());
   const std::vector<Bytes> reference = render_on(targets[0], 1);
   ASSERT_EQ(reference.size(), std::size(samplers));

@@ -2080,37 +2080,35 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
   job.stats->pixels_written += written;
 }
 
+// One fragment kernel per (colour layout, depth layout), plain or (kFF)
+// with the fixed-function state.
+template <class S, bool kFF>
+void fill_fragment_kernels(FragmentKernel (&table)[size_t(ColorLayout::kCount)][size_t(DepthLayout::kCount)]) {
+  constexpr auto C0 = size_t(ColorLayout::kRGBA8), C1 = size_t(ColorLayout::kR8),
+                 C2 = size_t(ColorLayout::kRGBA32F);
+  constexpr auto Z0 = size_t(DepthLayout::kNone), Z1 = size_t(DepthLayout::kD32F),
+                 Z2 = size_t(DepthLayout::kD24S8);
+  table[C0][Z0] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kNone, kFF>;
+  table[C0][Z1] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD32F, kFF>;
+  table[C0][Z2] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD24S8, kFF>;
+  table[C1][Z0] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kNone, kFF>;
+  table[C1][Z1] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD32F, kFF>;
+  table[C1][Z2] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD24S8, kFF>;
+  table[C2][Z0] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kNone, kFF>;
+  table[C2][Z1] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD32F, kFF>;
+  table[C2][Z2] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD24S8, kFF>;
+}
+
 template <class S>
 TargetKernels make_kernels(int64_t target) {
   TargetKernels k;
   k.target = target;
   k.vertex = &run_vertex<S>;
-  constexpr auto C0 = size_t(ColorLayout::kRGBA8), C1 = size_t(ColorLayout::kR8),
-                 C2 = size_t(ColorLayout::kRGBA32F);
-  constexpr auto Z0 = size_t(DepthLayout::kNone), Z1 = size_t(DepthLayout::kD32F),
-                 Z2 = size_t(DepthLayout::kD24S8);
-  k.fragment_ff[C0][Z0] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kNone, true>;
-  k.fragment_ff[C0][Z1] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD32F, true>;
-  k.fragment_ff[C0][Z2] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD24S8, true>;
-  k.fragment_ff[C1][Z0] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kNone, true>;
-  k.fragment_ff[C1][Z1] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD32F, true>;
-  k.fragment_ff[C1][Z2] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD24S8, true>;
-  k.fragment_ff[C2][Z0] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kNone, true>;
-  k.fragment_ff[C2][Z1] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD32F, true>;
-  k.fragment_ff[C2][Z2] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD24S8, true>;
+  fill_fragment_kernels<S, true>(k.fragment_ff);
   if constexpr (features_of<S>().one_kernel_per_layout) {
-    for (size_t c = 0; c < size_t(ColorLayout::kCount); ++c)
-      for (size_t z = 0; z < size_t(DepthLayout::kCount); ++z) k.fragment[c][z] = k.fragment_ff[c][z];
+    std::memcpy(k.fragment, k.fragment_ff, sizeof(k.fragment));
   } else {
-    k.fragment[C0][Z0] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kNone, false>;
-    k.fragment[C0][Z1] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD32F, false>;
-    k.fragment[C0][Z2] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD24S8, false>;
-    k.fragment[C1][Z0] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kNone, false>;
-    k.fragment[C1][Z1] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD32F, false>;
-    k.fragment[C1][Z2] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD24S8, false>;
-    k.fragment[C2][Z0] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kNone, false>;
-    k.fragment[C2][Z1] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD32F, false>;
-    k.fragment[C2][Z2] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD24S8, false>;
+    fill_fragment_kernels<S, false>(k.fragment);
   }
   return k;
 }

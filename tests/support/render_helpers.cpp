@@ -7,6 +7,13 @@
 
 namespace tessera::test {
 
+std::vector<SimdTarget> device_targets() {
+  std::vector<SimdTarget> out;
+  for (SimdTarget t : {SimdTarget::kAVX512, SimdTarget::kAVX2, SimdTarget::kSSE4, SimdTarget::kNEON})
+    if (Device::create({.threads = 1, .simd = t})) out.push_back(t);
+  return out;
+}
+
 Mat4f window_to_clip(uint32_t width, uint32_t height) {
   Mat4f m;
   m.m[0][0] = 2.0f / float(width);

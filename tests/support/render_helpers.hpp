@@ -56,6 +56,9 @@ Rendered render(Device& device, const TargetSpec& target, std::span<const DrawSp
 // the top left of a width x height target) to clip space, z passed through.
 Mat4f window_to_clip(uint32_t width, uint32_t height);
 
+// The SIMD targets a Device can be created with on this CPU, best first.
+std::vector<SimdTarget> device_targets();
+
 // Two triangles covering clip space (w = 1) for the {Vec4 pos, Vec4 color}
 // shaders, white, NDC depth z_left at x = -1 to z_right at x = 1 (window
 // depth linear in x).
