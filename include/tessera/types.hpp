@@ -495,12 +495,20 @@ struct PipelineDesc {
 
 // An attachment renders into one level of one layer (a cube face) of its
 // texture.
+//
+// store = false makes it transient (Vulkan's STORE_OP_DONT_CARE): the pass
+// tests and writes it in its tiles as usual but need not write it back, so
+// afterwards the texture's contents within the render area are undefined
+// (the old values, the pass's, or a mix; the same for any thread count).
+// For a depth buffer only the pass itself reads, that saves writing the
+// whole buffer to memory once per pass.
 struct ColorAttachment {
   Texture texture;
   uint32_t level = 0;
   uint32_t layer = 0;
   bool clear = true;
   std::array<float, 4> clear_color{0, 0, 0, 1};
+  bool store = true;
 };
 
 struct DepthAttachment {
@@ -510,6 +518,7 @@ struct DepthAttachment {
   bool clear = true;
   float clear_depth = 1.0f;
   uint8_t clear_stencil = 0;
+  bool store = true;  // depth and stencil alike
 };
 
 struct PassDesc {

@@ -116,12 +116,13 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
   stats.texels_fetched += take_texel_count();
 
   // The last chunk's stores bypass the caches: nothing reads the tile again
-  // this pass, while an earlier chunk's tile is loaded again by the next.
+  // this pass, while an earlier chunk's tile is loaded again by the next
+  // (so it is stored even for a transient attachment, store == false).
   for (uint32_t s = 0; s < p.samples; ++s) {
     ts.select_sample(s);
     for (uint32_t i = 0; i < p.desc.color_count; ++i)
-      ts.store_color(i, sample_plane(p.color_plane[i], s), last_chunk);
-    if (p.depth != nullptr) {
+      if (p.desc.color[i].store || !last_chunk) ts.store_color(i, sample_plane(p.color_plane[i], s), last_chunk);
+    if (p.depth != nullptr && (p.desc.depth.store || !last_chunk)) {
       TargetPlane stencil = sample_plane(p.stencil_plane, s);
       ts.store_depth(sample_plane(p.depth_plane, s),
                      p.depth->has_stencil_plane() ? &stencil : nullptr, last_chunk);
