@@ -110,7 +110,7 @@ TEST(TileStoreSimd, MatchesTheScalarCopyOnEveryTarget) {
             SCOPED_TRACE(::testing::Message() << to_string(format) << " target " << target << " size " << c.width
                                               << "x" << c.height
                                               << " tile " << c.tile << " offset " << offset << " stream " << stream);
-            layout.store_blocks32 = store_blocks32_for(target);
+            layout.store_blocks32 = tile_simd_for(target).store_blocks32;
             ASSERT_NE(layout.store_blocks32, nullptr);
             TileStore ts;
             ts.prepare(layout);
@@ -122,6 +122,25 @@ TEST(TileStoreSimd, MatchesTheScalarCopyOnEveryTarget) {
         }
       }
     }
+  }
+}
+
+// The SIMD clear fill sets exactly the words asked for, at any start and
+// length (a vector's worth, four, and ragged tails), on every target.
+TEST(TileStoreSimd, Fill32SetsExactlyTheWordsAskedFor) {
+  for (int64_t target : runnable_targets()) {
+    const Fill32Fn fill = tile_simd_for(target).fill32;
+    ASSERT_NE(fill, nullptr) << "target " << target;
+    for (size_t offset : {0u, 1u, 3u})
+      for (size_t count : {0u, 1u, 7u, 16u, 63u, 64u, 65u, 4096u}) {
+        SCOPED_TRACE(::testing::Message() << "target " << target << " offset " << offset << " count " << count);
+        std::vector<uint32_t> words(count + offset + 80, 0xA5A5A5A5u);
+        fill(words.data() + offset, 0x3F800001u, count);
+        for (size_t i = 0; i < words.size(); ++i) {
+          const bool in = i >= offset && i < offset + count;
+          ASSERT_EQ(words[i], in ? 0x3F800001u : 0xA5A5A5A5u) << "word " << i;
+        }
+      }
   }
 }
 

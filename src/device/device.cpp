@@ -135,7 +135,7 @@ detail::DeviceImpl::DeviceImpl(const DeviceDesc& d, uint32_t threads, int64_t t)
       setup_group_(setup_group_for(t)),
       rasterize_tile_(rasterize_tile_for(t)),
       outcodes_(outcodes_for(t)),
-      store_blocks32_(store_blocks32_for(t)) {
+      tile_simd_(tile_simd_for(t)) {
   tile_stores_.resize(threads);
   block_scratch_.resize(threads);
   sample_scratch_.resize(threads);

@@ -212,7 +212,7 @@ class DeviceImpl {
   SetupGroupFn setup_group_ = nullptr;        // SIMD setup for the device's target
   RasterizeTileFn rasterize_tile_ = nullptr;  // and its rasterizer
   OutcodesFn outcodes_ = nullptr;             // and its clip outcodes
-  StoreBlocks32Fn store_blocks32_ = nullptr;  // and its tile stores
+  TileSimd tile_simd_;  // and its tile stores and clears
   std::vector<VertexBatch> vertex_batches_;
   std::vector<BatchRange> batch_ranges_;
   std::vector<float> vertex_outputs_;

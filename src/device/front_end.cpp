@@ -57,7 +57,8 @@ Status DeviceImpl::execute_pass() {
   if (p.depth != nullptr) layout.depth_format = p.depth->desc.format;
   layout.tile_size = tile_size;
   layout.samples = p.samples;
-  layout.store_blocks32 = store_blocks32_;
+  layout.store_blocks32 = tile_simd_.store_blocks32;
+  layout.fill32 = tile_simd_.fill32;
   for (auto& ts : tile_stores_) ts.prepare(layout);
   const size_t tile_blocks = size_t(tile_size / kBlockSize) * (tile_size / kBlockSize);
   for (auto& b : block_scratch_) b.resize(tile_blocks);

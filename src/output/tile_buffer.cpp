@@ -2,6 +2,7 @@
 #include "output/tile_buffer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstring>
@@ -248,6 +249,11 @@ void TileStore::begin_tile(int32_t x0, int32_t y0) {
   buffers_.y0 = y0;
 }
 
+void TileStore::fill32(uint32_t* dst, uint32_t value, size_t count) const {
+  if (layout_.fill32 != nullptr) return layout_.fill32(dst, value, count);
+  std::fill_n(dst, count, value);
+}
+
 void TileStore::clear_color(uint32_t target, const float rgba_in[4]) {
   const size_t pixels = size_t(layout_.tile_size) * layout_.tile_size;
   float rgba[4];
@@ -258,7 +264,7 @@ void TileStore::clear_color(uint32_t target, const float rgba_in[4]) {
     for (size_t b = 0; b < pixels / kBlockPixels; ++b)
       for (int ch = 0; ch < 4; ++ch) std::fill_n(p + b * 64 + ch * 16, 16, rgba[ch]);
   } else if (layout_.color_bytes == 4) {
-    std::fill_n(color_plane(target), pixels, clear_value_rgba8(layout_.color_format[target], rgba));
+    fill32(color_plane(target), clear_value_rgba8(layout_.color_format[target], rgba), pixels);
   } else {
     std::memset(color_plane(target), int(pack_rgba8(rgba) & 0xFF), pixels);
   }
@@ -269,10 +275,10 @@ void TileStore::clear_depth(float depth, uint8_t stencil) {
   const size_t blocks = pixels / kBlockPixels;
   float d = std::clamp(depth, 0.0f, 1.0f);
   if (layout_.depth == DepthLayout::kD32F) {
-    std::fill_n(reinterpret_cast<float*>(depth_plane()), pixels, d);
+    fill32(depth_plane(), std::bit_cast<uint32_t>(d), pixels);
   } else if (layout_.depth == DepthLayout::kD24S8) {
     const uint32_t q = quantize_unorm_depth(d, depth_max_);
-    std::fill_n(depth_plane(), pixels, q);
+    fill32(depth_plane(), q, pixels);
     d = float(q) / float(depth_max_);
   }
   if (stencil_on_) std::memset(stencil_plane(), stencil, pixels);
@@ -391,7 +397,7 @@ void TileStore::load_depth(const TargetPlane& depth, const TargetPlane* stencil)
   // Pixels of the tile beyond the target keep the far value, so they never
   // hold the hierarchical bounds back.
   const size_t pixels = size_t(layout_.tile_size) * layout_.tile_size;
-  std::fill_n(depth_plane(), pixels, layout_.depth == DepthLayout::kD32F ? 0x3F800000u : depth_max_);
+  fill32(depth_plane(), layout_.depth == DepthLayout::kD32F ? 0x3F800000u : depth_max_, pixels);
   if (layout_.depth_format == Format::kD16_UNORM) {
     uint32_t* tile = depth_plane();
     for_each_pixel(depth, buffers_.x0, buffers_.y0, layout_.tile_size,

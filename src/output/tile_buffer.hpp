@@ -36,6 +36,8 @@ struct TileLayout {
   uint32_t samples = 1;  // sample planes per buffer (contract.hpp)
   // Whole blocks of 32-bit planes go out through this (SIMD) when set.
   StoreBlocks32Fn store_blocks32 = nullptr;
+  // The clears of 32-bit planes go through this (SIMD) when set.
+  Fill32Fn fill32 = nullptr;
 };
 
 class alignas(kCacheLine) TileStore {
@@ -65,6 +67,7 @@ class alignas(kCacheLine) TileStore {
 
  private:
   void refresh_hiz();
+  void fill32(uint32_t* dst, uint32_t value, size_t count) const;  // layout_.fill32 or a loop
   // Sample plane sample_ of each buffer (the buffers stay logically const
   // for the stores, which only read them).
   size_t plane_pixels() const { return size_t(layout_.tile_size) * layout_.tile_size; }

@@ -108,33 +108,48 @@ void StoreBlocks32(const uint32_t* tile, uint32_t blocks_x, uint32_t blocks_w, u
   if (streamed) hwy::FlushStream();
 }
 
+void Fill32(uint32_t* dst, uint32_t value, size_t count) {
+  const hn::ScalableTag<uint32_t> d;
+  const size_t n = hn::Lanes(d);
+  const auto v = hn::Set(d, value);
+  size_t i = 0;
+  for (; i + 4 * n <= count; i += 4 * n) {
+    hn::StoreU(v, d, dst + i);
+    hn::StoreU(v, d, dst + i + n);
+    hn::StoreU(v, d, dst + i + 2 * n);
+    hn::StoreU(v, d, dst + i + 3 * n);
+  }
+  for (; i + n <= count; i += n) hn::StoreU(v, d, dst + i);
+  for (; i < count; ++i) dst[i] = value;
+}
+
 }  // namespace tessera::detail::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
 namespace tessera::detail {
 
-StoreBlocks32Fn store_blocks32_for(int64_t target) {
+TileSimd tile_simd_for(int64_t target) {
   switch (target) {
 #if HWY_TARGETS & HWY_AVX3
-    case HWY_AVX3: return &N_AVX3::StoreBlocks32;
+    case HWY_AVX3: return {&N_AVX3::StoreBlocks32, &N_AVX3::Fill32};
 #endif
 #if HWY_TARGETS & HWY_AVX2
-    case HWY_AVX2: return &N_AVX2::StoreBlocks32;
+    case HWY_AVX2: return {&N_AVX2::StoreBlocks32, &N_AVX2::Fill32};
 #endif
 #if HWY_TARGETS & HWY_SSE4
-    case HWY_SSE4: return &N_SSE4::StoreBlocks32;
+    case HWY_SSE4: return {&N_SSE4::StoreBlocks32, &N_SSE4::Fill32};
 #endif
 #if HWY_TARGETS & HWY_SSSE3
-    case HWY_SSSE3: return &N_SSSE3::StoreBlocks32;
+    case HWY_SSSE3: return {&N_SSSE3::StoreBlocks32, &N_SSSE3::Fill32};
 #endif
 #if HWY_TARGETS & HWY_NEON
-    case HWY_NEON: return &N_NEON::StoreBlocks32;
+    case HWY_NEON: return {&N_NEON::StoreBlocks32, &N_NEON::Fill32};
 #endif
 #if HWY_TARGETS & HWY_EMU128
-    case HWY_EMU128: return &N_EMU128::StoreBlocks32;
+    case HWY_EMU128: return {&N_EMU128::StoreBlocks32, &N_EMU128::Fill32};
 #endif
-    default: return nullptr;
+    default: return {};
   }
 }
 

@@ -21,7 +21,16 @@ namespace tessera::detail {
 using StoreBlocks32Fn = void (*)(const uint32_t* tile, uint32_t blocks_x, uint32_t blocks_w, uint32_t blocks_h,
                                  uint32_t* rows, size_t pitch, bool swap_rb, bool stream);
 
-// The implementation compiled for a Highway target bit (nullptr if none).
-StoreBlocks32Fn store_blocks32_for(int64_t target);
+// Sets count 32-bit words from dst on to value, a vector at a time: the
+// tile clears (a 64 x 64 plane is 16 KiB, which baseline 16-byte stores
+// take four times as many instructions to write as AVX-512's).
+using Fill32Fn = void (*)(uint32_t* dst, uint32_t value, size_t count);
+
+// The implementations compiled for a Highway target bit (nullptrs if none).
+struct TileSimd {
+  StoreBlocks32Fn store_blocks32 = nullptr;
+  Fill32Fn fill32 = nullptr;
+};
+TileSimd tile_simd_for(int64_t target);
 
 }  // namespace tessera::detail
