@@ -2040,7 +2040,7 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
       }
     }
     // Hierarchical depth: refresh the block's bounds where depth was written.
-    if (wrote_depth && tile.hiz_max != nullptr) {
+    if (wrote_depth && job.refresh_hiz && tile.hiz_max != nullptr) {
       // Min and max of the block's 16 depths, a vector at a time (depths are
       // never NaN: they are clamped to [0, 1] before they are stored).
       float lo, hi;

@@ -82,6 +82,9 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
   WorkerStats& stats = worker_stats_[worker];
   TileBuffers& tile_buffers = ts.buffers();
   RasterCounters counters;
+  size_t last_batch = 0;  // the last batch with triangles in this tile
+  for (size_t b = 0; b < batch_count; ++b)
+    if (bins_[b].tile_start[tile + 1] > bins_[b].tile_start[tile]) last_batch = b;
   for (size_t b = 0; b < batch_count; ++b) {
     const BinBatch& batch = bins_[b];
     const uint32_t begin = batch.tile_start[tile], end = batch.tile_start[tile + 1];
@@ -109,6 +112,7 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
       job.blocks = blocks;
       job.block_count = n;
       job.sample_masks = p.samples == 1 ? nullptr : sc.masks.data();
+      job.refresh_hiz = b != last_batch || e + 1 != end;
       rec.fragment(job);
     }
   }

@@ -355,6 +355,11 @@ struct FragmentJob {
   // kMaxTextureBindings of each, the draw's.
   const TextureBinding* textures = nullptr;
   const SamplerBinding* samplers = nullptr;
+  // Whether the blocks' hierarchical depth bounds must follow the depth
+  // written: false for a tile's last triangle in a back-end run, after
+  // which nothing tests them before the tile is loaded or cleared again
+  // (both recompute them).
+  bool refresh_hiz = true;
 };
 
 using VertexKernel = void (*)(const VertexJob&);

@@ -199,13 +199,15 @@ HWY_INLINE bool coherent_words(const uint8_t* base, VI level_off, VI row, VI i, 
   const DI di;
   const int32_t i0 = hn::GetLane(i), j0 = hn::GetLane(j), o0 = hn::GetLane(level_off);
   const VI lane_y = hn::Load(di, kLaneY);
-  const auto base_ok = hn::And(hn::Eq(i, hn::Add(hn::Set(di, i0), hn::Load(di, kLaneX))),
-                               hn::Eq(level_off, hn::Set(di, o0)));
+  // Columns first: where they do not match (most draws), one test decides.
+  if (!hn::AllTrue(di, hn::And(hn::Eq(i, hn::Add(hn::Set(di, i0), hn::Load(di, kLaneX))),
+                               hn::Eq(level_off, hn::Set(di, o0)))))
+    return false;
   // Rows run down the texture, or up it (v growing upwards, as OpenGL's
   // texture coordinates usually do on screen).
   int32_t dir = 1;
-  if (!hn::AllTrue(di, hn::And(base_ok, hn::Eq(j, hn::Add(hn::Set(di, j0), lane_y))))) {
-    if (!hn::AllTrue(di, hn::And(base_ok, hn::Eq(j, hn::Sub(hn::Set(di, j0), lane_y))))) return false;
+  if (!hn::AllTrue(di, hn::Eq(j, hn::Add(hn::Set(di, j0), lane_y)))) {
+    if (!hn::AllTrue(di, hn::Eq(j, hn::Sub(hn::Set(di, j0), lane_y)))) return false;
     dir = -1;
   }
   const int32_t stride = hn::GetLane(row);
