@@ -30,7 +30,8 @@ void add_quad(std::vector<Vertex>* out, const Vertex corners[4]) {
 }
 
 // A scene's kWidth x kHeight RGBA8 target, a D32F depth target where it
-// tests depth, and the pass that clears both (SCENES.md's common rules).
+// tests depth, and the pass that clears both (SCENES.md's common rules) and
+// stores colour alone.
 struct FrameTargets {
   Texture color{}, depth{};
 
@@ -48,7 +49,8 @@ struct FrameTargets {
   PassDesc clearing_pass() const {
     PassDesc pass;
     pass.color[0] = {.texture = color, .clear = true, .clear_color = {0, 0, 0, 1}};
-    if (depth.valid()) pass.depth = {.texture = depth, .clear = true, .clear_depth = 1.0f};
+    // Depth is transient: only the pass reads it, as on a tiling GPU.
+    if (depth.valid()) pass.depth = {.texture = depth, .clear = true, .clear_depth = 1.0f, .store = false};
     return pass;
   }
 };
@@ -204,8 +206,8 @@ struct TexVertex {
   float u, v;
 };
 
-// The crate through TexturedColor: the fill-rate quads (texel x c_k) and
-// the landscape floor.
+// The crate through TexturedColor (the fill-rate quads: texel x c_k) or
+// Textured (the landscape floor: the texel alone).
 class TexturedScene : public BenchScene {
  public:
   Status prepare(Device& device) override {
@@ -216,13 +218,17 @@ class TexturedScene : public BenchScene {
     auto smp = device.create_sampler(sampler_);
     if (!smp) return smp.error();
     sampler_handle_ = *smp;
-    auto vb = device.create_buffer({std::as_bytes(std::span(vertices_))});
+    // Textured's attributes are TexVertex without the colour.
+    std::vector<float> plain;
+    for (const TexVertex& v : vertices_) plain.insert(plain.end(), {v.x, v.y, v.z, v.u, v.v});
+    auto vb = colored_ ? device.create_buffer({std::as_bytes(std::span(vertices_))})
+                       : device.create_buffer({std::as_bytes(std::span(plain))});
     if (!vb) return vb.error();
     vb_ = *vb;
     auto ib = device.create_buffer({std::as_bytes(std::span(indices_))});
     if (!ib) return ib.error();
     ib_ = *ib;
-    auto p = device.create_pipeline(TexturedColor_program(), pipeline_);
+    auto p = device.create_pipeline(colored_ ? TexturedColor_program() : Textured_program(), pipeline_);
     if (!p) return p.error();
     pipe_ = *p;
     return {};
@@ -248,6 +254,7 @@ class TexturedScene : public BenchScene {
   void add_vertex(const TexVertex& v) { vertices_.push_back(v); }
   std::vector<TexVertex> vertices_;
   std::vector<uint32_t> indices_;
+  bool colored_ = true;  // TexturedColor, else Textured (the colour unused)
   PipelineDesc pipeline_;
   SamplerDesc sampler_;
   BenchUniforms uniforms_;
@@ -288,6 +295,7 @@ class Landscape : public TexturedScene {
   Landscape(Filter filter, MipmapMode mips, float anisotropy) {
     static constexpr float kCorner[4][2] = {{-1000, 10}, {1000, 10}, {1000, -2000}, {-1000, -2000}};
     for (const auto& c : kCorner) add_vertex({c[0], 0, c[1], 1, 1, 1, 1, c[0] / 2, c[1] / 2});
+    colored_ = false;  // fragment colour = the sampled texel
     indices_ = {0, 1, 2, 0, 2, 3};
     sampler_ = {.mag_filter = filter, .min_filter = filter, .mipmap_mode = mips, .max_anisotropy = anisotropy};
     pipeline_.depth = {.test = true, .write = true, .compare = Compare::kLess};

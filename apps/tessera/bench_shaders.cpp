@@ -61,8 +61,35 @@ struct TexturedColor {
   }
 };
 
+// Colour = the texel at uv: the landscape scenes' fragment, as SCENES.md
+// defines it (no vertex colour to interpolate or multiply by).
+struct Textured {
+  using Uniforms = BenchUniforms;
+  template <class D>
+  struct Attributes {
+    Vec3<D> pos;
+    Vec2<D> uv;
+  };
+  template <class D>
+  struct Varyings {
+    Vec2<D> uv;
+  };
+  template <class D>
+  static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
+    out.uv = in.uv;
+    return u.mvp * Vec4<D>(in.pos, 1.0f);
+  }
+  template <class D>
+  static FragmentOut<D> fragment(const FragmentIn<D>& frag, const Varyings<D>& in, const Uniforms&) {
+    FragmentOut<D> out;
+    out.color[0] = sample(frag.textures[0], frag.samplers[0], in.uv);
+    return out;
+  }
+};
+
 }  // namespace tessera::app::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
 TESSERA_REGISTER_SHADER(tessera::app, VertexColor)
 TESSERA_REGISTER_SHADER(tessera::app, TexturedColor)
+TESSERA_REGISTER_SHADER(tessera::app, Textured)

@@ -17,5 +17,7 @@ Program VertexColor_program();
 // Attributes {Vec3 pos, Vec4 color, Vec2 uv}: the colour times texture 0
 // at uv through sampler 0.
 Program TexturedColor_program();
+// Attributes {Vec3 pos, Vec2 uv}: texture 0 at uv through sampler 0.
+Program Textured_program();
 
 }  // namespace tessera::app
