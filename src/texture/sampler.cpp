@@ -31,7 +31,7 @@
 #ifndef TESSERA_SAMPLER_COUNTER_
 #define TESSERA_SAMPLER_COUNTER_
 namespace tessera::detail {
-constinit thread_local uint64_t t_texels_sampled = 0;
+constinit thread_local uint64_t t_texels_sampled [[gnu::tls_model("initial-exec")]] = 0;
 namespace {
 inline uint64_t& texel_counter() { return t_texels_sampled; }
 }  // namespace

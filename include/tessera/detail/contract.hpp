@@ -337,8 +337,12 @@ struct SamplerBinding {
 };
 
 // Texels read by sampling on this thread since the back end last took the
-// count (texture/sampler.hpp's take_texel_count).
-extern constinit thread_local uint64_t t_texels_sampled;
+// count (texture/sampler.hpp's take_texel_count). Initial-exec: in
+// position-independent code the default model reaches it through a call to
+// __tls_get_addr, which the linker relaxes away but around which the
+// compiler has already spilled every vector register and cleared the upper
+// halves (vzeroupper), once per sample in the fragment kernels' hot loop.
+extern constinit thread_local uint64_t t_texels_sampled [[gnu::tls_model("initial-exec")]];
 
 struct FragmentJob {
   const TriangleSetup* tri = nullptr;
