@@ -1650,6 +1650,9 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
   const auto m_less = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, st.depth_less ? -1 : 0)));
   const auto m_equal = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, st.depth_equal ? -1 : 0)));
   const auto m_greater = hn::RebindMask(d, hn::MaskFromVec(hn::Set(di, st.depth_greater ? -1 : 0)));
+  // The commonest tests as one compare each (the same lanes as the general form).
+  const bool depth_less_only = st.depth_less && !st.depth_equal && !st.depth_greater;
+  const bool depth_less_equal = st.depth_less && st.depth_equal && !st.depth_greater;
   const Mask<Lanes> front{hn::RebindMask(
       d, hn::MaskFromVec(hn::Set(di, (tri.flags & kTriangleFrontFacing) ? -1 : 0)))};
 
@@ -1756,6 +1759,8 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
       auto depth_pass = [&](Float<Lanes> zf, size_t at) {
         if constexpr (DL == DepthLayout::kD32F) {
           auto stored = hn::LoadU(d, tile.depth32 + at);
+          if (depth_less_only) return hn::Lt(zf.v, stored);
+          if (depth_less_equal) return hn::Le(zf.v, stored);
           return hn::Or(hn::Or(hn::And(hn::Lt(zf.v, stored), m_less),
                                hn::And(hn::Eq(zf.v, stored), m_equal)),
                         hn::And(hn::Gt(zf.v, stored), m_greater));
@@ -1765,6 +1770,8 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
           zq = hn::Min(hn::ConvertTo(di, hn::Add(hn::Mul(zf.v, hn::Set(d, depth_unorm_max)), hn::Set(d, 0.5f))),
                        hn::Set(di, int32_t(depth_unorm_max)));
           auto stored = hn::LoadU(di, reinterpret_cast<const int32_t*>(tile.depth24) + at);
+          if (depth_less_only) return hn::RebindMask(d, hn::Lt(zq, stored));
+          if (depth_less_equal) return hn::RebindMask(d, hn::Not(hn::Gt(zq, stored)));
           auto lt = hn::RebindMask(d, hn::Lt(zq, stored));
           auto eq = hn::RebindMask(d, hn::Eq(zq, stored));
           auto gt = hn::RebindMask(d, hn::Gt(zq, stored));
