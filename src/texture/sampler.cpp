@@ -462,7 +462,7 @@ struct Footprint {
   VF step_u, step_v;     // per probe along the major axis (normalized coordinates)
   int max_probes = 1;
 };
-Footprint footprint(const Ctx& c, VF dudx, VF dvdx, VF dudy, VF dvdy) {
+HWY_INLINE Footprint footprint(const Ctx& c, VF dudx, VF dvdx, VF dudy, VF dvdy) {
   const D d;
   const DI di;
   const VF wf = hn::Set(d, float(c.width[0])), hf = hn::Set(d, float(c.height[0]));
