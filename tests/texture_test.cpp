@@ -784,10 +784,12 @@ TEST_F(TextureTest, TexelCentresSampleTheirTexels) {
 }
 
 // shader.hpp's sample() reads 8-bit RGBA at level 0 inline (SamplerBinding::
-// direct); a mip-linear sampler over the same texture, magnified so that
-// every lane is at level 0, takes the general kernel instead. Both must
-// give the same bytes: rotated, with uv on both sides of zero (repeat's
-// reduction), on clamp, and on a size that is not a power of two.
+// direct), and trilinear too; a mip-linear sampler with a colour key over
+// the same texture, magnified so that every lane is at level 0, takes the
+// general kernel instead (no texel has red 0, nor can a mip level's, so
+// the key (0, 0, 0) changes nothing). All must give the same bytes:
+// rotated, with uv on both sides of zero (repeat's reduction), on clamp,
+// and on a size that is not a power of two.
 TEST_F(TextureTest, InlineSamplingEqualsTheKernel) {
   struct Case {
     uint32_t w, h;
@@ -819,7 +821,8 @@ TEST_F(TextureTest, InlineSamplingEqualsTheKernel) {
                  std::to_string(int(k.address)));
     std::vector<uint8_t> texels;
     for (uint32_t i = 0; i < k.w * k.h; ++i)
-      texels.insert(texels.end(), {uint8_t(37 * i), uint8_t(255 - 11 * i), uint8_t(91 + 23 * i), uint8_t(200 + i)});
+      texels.insert(texels.end(),
+                    {uint8_t(128 | (37 * i)), uint8_t(255 - 11 * i), uint8_t(91 + 23 * i), uint8_t(200 + i)});
     const Texture t = texture({.width = k.w, .height = k.h, .format = k.format, .mip_levels = 0});
     ASSERT_TRUE(dev().write_texture(t, bytes_of(texels)));
     ASSERT_TRUE(dev().generate_mipmaps(t));
@@ -829,16 +832,24 @@ TEST_F(TextureTest, InlineSamplingEqualsTheKernel) {
                        .address_u = k.address, .address_v = k.address};
       const Sampler inline_sampler = must(dev().create_sampler(desc));
       desc.mipmap_mode = MipmapMode::kLinear;
+      const Sampler mip_sampler = must(dev().create_sampler(desc));  // inline trilinear when linear
+      desc.color_key_enable = true;
       const Sampler kernel_sampler = must(dev().create_sampler(desc));
       dev().reset_stats();
       const Bytes a = render_rgba8(kTarget, kTarget, {0, 0, 0, 0}, {{geometry, t, inline_sampler}});
       const uint64_t inline_texels = dev().stats().texels_fetched;
       dev().reset_stats();
+      const Bytes m = render_rgba8(kTarget, kTarget, {0, 0, 0, 0}, {{geometry, t, mip_sampler}});
+      const uint64_t mip_texels = dev().stats().texels_fetched;
+      dev().reset_stats();
       const Bytes b = render_rgba8(kTarget, kTarget, {0, 0, 0, 0}, {{geometry, t, kernel_sampler}});
       EXPECT_EQ(a, b);
+      EXPECT_EQ(m, b);
       EXPECT_EQ(inline_texels, dev().stats().texels_fetched);
+      EXPECT_EQ(mip_texels, dev().stats().texels_fetched);
       EXPECT_GT(inline_texels, 0u);
       EXPECT_TRUE(dev().destroy(inline_sampler));
+      EXPECT_TRUE(dev().destroy(mip_sampler));
       EXPECT_TRUE(dev().destroy(kernel_sampler));
     }
     EXPECT_TRUE(dev().destroy(t));
@@ -989,7 +1000,18 @@ TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
       // Without mipmaps: shader.hpp's inline path (SamplerBinding::direct).
       {.mag_filter = Filter::kNearest, .min_filter = Filter::kNearest, .mipmap_mode = MipmapMode::kNone},
       {.mag_filter = Filter::kLinear, .min_filter = Filter::kLinear, .mipmap_mode = MipmapMode::kNone},
+      // Trilinear again with a colour key that no level's texel has, which
+      // sends it through the kernel: its image must be the inline one's.
+      {.mag_filter = Filter::kLinear,
+       .min_filter = Filter::kLinear,
+       .mipmap_mode = MipmapMode::kLinear,
+       .color_key_enable = true,
+       .color_key = {1, 2, 3}},
   };
+  for (const glref::TextureLevel& level : chain)
+    for (size_t i = 0; i < level.rgba.size(); i += 4)
+      ASSERT_FALSE(level.rgba[i] == 1 && level.rgba[i + 1] == 2 && level.rgba[i + 2] == 3)
+          << "the crate holds the key colour; pick another";
 
   // Every sampler's image from one device configuration; empty on an error.
   auto render_on = [&](SimdTarget simd, uint32_t threads) -> std::vector<Bytes> {
@@ -1046,11 +1068,14 @@ TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
     EXPECT_GT(colors.size(), k == 2 ? 20u : 100u) << k;
   }
   EXPECT_NE(reference[0], reference[1]) << "anisotropic filtering changed nothing";
+  const auto inline_diff = std::mismatch(reference[0].begin(), reference[0].end(), reference[4].begin());
+  EXPECT_TRUE(inline_diff.first == reference[0].end())
+      << "inline trilinear differs from the kernel's at pixel " << (inline_diff.first - reference[0].begin()) / 4;
   for (SimdTarget simd : targets) {
     for (uint32_t threads : {1u, 2u}) {
       const std::vector<Bytes> images = render_on(simd, threads);
       ASSERT_EQ(images.size(), std::size(samplers));
-      static constexpr const char* kNames[] = {"trilinear", "aniso16", "nearest", "bilinear"};
+      static constexpr const char* kNames[] = {"trilinear", "aniso16", "nearest", "bilinear", "trilinear keyed"};
       static_assert(std::size(kNames) == std::size(samplers));
       for (size_t k = 0; k < images.size(); ++k) {
         const auto diff = std::mismatch(images[k].begin(), images[k].end(), reference[k].begin());

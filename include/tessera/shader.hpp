@@ -832,6 +832,118 @@ struct Call {
                    Float<D>(hn::Load(d, out + 3 * n)));
   }
 };
+
+// The level of detail, shared by the sampling kernels (src/texture) and
+// the inline trilinear path below, so that both give the same bits.
+namespace tx = tessera::detail::HWY_NAMESPACE::texel;
+
+// The squared lengths of the pixel's footprint along x and y, in level-0
+// texels of a width x height texture (Vulkan's rho_x^2 and rho_y^2).
+HWY_INLINE void footprint_lengths(int32_t width, int32_t height, tx::VF dudx, tx::VF dvdx, tx::VF dudy, tx::VF dvdy,
+                                  tx::VF* rx2, tx::VF* ry2) {
+  const tx::D d;
+  const tx::VF wf = hn::Set(d, float(width)), hf = hn::Set(d, float(height));
+  const tx::VF ax = hn::Mul(dudx, wf), bx = hn::Mul(dvdx, hf);
+  const tx::VF ay = hn::Mul(dudy, wf), by = hn::Mul(dvdy, hf);
+  *rx2 = hn::Add(hn::Mul(ax, ax), hn::Mul(bx, bx));
+  *ry2 = hn::Add(hn::Mul(ay, ay), hn::Mul(by, by));
+}
+
+// Isotropic lambda = log2(max(rho_x, rho_y)), as half the log of the
+// larger square.
+HWY_INLINE tx::VF isotropic_lambda(tx::VF rx2, tx::VF ry2) {
+  const tx::D d;
+  return hn::Mul(hn::Set(d, 0.5f), log2(Float<tx::D>(hn::Max(rx2, ry2))).v);
+}
+
+// lambda' = lambda + clamp(sampler bias + shader bias, -16, 16), then
+// clamped to [min_lod, max_lod]; NaN becomes min_lod.
+HWY_INLINE tx::VF finish_lambda(const SamplerDesc& s, tx::VF lambda, tx::VF shader_bias) {
+  const tx::D d;
+  const tx::VF bias = hn::Min(hn::Max(hn::Add(hn::Set(d, s.lod_bias), shader_bias), hn::Set(d, -16.0f)),
+                              hn::Set(d, 16.0f));
+  tx::VF l = hn::Add(lambda, bias);
+  l = hn::IfThenElse(hn::IsNaN(l), hn::Set(d, s.min_lod), l);
+  l = hn::Min(hn::Max(l, hn::Set(d, s.min_lod)), hn::Set(d, s.max_lod));
+  return hn::Min(hn::Max(l, hn::Set(d, -64.0f)), hn::Set(d, 64.0f));
+}
+
+// Which levels and filters each lane uses at level of detail lambda.
+struct LevelChoice {
+  tx::VI hi, lo;   // level(s)
+  tx::VF delta;    // weight of lo (mip linear)
+  tx::MF lin;      // bilinear within a level
+  bool blend;      // some lane blends two levels
+  // Every lane's hi (lo) is hi0 (lo0): their sizes need no lookup.
+  bool hi_uniform = true, lo_uniform = true;
+  int32_t hi0 = 0, lo0 = 0;
+  void find_uniform() {
+    const tx::DI di;
+    hi0 = hn::GetLane(hi), lo0 = hn::GetLane(lo);
+    hi_uniform = hn::AllTrue(di, hn::Eq(hi, hn::Set(di, hi0)));
+    lo_uniform = hn::AllTrue(di, hn::Eq(lo, hn::Set(di, lo0)));
+  }
+};
+// last_level: the texture's levels - 1.
+HWY_INLINE LevelChoice choose_levels(const SamplerDesc& s, int32_t last_level, tx::VF lambda) {
+  const tx::D d;
+  const tx::DI di;
+  const tx::VF zero = hn::Zero(d);
+  const tx::MF mag = hn::Le(lambda, zero);
+  const tx::MF min_lin = s.min_filter == Filter::kLinear ? hn::Not(mag) : hn::FirstN(d, 0);
+  const tx::MF mag_lin = s.mag_filter == Filter::kLinear ? mag : hn::FirstN(d, 0);
+  LevelChoice ch;
+  ch.lin = hn::Or(min_lin, mag_lin);
+  ch.hi = ch.lo = hn::Zero(di);
+  ch.delta = zero;
+  ch.blend = false;
+  const tx::VI last = hn::Set(di, last_level);
+  if (s.mipmap_mode == MipmapMode::kNone || last_level == 0) return ch;
+  const tx::VF l = hn::Max(lambda, zero);  // magnified lanes: level 0
+  if (s.mipmap_mode == MipmapMode::kNearest) {
+    // ceil(lambda + 0.5) - 1: the nearest level, halves rounding down.
+    const tx::VF dn = hn::Sub(hn::Ceil(hn::Add(l, hn::Set(d, 0.5f))), hn::Set(d, 1.0f));
+    ch.hi = ch.lo = hn::Min(hn::Max(hn::ConvertTo(di, dn), hn::Zero(di)), last);
+    ch.find_uniform();
+    return ch;
+  }
+  const tx::VF fl = hn::Floor(l);
+  ch.hi = hn::Min(hn::ConvertTo(di, fl), last);
+  ch.lo = hn::Min(hn::Add(ch.hi, hn::Set(di, 1)), last);
+  ch.delta = hn::IfThenZeroElse(hn::RebindMask(d, hn::Eq(ch.hi, last)), hn::Sub(l, fl));
+  ch.blend = !hn::AllTrue(d, hn::Eq(ch.delta, zero));
+  ch.find_uniform();
+  return ch;
+}
+
+// (1 - delta) of the upper level plus delta of the lower.
+HWY_INLINE void mix_levels(tx::Rgba& r, const tx::Rgba& lo, tx::VF delta) {
+  const tx::VF nd = hn::Sub(hn::Set(tx::D(), 1.0f), delta);
+  for (int k = 0; k < 4; ++k) r.c[k] = hn::Add(hn::Mul(r.c[k], nd), hn::Mul(lo.c[k], delta));
+}
+
+// Trilinear filtering inline (SamplerBinding::direct's kDirectTrilinear:
+// both filters linear, mipmaps linear, no anisotropy, border or key) on a
+// mipmapped 2D texture of 8-bit RGBA words: the kernel's implicit-LOD
+// path for that case, operation for operation (sampler.cpp).
+HWY_INLINE tx::Rgba sample_trilinear(const TextureRef& t, const SamplerDesc& s, tx::VF u, tx::VF v,
+                                     uint64_t& texels) {
+  const tx::D d;
+  const tx::VF dudx = dFdx(Float<tx::D>(u)).v, dvdx = dFdx(Float<tx::D>(v)).v;
+  const tx::VF dudy = dFdy(Float<tx::D>(u)).v, dvdy = dFdy(Float<tx::D>(v)).v;
+  tx::VF rx2, ry2;
+  footprint_lengths(t.level_width[0], t.level_height[0], dudx, dvdx, dudy, dvdy, &rx2, &ry2);
+  const tx::VF lambda = finish_lambda(s, isotropic_lambda(rx2, ry2), hn::Zero(d));
+  const LevelChoice ch = choose_levels(s, int32_t(t.levels) - 1, lambda);
+  auto level = [&](tx::VI lv, bool uniform, int32_t lv0) {
+    tx::VI w, h, off;
+    tx::level_sizes(t.level_width, t.level_height, t.level_offset, lv, uniform, lv0, &w, &h, &off);
+    return tx::bilinear_level<false>(t.level[0].data, s.address_u, s.address_v, t.pow2, u, v, w, h, off, texels);
+  };
+  tx::Rgba r = level(ch.hi, ch.hi_uniform, ch.hi0);
+  if (ch.blend) mix_levels(r, level(ch.lo, ch.lo_uniform, ch.lo0), ch.delta);
+  return r;
+}
 }  // namespace detail_tex
 
 // Coordinates: Vec2 (u, v) for 2D textures; Vec3 for 2D arrays (u, v,
@@ -868,9 +980,9 @@ Vec4<D> sample_impl(const TextureRef& t, const SamplerRef& s, const V& coord, te
 // The texture at coord, its level of detail from the quad's derivatives.
 template <class D>
 Vec4<D> sample(const TextureRef& t, const SamplerRef& s, const Vec2<D>& uv) {
-  // 8-bit RGBA at level 0 with one filter (SamplerBinding::direct) is read
-  // here inline, without the kernel's call: the same operations, so the
-  // same bits.
+  // 8-bit RGBA at level 0 with one filter, or trilinear on its mipmaps
+  // (SamplerBinding::direct), is read here inline, without the kernel's
+  // call: the same operations, so the same bits.
   if constexpr (std::is_same_v<D, Lanes>) {
     namespace tx = tessera::detail::HWY_NAMESPACE::texel;
     const uint8_t sd = s.direct;
@@ -881,6 +993,11 @@ Vec4<D> sample(const TextureRef& t, const SamplerRef& s, const Vec2<D>& uv) {
       tx::Rgba r = (sd & tessera::detail::kDirectLinear) != 0
                        ? tx::sample_direct<false, true>(t, au, av, uv.x.v, uv.y.v, texels)
                        : tx::sample_direct<false, false>(t, au, av, uv.x.v, uv.y.v, texels);
+      if (t.direct == 2) std::swap(r.c[0], r.c[2]);  // BGRA8
+      return Vec4<D>(Float<D>(r.c[0]), Float<D>(r.c[1]), Float<D>(r.c[2]), Float<D>(r.c[3]));
+    }
+    if (t.direct != 0 && (sd & tessera::detail::kDirectTrilinear) != 0) {
+      tx::Rgba r = detail_tex::sample_trilinear(t, s.desc, uv.x.v, uv.y.v, tessera::detail::t_texels_sampled);
       if (t.direct == 2) std::swap(r.c[0], r.c[2]);  // BGRA8
       return Vec4<D>(Float<D>(r.c[0]), Float<D>(r.c[1]), Float<D>(r.c[2]), Float<D>(r.c[3]));
     }

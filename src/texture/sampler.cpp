@@ -56,6 +56,9 @@ using texel::reduce;
 using texel::sanitize;
 using texel::unorm_bits;
 using texel::wrap;
+using sl::detail_tex::choose_levels;
+using sl::detail_tex::finish_lambda;
+using sl::detail_tex::LevelChoice;
 static_assert(std::is_same_v<D, sl::Lanes>);
 
 // ---- Texel formats --------------------------------------------------------------
@@ -371,74 +374,9 @@ HWY_INLINE Rgba filter_at(Ctx& c, VF u, VF v, VI w, VI h, VI level_off, MF lin, 
 // `uniform`: every lane's level is `level0`, read without a table lookup.
 template <Format F>
 Rgba filter_level(Ctx& c, VF u, VF v, VI level, bool uniform, int32_t level0, VI layer_off, MF lin, VF ref) {
-  const DI di;
-  if (uniform) {
-    const VI off = hn::Add(hn::Set(di, c.offset[level0]), layer_off);
-    return filter_at<F>(c, u, v, hn::Set(di, c.width[level0]), hn::Set(di, c.height[level0]), off, lin,
-                        !hn::AllFalse(D(), lin), ref);
-  }
-  // The level tables have 16 entries: where a vector holds 16 lanes, one
-  // in-register permute reads a table (a gather costs several times more).
   VI w, h, off;
-  if constexpr (hn::MaxLanes(di) == 16) {
-    const auto idx = hn::IndicesFromVec(di, level);
-    w = hn::TableLookupLanes(hn::Load(di, c.width), idx);
-    h = hn::TableLookupLanes(hn::Load(di, c.height), idx);
-    off = hn::TableLookupLanes(hn::Load(di, c.offset), idx);
-  } else {
-    w = hn::GatherIndex(di, c.width, level);
-    h = hn::GatherIndex(di, c.height, level);
-    off = hn::GatherIndex(di, c.offset, level);
-  }
+  texel::level_sizes(c.width, c.height, c.offset, level, uniform, level0, &w, &h, &off);
   return filter_at<F>(c, u, v, w, h, hn::Add(off, layer_off), lin, !hn::AllFalse(D(), lin), ref);
-}
-
-// Which levels and filters each lane uses at level of detail lambda.
-struct LevelChoice {
-  VI hi, lo;   // level(s)
-  VF delta;    // weight of lo (mip linear)
-  MF lin;      // bilinear within a level
-  bool blend;  // some lane blends two levels
-  // Every lane's hi (lo) is hi0 (lo0): their sizes need no gathers.
-  bool hi_uniform = true, lo_uniform = true;
-  int32_t hi0 = 0, lo0 = 0;
-  void find_uniform() {
-    const DI di;
-    hi0 = hn::GetLane(hi), lo0 = hn::GetLane(lo);
-    hi_uniform = hn::AllTrue(di, hn::Eq(hi, hn::Set(di, hi0)));
-    lo_uniform = hn::AllTrue(di, hn::Eq(lo, hn::Set(di, lo0)));
-  }
-};
-HWY_INLINE LevelChoice choose_levels(const Ctx& c, VF lambda) {
-  const D d;
-  const DI di;
-  const SamplerDesc& s = *c.s;
-  const VF zero = hn::Zero(d);
-  const MF mag = hn::Le(lambda, zero);
-  const MF min_lin = s.min_filter == Filter::kLinear ? hn::Not(mag) : hn::FirstN(d, 0);
-  const MF mag_lin = s.mag_filter == Filter::kLinear ? mag : hn::FirstN(d, 0);
-  LevelChoice ch;
-  ch.lin = hn::Or(min_lin, mag_lin);
-  ch.hi = ch.lo = hn::Zero(di);
-  ch.delta = zero;
-  ch.blend = false;
-  const VI last = hn::Set(di, c.last_level);
-  if (s.mipmap_mode == MipmapMode::kNone || c.last_level == 0) return ch;
-  const VF l = hn::Max(lambda, zero);  // magnified lanes: level 0
-  if (s.mipmap_mode == MipmapMode::kNearest) {
-    // ceil(lambda + 0.5) - 1: the nearest level, halves rounding down.
-    const VF dn = hn::Sub(hn::Ceil(hn::Add(l, hn::Set(d, 0.5f))), hn::Set(d, 1.0f));
-    ch.hi = ch.lo = hn::Min(hn::Max(hn::ConvertTo(di, dn), hn::Zero(di)), last);
-    ch.find_uniform();
-    return ch;
-  }
-  const VF fl = hn::Floor(l);
-  ch.hi = hn::Min(hn::ConvertTo(di, fl), last);
-  ch.lo = hn::Min(hn::Add(ch.hi, hn::Set(di, 1)), last);
-  ch.delta = hn::IfThenZeroElse(hn::RebindMask(d, hn::Eq(ch.hi, last)), hn::Sub(l, fl));
-  ch.blend = !hn::AllTrue(d, hn::Eq(ch.delta, zero));
-  ch.find_uniform();
-  return ch;
 }
 
 // The level(s) around lambda at (u, v): one level, or (1 - delta) of the
@@ -465,17 +403,14 @@ struct Footprint {
 HWY_INLINE Footprint footprint(const Ctx& c, VF dudx, VF dvdx, VF dudy, VF dvdy) {
   const D d;
   const DI di;
-  const VF wf = hn::Set(d, float(c.width[0])), hf = hn::Set(d, float(c.height[0]));
-  const VF ax = hn::Mul(dudx, wf), bx = hn::Mul(dvdx, hf);
-  const VF ay = hn::Mul(dudy, wf), by = hn::Mul(dvdy, hf);
-  const VF rx2 = hn::Add(hn::Mul(ax, ax), hn::Mul(bx, bx));
-  const VF ry2 = hn::Add(hn::Mul(ay, ay), hn::Mul(by, by));
+  VF rx2, ry2;
+  sl::detail_tex::footprint_lengths(c.width[0], c.height[0], dudx, dvdx, dudy, dvdy, &rx2, &ry2);
   Footprint f;
   f.probes = hn::Set(di, 1);
   f.step_u = f.step_v = hn::Zero(d);
   const float max_aniso = c.s->max_anisotropy;
   if (max_aniso <= 1.0f) {
-    f.lambda = hn::Mul(hn::Set(d, 0.5f), sl::log2(sl::Float<D>(hn::Max(rx2, ry2))).v);
+    f.lambda = sl::detail_tex::isotropic_lambda(rx2, ry2);
     return f;
   }
   const MF x_major = hn::Ge(rx2, ry2);
@@ -496,18 +431,6 @@ HWY_INLINE Footprint footprint(const Ctx& c, VF dudx, VF dvdx, VF dudy, VF dvdy)
   hn::Store(f.probes, di, n);
   for (size_t i = 0; i < hn::Lanes(d); ++i) f.max_probes = std::max(f.max_probes, int(n[i]));
   return f;
-}
-
-// lambda' = lambda + clamp(sampler bias + shader bias, -16, 16), then
-// clamped to [min_lod, max_lod]; NaN becomes min_lod.
-HWY_INLINE VF finish_lambda(const SamplerDesc& s, VF lambda, VF shader_bias) {
-  const D d;
-  const VF bias = hn::Min(hn::Max(hn::Add(hn::Set(d, s.lod_bias), shader_bias), hn::Set(d, -16.0f)),
-                          hn::Set(d, 16.0f));
-  VF l = hn::Add(lambda, bias);
-  l = hn::IfThenElse(hn::IsNaN(l), hn::Set(d, s.min_lod), l);
-  l = hn::Min(hn::Max(l, hn::Set(d, s.min_lod)), hn::Set(d, s.max_lod));
-  return hn::Min(hn::Max(l, hn::Set(d, -64.0f)), hn::Set(d, 64.0f));
 }
 
 HWY_INLINE VF dfdx(VF v) { return sl::dFdx(sl::Float<D>(v)).v; }
@@ -847,7 +770,7 @@ void sample_vector(Ctx& c, const SampleArgs& a, size_t first, float* out) {
       }
       const VF shader_bias = a.op == SampleOp::kBias ? hn::LoadU(d, a.lod + first) : hn::Zero(d);
       const VF lambda = finish_lambda(s, fp.lambda, shader_bias);
-      const LevelChoice ch = choose_levels(c, lambda);
+      const LevelChoice ch = choose_levels(s, c.last_level, lambda);
       if (fp.max_probes <= 1) {
         r = filter_mips<F>(c, u, v, layer_off, ch, ref);
       } else {
@@ -1016,7 +939,9 @@ uint8_t direct_modes(const SamplerDesc& s) {
       s.address_u == AddressMode::kClampToBorder || s.address_v == AddressMode::kClampToBorder)
     return 0;
   const uint8_t filter = s.min_filter == Filter::kLinear ? kDirectLinear : kDirectNearest;
-  return uint8_t(filter | (s.mipmap_mode == MipmapMode::kNone ? kDirectAnyLevels : 0));
+  const bool trilinear = filter == kDirectLinear && s.mipmap_mode == MipmapMode::kLinear;
+  return uint8_t(filter | (s.mipmap_mode == MipmapMode::kNone ? kDirectAnyLevels : 0) |
+                 (trilinear ? kDirectTrilinear : 0));
 }
 
 namespace {

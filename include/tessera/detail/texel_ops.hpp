@@ -309,43 +309,90 @@ HWY_INLINE Rgba bilinear_rgba8(const uint8_t* base, VI o00, VI o10, VI o01, VI o
 // the border. The operations and their order are sampler.cpp's
 // filter_at for that case, so the result is the kernel's to the bit.
 // texels: the count of texels read, as the kernels count them.
+template <bool kBgra>
+HWY_INLINE Rgba texel_words(const uint8_t* base, VI level_off, VI row, VI i, VI j) {
+  const DI di;
+  VI words;
+  if (!coherent_words(base, level_off, row, i, j, &words)) {
+    const VI off = hn::Add(hn::Add(level_off, hn::Mul(j, row)), hn::ShiftLeft<2>(i));
+    words = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(base), off);
+  }
+  return decode_rgba8<kBgra>(words);
+}
+
+// Bilinear filtering of 8-bit RGBA words at (u, v) on levels of size (w, h)
+// per lane at byte offsets level_off from base, any address mode but the
+// border: sampler.cpp's filter_at for that case, operation for operation.
+template <bool kBgra>
+HWY_INLINE Rgba bilinear_level(const uint8_t* base, AddressMode au, AddressMode av, bool pow2, VF u, VF v, VI w, VI h,
+                               VI level_off, uint64_t& texels) {
+  const D d;
+  const DI di;
+  const VI row = hn::ShiftLeft<2>(w);
+  const VF half = hn::Set(d, 0.5f);
+  const VF wf = hn::ConvertTo(d, w), hf = hn::ConvertTo(d, h);
+  MI unused = hn::FirstN(di, 0);
+  VI ia, ib, ja, jb;
+  VF a, b;
+  axis<true>(au, pow2, u, w, wf, half, &ia, &ib, &a, &unused, &unused);
+  axis<true>(av, pow2, v, h, hf, half, &ja, &jb, &b, &unused, &unused);
+  if (hn::AllTrue(d, hn::And(hn::Eq(a, hn::Zero(d)), hn::Eq(b, hn::Zero(d))))) {
+    texels += hn::Lanes(d);
+    return texel_words<kBgra>(base, level_off, row, ia, ja);
+  }
+  texels += 4 * hn::Lanes(d);
+  const VI ra = hn::Add(level_off, hn::Mul(ja, row)), rb = hn::Add(level_off, hn::Mul(jb, row));
+  const VI xa = hn::ShiftLeft<2>(ia), xb = hn::ShiftLeft<2>(ib);
+  return bilinear_rgba8<kBgra>(base, hn::Add(ra, xa), hn::Add(ra, xb), hn::Add(rb, xa), hn::Add(rb, xb), a, b, false,
+                               0);
+}
+
+// Each lane's level size and byte offset from the 16-entry tables
+// (TextureBinding::level_width and its neighbours). Where a vector holds
+// 16 lanes one in-register permute reads a table (a gather costs several
+// times more); `uniform`: every lane's level is level0, no lookup at all.
+HWY_INLINE void level_sizes(const int32_t* width, const int32_t* height, const int32_t* offset, VI level, bool uniform,
+                            int32_t level0, VI* w, VI* h, VI* off) {
+  const DI di;
+  if (uniform) {
+    *w = hn::Set(di, width[level0]);
+    *h = hn::Set(di, height[level0]);
+    *off = hn::Set(di, offset[level0]);
+  } else if constexpr (hn::MaxLanes(di) == 16) {
+    const auto idx = hn::IndicesFromVec(di, level);
+    *w = hn::TableLookupLanes(hn::Load(di, width), idx);
+    *h = hn::TableLookupLanes(hn::Load(di, height), idx);
+    *off = hn::TableLookupLanes(hn::Load(di, offset), idx);
+  } else {
+    *w = hn::GatherIndex(di, width, level);
+    *h = hn::GatherIndex(di, height, level);
+    *off = hn::GatherIndex(di, offset, level);
+  }
+}
+
+// The direct path: level 0 of a 2D texture of 8-bit RGBA words (RGBA8,
+// BGRA8 with kBgra), nearest or (kLinear) bilinear, any address mode but
+// the border. The operations and their order are sampler.cpp's
+// filter_at for that case, so the result is the kernel's to the bit.
 template <bool kBgra, bool kLinear>
 HWY_INLINE Rgba sample_direct(const TextureBinding& t, AddressMode au, AddressMode av, VF u, VF v,
                               uint64_t& texels) {
   const D d;
   const DI di;
   const VI w = hn::Set(di, t.level_width[0]), h = hn::Set(di, t.level_height[0]);
-  const VI row = hn::ShiftLeft<2>(w);
   const VI level_off = hn::Set(di, t.level_offset[0]);
   const uint8_t* base = t.level[0].data;
-  const VF half = hn::Set(d, kLinear ? 0.5f : 0.0f);
-  const VF wf = hn::ConvertTo(d, w), hf = hn::ConvertTo(d, h);
-  auto tap = [&](VI i, VI j) {
-    VI words;
-    if (!coherent_words(base, level_off, row, i, j, &words)) {
-      const VI off = hn::Add(hn::Add(level_off, hn::Mul(j, row)), hn::ShiftLeft<2>(i));
-      words = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(base), off);
-    }
-    return decode_rgba8<kBgra>(words);
-  };
-  MI unused = hn::FirstN(di, 0);
-  VI ia, ib, ja, jb;
-  VF a, b;
-  axis<kLinear>(au, t.pow2, u, w, wf, half, &ia, &ib, &a, &unused, &unused);
-  axis<kLinear>(av, t.pow2, v, h, hf, half, &ja, &jb, &b, &unused, &unused);
-  if constexpr (!kLinear) {
-    texels += hn::Lanes(d);
-    return tap(ia, ja);
+  if constexpr (kLinear) {
+    return bilinear_level<kBgra>(base, au, av, t.pow2, u, v, w, h, level_off, texels);
   } else {
-    if (hn::AllTrue(d, hn::And(hn::Eq(a, hn::Zero(d)), hn::Eq(b, hn::Zero(d))))) {
-      texels += hn::Lanes(d);
-      return tap(ia, ja);
-    }
-    texels += 4 * hn::Lanes(d);
-    const VI ra = hn::Add(level_off, hn::Mul(ja, row)), rb = hn::Add(level_off, hn::Mul(jb, row));
-    const VI xa = hn::ShiftLeft<2>(ia), xb = hn::ShiftLeft<2>(ib);
-    return bilinear_rgba8<kBgra>(base, hn::Add(ra, xa), hn::Add(ra, xb), hn::Add(rb, xa), hn::Add(rb, xb), a, b,
-                                 false, 0);
+    const VF wf = hn::ConvertTo(d, w), hf = hn::ConvertTo(d, h);
+    const VF half = hn::Zero(d);
+    MI unused = hn::FirstN(di, 0);
+    VI i, j;
+    axis<false>(au, t.pow2, u, w, wf, half, &i, nullptr, nullptr, &unused, nullptr);
+    axis<false>(av, t.pow2, v, h, hf, half, &j, nullptr, nullptr, &unused, nullptr);
+    texels += hn::Lanes(d);
+    return texel_words<kBgra>(base, level_off, hn::ShiftLeft<2>(w), i, j);
   }
 }
 
