@@ -922,12 +922,16 @@ HWY_INLINE void mix_levels(tx::Rgba& r, const tx::Rgba& lo, tx::VF delta) {
   for (int k = 0; k < 4; ++k) r.c[k] = hn::Add(hn::Mul(r.c[k], nd), hn::Mul(lo.c[k], delta));
 }
 
-// Trilinear filtering inline (SamplerBinding::direct's kDirectTrilinear:
-// both filters linear, mipmaps linear, no anisotropy, border or key) on a
-// mipmapped 2D texture of 8-bit RGBA words: the kernel's implicit-LOD
-// path for that case, operation for operation (sampler.cpp).
-HWY_INLINE tx::Rgba sample_trilinear(const TextureRef& t, const SamplerDesc& s, tx::VF u, tx::VF v,
-                                     uint64_t& texels) {
+// Trilinear filtering without the kernel (SamplerBinding::direct's
+// kDirectTrilinear: both filters linear, mipmaps linear, no anisotropy,
+// border or key) on a mipmapped 2D texture of 8-bit RGBA words: the
+// kernel's implicit-LOD path for that case, operation for operation
+// (sampler.cpp). Not inlined into the fragment kernels: one copy per
+// target and translation unit instead of one per kernel kept the shader
+// builds about 20% shorter, at no measured cost (its arguments and result
+// stay in registers).
+inline HWY_NOINLINE tx::Rgba sample_trilinear(const TextureRef& t, const SamplerDesc& s, tx::VF u, tx::VF v,
+                                            uint64_t& texels) {
   const tx::D d;
   const tx::VF dudx = dFdx(Float<tx::D>(u)).v, dvdx = dFdx(Float<tx::D>(v)).v;
   const tx::VF dudy = dFdy(Float<tx::D>(u)).v, dvdy = dFdy(Float<tx::D>(v)).v;
