@@ -28,6 +28,22 @@ T must(Result<T> r) {
   return r.ok() ? *r : T{};
 }
 
+// A white full-screen quad in clip space (position, colour), ClipColor's
+// attributes, drawn as the one draw of a pass.
+const std::vector<float> kQuad = {-1, -1, 0, 1, 1, 1, 1, 1, 1, -1, 0, 1, 1, 1, 1, 1, 1, 1, 0, 1, 1, 1, 1, 1,
+                                  -1, -1, 0, 1, 1, 1, 1, 1, 1, 1,  0, 1, 1, 1, 1, 1, -1, 1, 0, 1, 1, 1, 1, 1};
+Status quad_pass(Device& dev, const PassDesc& pass, Pipeline pipe, Buffer vb) {
+  if (Status s = dev.begin_pass(pass); !s) return s;
+  TestUniforms u;
+  DrawDesc dd;
+  dd.vertex_buffers[0] = {vb, 0};
+  dd.count = 6;
+  dd.uniforms = as_bytes(u);
+  const Status drawn = dev.draw(pipe, dd);
+  const Status ended = dev.end_pass();
+  return drawn ? ended : drawn;
+}
+
 bool inside(const Scissor& r, uint32_t x, uint32_t y) {
   return int64_t(x) >= r.x && int64_t(x) < r.x + int64_t(r.width) && int64_t(y) >= r.y &&
          int64_t(y) < r.y + int64_t(r.height);
@@ -128,22 +144,13 @@ TEST(ClearRect, DrawTestsAgainstClearedAndKeptDepth) {
       ASSERT_TRUE(dev->end_pass().ok());
     }
     const Scissor rect{20, 8, 30, 25};
-    const std::vector<float> quad = {-1, -1, 0, 1, 1, 1, 1, 1, 1, -1, 0, 1, 1, 1, 1, 1, 1, 1, 0, 1, 1, 1, 1, 1,
-                                     -1, -1, 0, 1, 1, 1, 1, 1, 1, 1,  0, 1, 1, 1, 1, 1, -1, 1, 0, 1, 1, 1, 1, 1};
     auto pipe = must(dev->create_pipeline(ClipColor_program(), {.depth = {.test = true, .compare = Compare::kLess}}));
-    const Buffer vb = must(dev->create_buffer({.data = std::as_bytes(std::span(quad))}));
+    const Buffer vb = must(dev->create_buffer({.data = std::as_bytes(std::span(kQuad))}));
     PassDesc pass;
     pass.color[0] = {.texture = color, .clear = false};
     pass.depth = {.texture = depth, .clear = true, .clear_depth = 1.0f};
     pass.clear_rect = rect;
-    ASSERT_TRUE(dev->begin_pass(pass).ok());
-    TestUniforms u;
-    DrawDesc dd;
-    dd.vertex_buffers[0] = {vb, 0};
-    dd.count = 6;
-    dd.uniforms = as_bytes(u);
-    ASSERT_TRUE(dev->draw(pipe, dd).ok());
-    ASSERT_TRUE(dev->end_pass().ok());
+    ASSERT_TRUE(quad_pass(*dev, pass, pipe, vb).ok());
     std::vector<std::byte> img(size_t(kW) * kH * 4);
     ASSERT_TRUE(dev->read_texture(color, img).ok());
     for (uint32_t y = 0; y < kH; ++y)
@@ -167,11 +174,9 @@ TEST(TransientAttachments, OnePassLeavesTheTextureUnwritten) {
     const float v = float(rng.uniform(0, 1));
     std::memcpy(d0.data() + 4 * i, &v, 4);
   }
-  const std::vector<float> quad = {-1, -1, 0, 1, 1, 1, 1, 1, 1, -1, 0, 1, 1, 1, 1, 1, 1, 1, 0, 1, 1, 1, 1, 1,
-                                   -1, -1, 0, 1, 1, 1, 1, 1, 1, 1,  0, 1, 1, 1, 1, 1, -1, 1, 0, 1, 1, 1, 1, 1};
   auto pipe = must(dev->create_pipeline(ClipColor_program(),
                                         {.depth = {.test = true, .write = true, .compare = Compare::kLess}}));
-  const Buffer vb = must(dev->create_buffer({.data = std::as_bytes(std::span(quad))}));
+  const Buffer vb = must(dev->create_buffer({.data = std::as_bytes(std::span(kQuad))}));
   for (const bool store_color : {true, false}) {
     SCOPED_TRACE(store_color ? "colour stored" : "colour transient");
     ASSERT_TRUE(dev->write_texture(color, c0).ok());
@@ -179,14 +184,7 @@ TEST(TransientAttachments, OnePassLeavesTheTextureUnwritten) {
     PassDesc pass;
     pass.color[0] = {.texture = color, .clear = true, .clear_color = {0, 0, 0, 1}, .store = store_color};
     pass.depth = {.texture = depth, .clear = true, .clear_depth = 1.0f, .store = false};
-    ASSERT_TRUE(dev->begin_pass(pass).ok());
-    TestUniforms u;
-    DrawDesc dd;
-    dd.vertex_buffers[0] = {vb, 0};
-    dd.count = 6;
-    dd.uniforms = as_bytes(u);
-    ASSERT_TRUE(dev->draw(pipe, dd).ok());
-    ASSERT_TRUE(dev->end_pass().ok());
+    ASSERT_TRUE(quad_pass(*dev, pass, pipe, vb).ok());
     std::vector<std::byte> c1(c0.size()), d1(d0.size());
     ASSERT_TRUE(dev->read_texture(color, c1).ok());
     ASSERT_TRUE(dev->read_texture(depth, d1).ok());
