@@ -385,10 +385,8 @@ template <Format F>
 HWY_INLINE Rgba filter_mips(Ctx& c, VF u, VF v, VI layer_off, const LevelChoice& ch, VF ref) {
   Rgba r = filter_level<F>(c, u, v, ch.hi, ch.hi_uniform, ch.hi0, layer_off, ch.lin, ref);
   if (!ch.blend) return r;
-  const D d;
-  const Rgba lo = filter_level<F>(c, u, v, ch.lo, ch.lo_uniform, ch.lo0, layer_off, ch.lin, ref);
-  const VF nd = hn::Sub(hn::Set(d, 1.0f), ch.delta);
-  for (int k = 0; k < 4; ++k) r.c[k] = hn::Add(hn::Mul(r.c[k], nd), hn::Mul(lo.c[k], ch.delta));
+  sl::detail_tex::mix_levels(r, filter_level<F>(c, u, v, ch.lo, ch.lo_uniform, ch.lo0, layer_off, ch.lin, ref),
+                             ch.delta);
   return r;
 }
 
