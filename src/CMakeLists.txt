@@ -43,3 +43,19 @@ target_include_directories(tessera_present PUBLIC
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tessera_present PUBLIC tessera PRIVATE PkgConfig::SPNG PkgConfig::JPEG
   tessera_warnings)
+
+# Scenes from files (ARCHITECTURE.md's src/scene): glTF 2.0 through
+# Debian's tinygltf, OBJ through tinyobjloader, animation and posing. On top
+# of the pipeline and the present library; the renderer of a loaded scene
+# and its shader are tessera_scene_render (it compiles shader kernels, so
+# the loaders' tests need not).
+find_package(TinyGLTF REQUIRED)
+find_package(tinyobjloader REQUIRED)
+add_library(tessera_scene STATIC scene/gltf_loader.cpp scene/tangents.cpp scene/obj_loader.cpp
+  scene/animation.cpp scene/load_scene.cpp)
+add_library(tessera::scene ALIAS tessera_scene)
+target_include_directories(tessera_scene PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(tessera_scene PUBLIC tessera tessera_present
+  PRIVATE TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader tessera_image_flags tessera_warnings)

@@ -72,6 +72,20 @@ if(TARGET tessera_scenes)
   endforeach()
 endif()
 
+# Scenes from files (src/scene): the glTF and OBJ loaders on the sample
+# models copied into tests/assets (with their attribution), their errors on
+# broken files the tests write themselves, and animation sampling and
+# posing against double-precision references.
+function(tessera_scene_test name label)
+  tessera_test(${name} "${label}" ${ARGN})
+  target_link_libraries(${name} PRIVATE tessera_scene)
+  target_compile_definitions(${name} PRIVATE TESSERA_TEST_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/assets")
+endfunction()
+tessera_scene_test(gltf_load_test unit gltf_load_test.cpp)
+tessera_scene_test(scene_bad_input_test badinput scene_bad_input_test.cpp)
+tessera_scene_test(animation_test unit animation_test.cpp)
+tessera_scene_test(obj_load_test "unit;badinput" obj_load_test.cpp)
+
 # The installed package used from another project (tests/consumer).
 add_test(NAME consumer_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
