@@ -59,3 +59,11 @@ target_include_directories(tessera_scene PUBLIC
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tessera_scene PUBLIC tessera tessera_present
   PRIVATE TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader tessera_image_flags tessera_warnings)
+
+add_library(tessera_scene_render STATIC scene/scene_render.cpp scene/scene_shader.cpp)
+add_library(tessera::scene_render ALIAS tessera_scene_render)
+target_include_directories(tessera_scene_render PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(tessera_scene_render PUBLIC tessera_scene tessera tessera_present
+  PRIVATE tessera_image_flags tessera_warnings)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bench_scenes.hpp"
+#include "cli_util.hpp"
 #include "default_scene.hpp"
 #include "tessera/device.hpp"
 #include "tessera/image.hpp"
@@ -22,9 +23,9 @@ constexpr const char* kUsage =
     "Tessera renders 3D scenes on the CPU.\n"
     "\n"
     "commands:\n"
-    "  render    render the built-in scene to a PNG file\n"
+    "  render    render a glTF or OBJ file, or the built-in scene, to PNG\n"
     "  bench     time the reference benchmark scenes (fill rate, triangle rate)\n"
-    "  info      print the SIMD targets this build has and this CPU runs\n"
+    "  info      what a glTF or OBJ file holds, or the SIMD targets here\n"
     "\n"
     "Run 'tessera <command> --help' for the options of a command.\n";
 
@@ -53,7 +54,8 @@ constexpr const char* kBenchUsage =
     "  -h, --help       show this help\n";
 
 constexpr const char* kRenderUsage =
-    "usage: tessera render [-o FILE] [--size WxH] [--format FORMAT] [--msaa N] [--threads N]\n"
+    "usage: tessera render FILE [options]   (a glTF or OBJ scene: tessera render FILE --help)\n"
+    "       tessera render [-o FILE] [--size WxH] [--format FORMAT] [--msaa N] [--threads N]\n"
     "                      [--filter FILTER] [--affine] [--simd TARGET] [--tile N]\n"
     "                      [--frames N] [--stats]\n"
     "\n"
@@ -83,32 +85,9 @@ constexpr const char* kRenderUsage =
     "  --stats            print the last frame's pipeline statistics\n"
     "  -h, --help         show this help\n";
 
-[[noreturn]] void fail(const std::string& message) {
-  std::fprintf(stderr, "tessera: %s\n", message.c_str());
-  std::exit(2);
-}
-
-bool parse_uint(const char* s, uint32_t max, uint32_t* out) {
-  if (*s == '\0') return false;
-  uint64_t v = 0;
-  for (const char* p = s; *p; ++p) {
-    if (*p < '0' || *p > '9') return false;
-    v = v * 10 + uint64_t(*p - '0');
-    if (v > max) return false;
-  }
-  *out = uint32_t(v);
-  return true;
-}
-
-bool parse_simd(const std::string& v, tessera::SimdTarget* out) {
-  if (v == "best") *out = tessera::SimdTarget::kBest;
-  else if (v == "avx512") *out = tessera::SimdTarget::kAVX512;
-  else if (v == "avx2") *out = tessera::SimdTarget::kAVX2;
-  else if (v == "sse4") *out = tessera::SimdTarget::kSSE4;
-  else if (v == "neon") *out = tessera::SimdTarget::kNEON;
-  else return false;
-  return true;
-}
+using tessera::app::fail;
+using tessera::app::parse_simd;
+using tessera::app::parse_uint;
 
 const char* unit_name(tessera::app::RateUnit u) {
   switch (u) {
@@ -259,7 +238,19 @@ int cmd_bench(int argc, char** argv) {
   return 0;
 }
 
-int cmd_info() {
+int cmd_info(int argc, char** argv) {
+  if (argc == 1 && argv[0][0] != '-') return tessera::app::info_file(argv[0]);
+  if (argc > 0) {
+    const std::string a = argv[0];
+    if (a == "-h" || a == "--help") {
+      std::fputs("usage: tessera info [FILE]\n\nWith a glTF or OBJ file: what was loaded from it (nodes, meshes,\n"
+                 "primitives, triangles, materials, textures, skins, animations, cameras,\n"
+                 "lights, extensions). Without: the SIMD targets this build has and this CPU runs.\n",
+                 stdout);
+      return 0;
+    }
+    fail("info takes at most one file name (see 'tessera info --help')");
+  }
   std::printf("SIMD targets runnable here, widest first:");
   for (auto t : {tessera::SimdTarget::kAVX512, tessera::SimdTarget::kAVX2, tessera::SimdTarget::kSSE4,
                  tessera::SimdTarget::kNEON}) {
@@ -270,6 +261,7 @@ int cmd_info() {
 }
 
 int cmd_render(int argc, char** argv) {
+  if (argc > 0 && argv[0][0] != '-') return tessera::app::render_file(argv[0], argc - 1, argv + 1);
   std::string output = "tessera.png";
   tessera::app::DefaultSceneOptions scene;
   tessera::DeviceDesc dev_desc;
@@ -403,7 +395,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (cmd == "render") return cmd_render(argc - 2, argv + 2);
-  if (cmd == "info") return cmd_info();
+  if (cmd == "info") return cmd_info(argc - 2, argv + 2);
   if (cmd == "bench") return cmd_bench(argc - 2, argv + 2);
   fail("unknown command '" + cmd + "' (see 'tessera --help')");
 }

@@ -1,0 +1,48 @@
+// Small helpers the tessera command's subcommands share: failing with one
+// line, and parsing whole numbers and SIMD target names.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "tessera/types.hpp"
+
+namespace tessera::app {
+
+// Prints "tessera: MESSAGE" to stderr and exits with status 2.
+[[noreturn]] inline void fail(const std::string& message) {
+  std::fprintf(stderr, "tessera: %s\n", message.c_str());
+  std::exit(2);
+}
+
+// A decimal number 0..max with nothing else in the string.
+inline bool parse_uint(const char* s, uint32_t max, uint32_t* out) {
+  if (*s == '\0') return false;
+  uint64_t v = 0;
+  for (const char* p = s; *p; ++p) {
+    if (*p < '0' || *p > '9') return false;
+    v = v * 10 + uint64_t(*p - '0');
+    if (v > max) return false;
+  }
+  *out = uint32_t(v);
+  return true;
+}
+
+inline bool parse_simd(const std::string& v, SimdTarget* out) {
+  if (v == "best") *out = SimdTarget::kBest;
+  else if (v == "avx512") *out = SimdTarget::kAVX512;
+  else if (v == "avx2") *out = SimdTarget::kAVX2;
+  else if (v == "sse4") *out = SimdTarget::kSSE4;
+  else if (v == "neon") *out = SimdTarget::kNEON;
+  else return false;
+  return true;
+}
+
+// `tessera render FILE ...` and `tessera info FILE` (scene_commands.cpp);
+// argv holds the options after the file name.
+int render_file(const std::string& path, int argc, char** argv);
+int info_file(const std::string& path);
+
+}  // namespace tessera::app

@@ -1,0 +1,574 @@
+// SceneRenderer (scene_render.hpp): a Model's primitives as interleaved
+// vertex buffers of SceneVertex, its base-colour and emissive images as
+// sRGB textures, and per frame a pose, a camera and one pass of draws.
+#include "tessera/scene_render.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <tuple>
+
+#include "scene/scene_shader.hpp"
+#include "tessera/animation.hpp"
+
+namespace tessera::scene {
+
+namespace {
+
+using detail::SceneUniforms;
+using detail::SceneVertex;
+
+Error error(ErrorCode code, const std::string& message) { return make_error(code, message); }
+
+Vec3f transform_point(const Mat4f& m, Vec3f p) {
+  const Vec4f r = m * Vec4f{p.x, p.y, p.z, 1.0f};
+  return {r.x, r.y, r.z};
+}
+
+float length(Vec3f v) { return std::sqrt(dot(v, v)); }
+
+// The inverse transpose of m's upper 3 x 3 (as a Mat4f), for normals.
+Mat4f normal_matrix(const Mat4f& m) {
+  Mat4f inv;
+  if (!invert(m, &inv)) return m;
+  Mat4f r = transpose(inv);
+  for (int i = 0; i < 3; ++i) r.m[3][i] = r.m[i][3] = 0.0f;
+  r.m[3][3] = 1.0f;
+  return r;
+}
+
+float determinant3(const Mat4f& m) {
+  const auto& a = m.m;
+  return a[0][0] * (a[1][1] * a[2][2] - a[2][1] * a[1][2]) - a[1][0] * (a[0][1] * a[2][2] - a[2][1] * a[0][2]) +
+         a[2][0] * (a[0][1] * a[1][2] - a[1][1] * a[0][2]);
+}
+
+// OpenGL's projections, clip z in [-w, w] as perspective() gives it.
+Mat4f infinite_perspective(float fovy, float aspect, float near_z) {
+  const float f = float(1.0 / tessera::tan(double(fovy) * 0.5));
+  Mat4f p;
+  p.m[0][0] = f / aspect;
+  p.m[1][1] = f;
+  p.m[2][2] = -1.0f;
+  p.m[2][3] = -1.0f;
+  p.m[3][2] = -2.0f * near_z;
+  p.m[3][3] = 0.0f;
+  return p;
+}
+
+Mat4f orthographic(float xmag, float ymag, float near_z, float far_z) {
+  Mat4f p;
+  p.m[0][0] = 1.0f / xmag;
+  p.m[1][1] = 1.0f / ymag;
+  p.m[2][2] = -2.0f / (far_z - near_z);
+  p.m[3][2] = -(far_z + near_z) / (far_z - near_z);
+  return p;
+}
+
+// KHR_texture_transform as two rows of a 2 x 3 matrix: T * R * S.
+void uv_rows(const TextureUse& t, Vec4f* r0, Vec4f* r1) {
+  if (!t.has_transform) {
+    *r0 = {1, 0, 0, 0};
+    *r1 = {0, 1, 0, 0};
+    return;
+  }
+  const float c = float(tessera::cos(t.rotation)), s = float(tessera::sin(t.rotation));
+  // The extension's matrix: [c s; -s c] * diag(scale), then the offset.
+  *r0 = {c * t.uv_scale.x, s * t.uv_scale.y, t.offset.x, 0};
+  *r1 = {-s * t.uv_scale.x, c * t.uv_scale.y, t.offset.y, 0};
+}
+
+struct GpuPrimitive {
+  Buffer vertices;
+  Buffer indices;
+  uint32_t count = 0;  // indices, or vertices when not indexed
+  bool indexed = false;
+  bool has_normals = false;
+  uint32_t joint_sets = 0;  // 0, 1 or 2
+  // Per morph target: (position delta, normal delta) per vertex.
+  std::vector<std::vector<float>> morph;
+};
+
+struct PipelineKey {
+  Topology topology;
+  bool cull;
+  bool clockwise;
+  bool blend;
+  auto operator<=>(const PipelineKey&) const = default;
+};
+
+struct DrawItem {
+  uint32_t mesh, primitive, node;
+  float depth;  // view-space distance of the bounds' centre, for sorting BLEND
+  bool blend;
+};
+
+}  // namespace
+
+struct SceneRenderer::State {
+  Device* device = nullptr;
+  const Model* model = nullptr;
+  RenderOptions options;
+  uint32_t scene = 0;
+  Program program;
+  Texture color, depth, resolved;
+  Texture white;
+  std::vector<std::vector<GpuPrimitive>> meshes;
+  std::vector<Texture> image_textures;  // sRGB, per image; invalid until used
+  std::vector<Sampler> samplers;        // per texture
+  Sampler default_sampler;
+  std::map<PipelineKey, Pipeline> pipelines;
+  CameraState camera;
+  uint64_t triangles = 0;
+  // Per-frame data the shader reads by address until end_pass.
+  std::vector<std::vector<Mat4f>> frame_joints;
+
+  ~State() {
+    if (device == nullptr) return;
+    for (auto& m : meshes)
+      for (auto& p : m) {
+        (void)device->destroy(p.vertices);
+        if (p.indexed) (void)device->destroy(p.indices);
+      }
+    for (Texture t : image_textures)
+      if (t.valid()) (void)device->destroy(t);
+    for (Sampler s : samplers) (void)device->destroy(s);
+    for (auto& [k, p] : pipelines) (void)device->destroy(p);
+    (void)device->destroy(default_sampler);
+    for (Texture t : {color, depth, resolved, white})
+      if (t.valid()) (void)device->destroy(t);
+  }
+
+  Result<Pipeline> pipeline(const PipelineKey& key) {
+    if (auto it = pipelines.find(key); it != pipelines.end()) return it->second;
+    PipelineDesc d{};
+    d.topology = key.topology;
+    d.cull = key.cull ? Cull::kBack : Cull::kNone;
+    d.front_face = key.clockwise ? FrontFace::kClockwise : FrontFace::kCounterClockwise;
+    d.depth = DepthState{.test = true, .write = !key.blend, .compare = Compare::kLess};
+    d.bindings[0] = VertexBinding{.stride = sizeof(SceneVertex)};
+    const struct {
+      uint32_t offset;
+      VertexFormat format;
+    } attrs[] = {
+        {offsetof(SceneVertex, position), VertexFormat::kFloat32x3},
+        {offsetof(SceneVertex, normal), VertexFormat::kFloat32x3},
+        {offsetof(SceneVertex, uv0), VertexFormat::kFloat32x2},
+        {offsetof(SceneVertex, uv1), VertexFormat::kFloat32x2},
+        {offsetof(SceneVertex, color), VertexFormat::kFloat32x4},
+        {offsetof(SceneVertex, joints0), VertexFormat::kFloat32x4},
+        {offsetof(SceneVertex, weights0), VertexFormat::kFloat32x4},
+        {offsetof(SceneVertex, joints1), VertexFormat::kFloat32x4},
+        {offsetof(SceneVertex, weights1), VertexFormat::kFloat32x4},
+        {offsetof(SceneVertex, vertex_id), VertexFormat::kFloat32x1},
+    };
+    for (uint32_t i = 0; i < std::size(attrs); ++i)
+      d.attributes[i] = VertexAttribute{.binding = 0, .format = attrs[i].format, .offset = attrs[i].offset};
+    d.attribute_count = uint32_t(std::size(attrs));
+    if (key.blend) d.blend[0] = kBlendAlpha;
+    auto p = device->create_pipeline(program, d);
+    if (!p) return p.error();
+    pipelines.emplace(key, *p);
+    return *p;
+  }
+
+  Result<Texture> image_texture(int32_t image) {
+    if (image < 0 || size_t(image) >= model->images.size())
+      return error(ErrorCode::kInvalidArgument, model->path + ": texture image " + std::to_string(image) + " out of range");
+    Texture& t = image_textures[size_t(image)];
+    if (!t.valid()) {
+      auto made = texture_from_image(*device, model->images[size_t(image)].image, {.srgb = true, .mipmaps = true});
+      if (!made)
+        return error(made.error().code, model->path + ": image '" + model->images[size_t(image)].name +
+                                            "': " + made.error().message);
+      t = *made;
+    }
+    return t;
+  }
+
+  Status upload(const Primitive& prim, GpuPrimitive* out) {
+    const uint32_t n = prim.vertex_count;
+    if (prim.positions.size() != n) return {};  // nothing to draw; out->count stays 0
+    std::vector<SceneVertex> v(n);
+    out->has_normals = prim.normals.size() == n;
+    const size_t uv_sets = prim.texcoords.size();
+    const bool colors = prim.colors.size() == n;
+    out->joint_sets = 0;
+    for (size_t s = 0; s < 2 && s < prim.joints.size() && s < prim.weights.size(); ++s)
+      if (prim.joints[s].size() == n && prim.weights[s].size() == n) out->joint_sets = uint32_t(s + 1);
+    if (!prim.targets.empty() && n > (1u << 24))
+      return error(ErrorCode::kUnsupported, model->path + ": a morphed primitive has " + std::to_string(n) +
+                                                " vertices; at most 2^24");
+    for (uint32_t i = 0; i < n; ++i) {
+      SceneVertex& o = v[i];
+      std::memset(&o, 0, sizeof o);
+      o.position[0] = prim.positions[i].x, o.position[1] = prim.positions[i].y, o.position[2] = prim.positions[i].z;
+      if (out->has_normals) o.normal[0] = prim.normals[i].x, o.normal[1] = prim.normals[i].y, o.normal[2] = prim.normals[i].z;
+      if (uv_sets > 0 && prim.texcoords[0].size() == n) o.uv0[0] = prim.texcoords[0][i].x, o.uv0[1] = prim.texcoords[0][i].y;
+      if (uv_sets > 1 && prim.texcoords[1].size() == n) o.uv1[0] = prim.texcoords[1][i].x, o.uv1[1] = prim.texcoords[1][i].y;
+      const Vec4f c = colors ? prim.colors[i] : Vec4f{1, 1, 1, 1};
+      o.color[0] = c.x, o.color[1] = c.y, o.color[2] = c.z, o.color[3] = c.w;
+      for (uint32_t s = 0; s < out->joint_sets; ++s) {
+        float* j = s == 0 ? o.joints0 : o.joints1;
+        float* w = s == 0 ? o.weights0 : o.weights1;
+        const Vec4f& wt = prim.weights[s][i];
+        for (int k = 0; k < 4; ++k) j[k] = float(prim.joints[s][i][size_t(k)]);
+        w[0] = wt.x, w[1] = wt.y, w[2] = wt.z, w[3] = wt.w;
+      }
+      o.vertex_id = float(i);
+    }
+    auto vb = device->create_buffer({.data = std::as_bytes(std::span(v))});
+    if (!vb) return vb.error();
+    out->vertices = *vb;
+    if (!prim.indices.empty()) {
+      auto ib = device->create_buffer({.data = std::as_bytes(std::span(prim.indices))});
+      if (!ib) return ib.error();
+      out->indices = *ib;
+      out->indexed = true;
+      out->count = uint32_t(prim.indices.size());
+    } else {
+      out->count = n;
+    }
+    for (const Primitive::Target& t : prim.targets) {
+      std::vector<float> d(size_t(n) * 6, 0.0f);
+      for (uint32_t i = 0; i < n; ++i) {
+        if (t.positions.size() == n) d[i * 6 + 0] = t.positions[i].x, d[i * 6 + 1] = t.positions[i].y, d[i * 6 + 2] = t.positions[i].z;
+        if (t.normals.size() == n) d[i * 6 + 3] = t.normals[i].x, d[i * 6 + 4] = t.normals[i].y, d[i * 6 + 5] = t.normals[i].z;
+      }
+      out->morph.push_back(std::move(d));
+    }
+    return {};
+  }
+
+  // The world position of the node carrying camera `index` in the scene.
+  int32_t camera_node(int32_t index) const {
+    std::vector<uint32_t> stack(model->scenes[scene].nodes.rbegin(), model->scenes[scene].nodes.rend());
+    while (!stack.empty()) {
+      const uint32_t n = stack.back();
+      stack.pop_back();
+      if (model->nodes[n].camera == index) return int32_t(n);
+      for (auto it = model->nodes[n].children.rbegin(); it != model->nodes[n].children.rend(); ++it) stack.push_back(*it);
+    }
+    return -1;
+  }
+
+  Status set_camera(const FrameOptions& f, const Pose& pose) {
+    const float aspect = float(options.width) / float(options.height);
+    if (f.camera >= 0) {
+      if (size_t(f.camera) >= model->cameras.size())
+        return error(ErrorCode::kInvalidArgument,
+                     model->path + ": camera " + std::to_string(f.camera) + " asked for, but the file has " +
+                         std::to_string(model->cameras.size()));
+      const int32_t node = camera_node(f.camera);
+      if (node < 0)
+        return error(ErrorCode::kInvalidArgument, model->path + ": camera " + std::to_string(f.camera) +
+                                                      " is on no node of scene " + std::to_string(scene));
+      const Mat4f& world = pose.world[size_t(node)];
+      // The camera looks down its local -Z; its node's scale is ignored.
+      const Vec3f eye{world.m[3][0], world.m[3][1], world.m[3][2]};
+      const Vec3f fwd = normalize(Vec3f{-world.m[2][0], -world.m[2][1], -world.m[2][2]});
+      const Vec3f up = normalize(Vec3f{world.m[1][0], world.m[1][1], world.m[1][2]});
+      camera.view = look_at(eye, eye + fwd, up);
+      camera.eye = eye;
+      camera.center = eye + fwd;
+      const Camera& c = model->cameras[size_t(f.camera)];
+      if (c.type == Camera::Type::kPerspective) {
+        // The image's aspect, not the file's: the picture is not stretched.
+        camera.proj = c.zfar > c.znear ? perspective(c.yfov, aspect, c.znear, c.zfar)
+                                       : infinite_perspective(c.yfov, aspect, c.znear);
+      } else {
+        camera.proj = orthographic(c.ymag * aspect, c.ymag, c.znear, c.zfar > c.znear ? c.zfar : c.znear + 1000.0f);
+      }
+      return {};
+    }
+    // The framing camera.
+    Pose framing_pose;
+    const Pose* bounds_pose = &pose;
+    if (!std::isnan(f.framing_time) && f.animation >= 0 && size_t(f.animation) < model->animations.size()) {
+      framing_pose = rest_pose(*model);
+      animate(*model, uint32_t(f.animation), f.framing_time, &framing_pose);
+      bounds_pose = &framing_pose;
+    }
+    Vec3f lo{-1, -1, -1}, hi{1, 1, 1};
+    if (!scene_bounds(*model, scene, *bounds_pose, &lo, &hi)) lo = {-1, -1, -1}, hi = {1, 1, 1};
+    const Vec3f c = (lo + hi) * 0.5f;
+    float r = length(hi - lo) * 0.5f;
+    if (!(r > 1e-6f)) r = 1.0f;
+    const float fovy = radians(45.0f);
+    const double t = tessera::tan(double(fovy) * 0.5);
+    const double th = t * aspect;
+    // The bounding sphere fits the narrower of the two half-angles.
+    const double sin_half = std::min(t / std::sqrt(1 + t * t), th / std::sqrt(1 + th * th));
+    const float fit = float(double(r) / sin_half);
+    const float d = f.distance > 0.0f ? f.distance : fit;
+    const float pitch = std::clamp(f.pitch, -89.0f, 89.0f);
+    const double yaw_r = radians(f.yaw), pitch_r = radians(pitch);
+    const Vec3f dir{float(tessera::cos(pitch_r) * tessera::sin(yaw_r)), float(tessera::sin(pitch_r)),
+                    float(tessera::cos(pitch_r) * tessera::cos(yaw_r))};
+    camera.eye = c + dir * d;
+    camera.center = c;
+    camera.distance = d;
+    camera.view = look_at(camera.eye, c, Vec3f{0, 1, 0});
+    const float near_z = std::max(d - r * 1.5f, d * 0.002f);
+    const float far_z = d + r * 1.5f;
+    camera.proj = perspective(fovy, aspect, near_z, far_z);
+    return {};
+  }
+};
+
+SceneRenderer::SceneRenderer(std::unique_ptr<State> state) : state_(std::move(state)) {}
+SceneRenderer::SceneRenderer(SceneRenderer&&) noexcept = default;
+SceneRenderer& SceneRenderer::operator=(SceneRenderer&&) noexcept = default;
+SceneRenderer::~SceneRenderer() = default;
+
+Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, const RenderOptions& options) {
+  auto st = std::make_unique<State>();
+  st->device = &device;
+  st->model = &model;
+  st->options = options;
+  st->program = detail::Scene_program();
+  if (options.width == 0 || options.height == 0 || options.width > kMaxRenderTargetSize ||
+      options.height > kMaxRenderTargetSize)
+    return error(ErrorCode::kInvalidSize, "scene image size " + std::to_string(options.width) + "x" +
+                                              std::to_string(options.height) + " is outside 1..16384");
+  if (model.scenes.empty()) return error(ErrorCode::kInvalidArgument, model.path + ": the file has no scene");
+  const int32_t scene = options.scene >= 0 ? options.scene : model.default_scene;
+  if (scene < 0 || size_t(scene) >= model.scenes.size())
+    return error(ErrorCode::kInvalidArgument, model.path + ": scene " + std::to_string(scene) +
+                                                  " asked for, but the file has " + std::to_string(model.scenes.size()));
+  st->scene = uint32_t(scene);
+  for (const auto& c : options.background)
+    if (!std::isfinite(c)) return error(ErrorCode::kInvalidArgument, "background colour must be finite");
+
+  auto color = device.create_texture(
+      {.width = options.width, .height = options.height, .format = Format::kRGBA8_SRGB, .samples = options.samples});
+  if (!color) return color.error();
+  st->color = *color;
+  auto depth = device.create_texture(
+      {.width = options.width, .height = options.height, .format = Format::kD32_FLOAT, .samples = options.samples});
+  if (!depth) return depth.error();
+  st->depth = *depth;
+  if (options.samples > 1) {
+    auto resolved = device.create_texture({.width = options.width, .height = options.height, .format = Format::kRGBA8_SRGB});
+    if (!resolved) return resolved.error();
+    st->resolved = *resolved;
+  }
+  Image white{.width = 1, .height = 1, .channels = 4, .pixels = {255, 255, 255, 255}};
+  auto w = texture_from_image(device, white, {.srgb = true, .mipmaps = false});
+  if (!w) return w.error();
+  st->white = *w;
+
+  auto ds = device.create_sampler(options.override_filter ? options.filter : SamplerDesc{});
+  if (!ds) return ds.error();
+  st->default_sampler = *ds;
+  for (const TextureData& t : model.textures) {
+    SamplerDesc s = t.sampler;
+    if (options.override_filter) {
+      s.mag_filter = options.filter.mag_filter;
+      s.min_filter = options.filter.min_filter;
+      s.mipmap_mode = options.filter.mipmap_mode;
+      s.max_anisotropy = options.filter.max_anisotropy;
+    }
+    auto made = device.create_sampler(s);
+    if (!made) return error(made.error().code, model.path + ": sampler: " + made.error().message);
+    st->samplers.push_back(*made);
+  }
+  st->image_textures.resize(model.images.size());
+  st->meshes.resize(model.meshes.size());
+  for (size_t m = 0; m < model.meshes.size(); ++m) {
+    st->meshes[m].resize(model.meshes[m].primitives.size());
+    for (size_t p = 0; p < model.meshes[m].primitives.size(); ++p)
+      if (Status s = st->upload(model.meshes[m].primitives[p], &st->meshes[m][p]); !s) return s.error();
+  }
+  return SceneRenderer(std::move(st));
+}
+
+Status SceneRenderer::render(const FrameOptions& frame) {
+  State& st = *state_;
+  const Model& model = *st.model;
+  Device& device = *st.device;
+  Pose pose = rest_pose(model);
+  if (frame.animation >= 0 && size_t(frame.animation) < model.animations.size())
+    animate(model, uint32_t(frame.animation), frame.time, &pose);
+  if (Status s = st.set_camera(frame, pose); !s) return s;
+  const Mat4f view_proj = st.camera.proj * st.camera.view;
+
+  // The draws: every primitive of every node of the scene, depth first.
+  std::vector<DrawItem> items;
+  std::vector<uint32_t> stack(model.scenes[st.scene].nodes.rbegin(), model.scenes[st.scene].nodes.rend());
+  while (!stack.empty()) {
+    const uint32_t n = stack.back();
+    stack.pop_back();
+    const Node& node = model.nodes[n];
+    for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) stack.push_back(*it);
+    if (node.mesh < 0) continue;
+    const Mesh& mesh = model.meshes[size_t(node.mesh)];
+    for (uint32_t p = 0; p < mesh.primitives.size(); ++p) {
+      const Primitive& prim = mesh.primitives[p];
+      if (st.meshes[size_t(node.mesh)][p].count == 0) continue;
+      const bool blend = prim.material >= 0 && model.materials[size_t(prim.material)].alpha_mode == AlphaMode::kBlend;
+      const Vec3f centre = transform_point(pose.world[n], (prim.bounds_min + prim.bounds_max) * 0.5f);
+      const Vec3f eye_space = transform_point(st.camera.view, centre);
+      items.push_back({uint32_t(node.mesh), p, n, -eye_space.z, blend});
+    }
+  }
+  // Opaque and MASK in the file's order, then BLEND far to near.
+  std::stable_partition(items.begin(), items.end(), [](const DrawItem& d) { return !d.blend; });
+  auto first_blend = std::find_if(items.begin(), items.end(), [](const DrawItem& d) { return d.blend; });
+  std::stable_sort(first_blend, items.end(), [](const DrawItem& a, const DrawItem& b) { return a.depth > b.depth; });
+
+  // Lights: the file's, else a key and a fill light fixed to the camera.
+  SceneUniforms base{};
+  base.view_proj = view_proj;
+  base.eye = {st.camera.eye.x, st.camera.eye.y, st.camera.eye.z, 1};
+  {
+    std::vector<uint32_t> lit(model.scenes[st.scene].nodes.begin(), model.scenes[st.scene].nodes.end());
+    for (size_t i = 0; i < lit.size(); ++i) {
+      const Node& node = model.nodes[lit[i]];
+      for (uint32_t c : node.children) lit.push_back(c);
+      if (node.light < 0 || size_t(node.light) >= model.lights.size() || base.light_count >= detail::kMaxSceneLights) continue;
+      const Light& L = model.lights[size_t(node.light)];
+      const Mat4f& w = pose.world[lit[i]];
+      detail::SceneLight& o = base.lights[base.light_count++];
+      const Vec3f fwd = normalize(Vec3f{-w.m[2][0], -w.m[2][1], -w.m[2][2]});  // lights point down local -Z
+      o.color = {L.color.x * L.intensity, L.color.y * L.intensity, L.color.z * L.intensity, L.range};
+      if (L.type == Light::Type::kDirectional) {
+        o.position = {-fwd.x, -fwd.y, -fwd.z, 0};
+      } else {
+        o.position = {w.m[3][0], w.m[3][1], w.m[3][2], 1};
+        if (L.type == Light::Type::kSpot) {
+          const float ci = float(tessera::cos(L.inner_cone)), co = float(tessera::cos(L.outer_cone));
+          const float scale = 1.0f / std::max(0.001f, ci - co);
+          o.spot = {fwd.x, fwd.y, fwd.z, scale};
+          o.spot_offset = {-co * scale, 0, 0, 0};
+        }
+      }
+    }
+    if (base.light_count == 0) {
+      // Over the viewer's left shoulder, and a weaker fill from the right.
+      const Mat4f& v = st.camera.view;  // rows of its 3 x 3: right, up, back
+      const Vec3f right{v.m[0][0], v.m[1][0], v.m[2][0]}, up{v.m[0][1], v.m[1][1], v.m[2][1]},
+          back{v.m[0][2], v.m[1][2], v.m[2][2]};
+      const Vec3f key = normalize(right * -0.45f + up * 0.65f + back * 0.6f);
+      const Vec3f fill = normalize(right * 0.7f + up * -0.1f + back * 0.5f);
+      base.lights[0] = {{key.x, key.y, key.z, 0}, {0.75f, 0.75f, 0.72f, 0}, {}, {}};
+      base.lights[1] = {{fill.x, fill.y, fill.z, 0}, {0.22f, 0.23f, 0.26f, 0}, {}, {}};
+      base.light_count = 2;
+      base.ambient = {0.18f, 0.18f, 0.2f, 0};
+    } else {
+      base.ambient = {0.03f, 0.03f, 0.03f, 0};
+    }
+  }
+
+  PassDesc pass{};
+  pass.color[0] = ColorAttachment{.texture = st.color, .clear = true, .clear_color = st.options.background};
+  pass.depth = DepthAttachment{.texture = st.depth, .clear = true, .clear_depth = 1.0f, .store = false};
+  if (Status s = device.begin_pass(pass); !s) return s;
+  st.frame_joints.clear();
+  st.frame_joints.reserve(items.size());
+  st.triangles = 0;
+  Status failed;
+  for (const DrawItem& item : items) {
+    const Node& node = model.nodes[item.node];
+    const Primitive& prim = model.meshes[item.mesh].primitives[item.primitive];
+    const GpuPrimitive& gp = st.meshes[item.mesh][item.primitive];
+    static const Material kDefaultMaterial{};
+    const Material& mat = prim.material >= 0 ? model.materials[size_t(prim.material)] : kDefaultMaterial;
+    SceneUniforms u = base;
+    const bool skinned = node.skin >= 0 && size_t(node.skin) < model.skins.size() && gp.joint_sets > 0;
+    const Mat4f& world = pose.world[item.node];
+    bool mirrored = determinant3(world) < 0.0f;
+    if (skinned) {
+      st.frame_joints.push_back(joint_matrices(model, uint32_t(node.skin), pose));
+      const auto& joints = st.frame_joints.back();
+      if (joints.empty()) continue;
+      u.joints = joints.data();
+      u.joint_count = uint32_t(joints.size());
+      u.flags |= detail::kFlagSkinned | (gp.joint_sets > 1 ? detail::kFlagSkinned8 : 0);
+      u.model = Mat4f::identity();
+      u.normal_matrix = Mat4f::identity();
+      mirrored = determinant3(joints[0]) < 0.0f;
+    } else {
+      u.model = world;
+      u.normal_matrix = normal_matrix(world);
+    }
+    if (!gp.morph.empty()) {
+      const std::vector<float>& w = pose.weights[item.node];
+      for (size_t t = 0; t < gp.morph.size() && t < w.size(); ++t) {
+        if (w[t] == 0.0f || u.morph_count >= detail::kMaxShaderMorphTargets) continue;
+        u.morph_targets[u.morph_count] = gp.morph[t].data();
+        u.morph_weights[u.morph_count] = w[t];
+        ++u.morph_count;
+      }
+    }
+    if (!gp.has_normals) u.flags |= detail::kFlagFlatNormals;
+    if (st.options.shading == Shading::kUnlit || mat.unlit) u.flags |= detail::kFlagUnlit;
+    if (mat.alpha_mode == AlphaMode::kOpaque) u.flags |= detail::kFlagOpaque;
+    if (mat.alpha_mode == AlphaMode::kMask) {
+      u.flags |= detail::kFlagMask;
+      u.alpha_cutoff = mat.alpha_cutoff;
+    }
+    u.base_color_factor = mat.base_color_factor;
+    DrawDesc draw{};
+    draw.textures[0] = draw.textures[1] = st.white;
+    draw.samplers[0] = draw.samplers[1] = st.default_sampler;
+    auto bind = [&](const TextureUse& use, uint32_t slot, uint32_t flag, uint32_t uv1_flag) -> Status {
+      if (!use.valid() || size_t(use.texture) >= model.textures.size()) return {};
+      const TextureData& td = model.textures[size_t(use.texture)];
+      if (td.image < 0) return {};
+      auto tex = st.image_texture(td.image);
+      if (!tex) return tex.error();
+      draw.textures[slot] = *tex;
+      draw.samplers[slot] = st.samplers[size_t(use.texture)];
+      u.flags |= flag | (use.texcoord == 1 ? uv1_flag : 0);
+      return {};
+    };
+    if (Status s = bind(mat.base_color, 0, detail::kFlagBaseTexture, detail::kFlagBaseUv1); !s) {
+      failed = s;
+      break;
+    }
+    if (Status s = bind(mat.emissive, 1, detail::kFlagEmissiveTexture, detail::kFlagEmissiveUv1); !s) {
+      failed = s;
+      break;
+    }
+    uv_rows(mat.base_color, &u.base_uv_row0, &u.base_uv_row1);
+    uv_rows(mat.emissive, &u.emissive_uv_row0, &u.emissive_uv_row1);
+    const float es = mat.emissive_strength;
+    u.emissive = {mat.emissive_factor.x * es, mat.emissive_factor.y * es, mat.emissive_factor.z * es, 0};
+
+    auto pipe = st.pipeline({prim.topology, !mat.double_sided, mirrored, item.blend});
+    if (!pipe) {
+      failed = pipe.error();
+      break;
+    }
+    draw.vertex_buffers[0] = {gp.vertices, 0};
+    if (gp.indexed) {
+      draw.index_buffer = gp.indices;
+      draw.index_type = IndexType::kUint32;
+    }
+    draw.count = gp.count;
+    draw.uniforms = as_bytes(u);
+    if (Status s = device.draw(*pipe, draw); !s) {
+      failed = s;
+      break;
+    }
+    if (prim.topology == Topology::kTriangleList) st.triangles += gp.count / 3;
+    if ((prim.topology == Topology::kTriangleStrip || prim.topology == Topology::kTriangleFan) && gp.count >= 3)
+      st.triangles += gp.count - 2;
+  }
+  Status ended = device.end_pass();
+  if (!failed) return failed;
+  if (!ended) return ended;
+  if (st.options.samples > 1) return device.resolve(st.color, st.resolved);
+  return {};
+}
+
+Result<Image> SceneRenderer::image() const {
+  return state_->device->read_image(state_->options.samples > 1 ? state_->resolved : state_->color);
+}
+
+const CameraState& SceneRenderer::camera() const { return state_->camera; }
+uint64_t SceneRenderer::triangles() const { return state_->triangles; }
+
+}  // namespace tessera::scene
