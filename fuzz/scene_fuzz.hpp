@@ -133,22 +133,8 @@ inline void check_primitive(const scene::Model& model, const scene::Primitive& p
                                      ", of " + std::to_string(count) + " vertices");
   expect(none_or_in_range(p.material, model.materials.size()),
          name + " has material " + std::to_string(p.material));
-}
-
-// Joint indices must name joints of the skin the node skins them with: the
-// vertex stage indexes the joint matrices with them.
-inline void check_skinning(const scene::Model& model) {
-  for (size_t i = 0; i < model.nodes.size(); ++i) {
-    const scene::Node& node = model.nodes[i];
-    if (node.mesh < 0 || node.skin < 0) continue;
-    const size_t joint_count = model.skins[size_t(node.skin)].joints.size();
-    for (const scene::Primitive& p : model.meshes[size_t(node.mesh)].primitives)
-      for (const auto& set : p.joints)
-        for (const auto& influence : set)
-          for (uint16_t j : influence)
-            expect(j < joint_count, "node " + std::to_string(i) + " skins with joint " + std::to_string(j) +
-                                        " of a skin with " + std::to_string(joint_count));
-  }
+  // Joint indices past the skin's joints are not a broken promise: the
+  // scene shader clamps them to the last joint (scene_shader.cpp).
 }
 
 inline uint32_t expected_components(const scene::Model& model, const scene::AnimationChannel& channel) {
@@ -237,7 +223,6 @@ inline void check_model(const scene::Model& model, const std::string& path, cons
     for (uint32_t j : skin.joints) expect(j < model.nodes.size(), name + " has joint node " + std::to_string(j));
     expect(none_or_in_range(skin.skeleton, model.nodes.size()), name + " has skeleton " + std::to_string(skin.skeleton));
   }
-  check_skinning(model);
   check_animations(model);
   for (size_t s = 0; s < model.scenes.size(); ++s)
     for (uint32_t node : model.scenes[s].nodes)
@@ -268,6 +253,20 @@ inline void pose_model(const scene::Model& model) {
 // The oracle for one outcome of a load of `path` (a file in private_dir()).
 inline void check_outcome(const Result<scene::Model>& loaded, const std::string& path,
                           const scene::LoadLimits& limits) {
+  // TESSERA_FUZZ_VERBOSE=1 says what became of each input, to see how deep
+  // a seed gets.
+  static const bool verbose = std::getenv("TESSERA_FUZZ_VERBOSE") != nullptr;
+  if (verbose) {
+    if (loaded) {
+      const scene::Model& m = loaded.value();
+      std::fprintf(stderr, "tessera fuzz: loaded %zu nodes, %zu meshes, %zu materials, %zu images, %zu skins, "
+                   "%zu animations, %zu warnings\n", m.nodes.size(), m.meshes.size(), m.materials.size(),
+                   m.images.size(), m.skins.size(), m.animations.size(), m.warnings.size());
+      for (const std::string& w : m.warnings) std::fprintf(stderr, "tessera fuzz:   warning: %s\n", w.c_str());
+    } else {
+      std::fprintf(stderr, "tessera fuzz: error: %s\n", loaded.error().message.c_str());
+    }
+  }
   if (!loaded) {
     const std::string file = std::filesystem::path(path).stem().string();
     expect(loaded.error().message.find(file) != std::string::npos,

@@ -38,7 +38,8 @@ cmake --build "$build" -j2
 # twice): the binary and embedded glTF models up to 64 KiB (bigger ones
 # slow every mutation and add little), and each OBJ with its first MTL
 # library appended after obj_fuzz's marker, its mtllib renamed to the
-# fuzz.mtl the target writes.
+# fuzz.mtl the target writes and its texture maps to the target's fuzz.png
+# (a missing texture would end every load at the first material).
 seeds=$build/seeds
 rm -rf "$seeds"
 mkdir -p "$seeds/gltf" "$seeds/obj"
@@ -52,7 +53,8 @@ while IFS= read -r -d '' file; do
   if [[ -n "$mtl" && -f "$(dirname "$file")/$mtl" ]]; then
     { sed 's/^[[:space:]]*mtllib[[:space:]].*/mtllib fuzz.mtl/' "$file"
       printf '\n#tessera-fuzz-mtl\n'
-      cat "$(dirname "$file")/$mtl"; } > "$seed"
+      sed -E 's/^([[:space:]]*(map_[A-Za-z]+|bump|norm|disp|decal|refl)[[:space:]](.*[[:space:]])?)[^[:space:]]+[[:space:]]*$/\1fuzz.png/' \
+        "$(dirname "$file")/$mtl"; } > "$seed"
   else
     cp "$file" "$seed"
   fi

@@ -168,7 +168,8 @@ def features(binary):
 
 
 OBJ = b"""# obj_fuzz seed: groups, objects, negative and partial indices, a quad,
-# a polygon, lines, points, smoothing groups and materials from fuzz.mtl.
+# a polygon, lines, points, smoothing groups and materials from fuzz.mtl,
+# their maps all obj_fuzz's fuzz.png.
 mtllib fuzz.mtl
 o seed
 v 0 0 0
@@ -204,11 +205,11 @@ Ns 96
 Ni 1.5
 d 0.9
 illum 2
-map_Kd -s 2 2 1 -o 0.5 0 0 -clamp on diffuse.png
-map_Ks specular.jpg
-map_d alpha.png
-map_Bump -bm 0.5 bump.png
-norm normal.png
+map_Kd -s 2 2 1 -o 0.5 0 0 -clamp on fuzz.png
+map_Ks fuzz.png
+map_d fuzz.png
+map_Bump -bm 0.5 fuzz.png
+norm fuzz.png
 newmtl plain
 Kd 0.2 0.2 0.9
 Tr 0.25
