@@ -85,6 +85,11 @@ tessera_scene_test(gltf_load_test unit gltf_load_test.cpp)
 tessera_scene_test(scene_bad_input_test badinput scene_bad_input_test.cpp)
 tessera_scene_test(animation_test unit animation_test.cpp)
 tessera_scene_test(obj_load_test "unit;badinput" obj_load_test.cpp)
+# The sample models rendered (tests/golden/scenes), skinning and morphing
+# against double-precision references. Golden only: it decodes the large
+# models' textures, too slow for the unoptimised sanitizer build.
+tessera_scene_test(scene_render_test golden scene_render_test.cpp)
+target_link_libraries(scene_render_test PRIVATE tessera_scene_render)
 
 # The installed package used from another project (tests/consumer).
 add_test(NAME consumer_test
@@ -113,4 +118,33 @@ if(TARGET tessera_cli)
   set_tests_properties(cli_bad_format PROPERTIES PASS_REGULAR_EXPRESSION "tessera: --format takes rgba8, bgra8")
   set_tests_properties(cli_render cli_render_16bit cli_bad_option cli_bad_size cli_bad_threads cli_unknown_scene
                        cli_bad_format PROPERTIES LABELS "unit;badinput")
+
+  # Scene files: a still, a sequence, info, and the errors of a missing or
+  # broken file and of impossible options, each a non-zero exit with its
+  # line (cli_expect_fail.sh checks both).
+  set(assets ${CMAKE_CURRENT_SOURCE_DIR}/assets/gltf)
+  set(fails bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect_fail.sh)
+  add_test(NAME cli_render_gltf COMMAND tessera_cli render ${assets}/Duck/glTF-Binary/Duck.glb --size 96x64
+           --threads 2 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_duck.png)
+  set_tests_properties(cli_render_gltf PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*cli_duck.png \\(96x64, 4212 triangles")
+  add_test(NAME cli_render_sequence COMMAND tessera_cli render ${assets}/AnimatedCube/glTF/AnimatedCube.gltf
+           --size 48x32 --frames 0-3 --fps 2 -o "${CMAKE_CURRENT_BINARY_DIR}/cli_cube_##.png")
+  set_tests_properties(cli_render_sequence PROPERTIES PASS_REGULAR_EXPRESSION "wrote 4 frames, .*cli_cube_00.png to .*cli_cube_03.png")
+  add_test(NAME cli_info_gltf COMMAND tessera_cli info ${assets}/CesiumMan/glTF-Binary/CesiumMan.glb)
+  set_tests_properties(cli_info_gltf PROPERTIES PASS_REGULAR_EXPRESSION "skin 0 '[^']*': 19 joints")
+  add_test(NAME cli_render_missing_file COMMAND ${fails} "^tessera: .*no_such_model.glb" tessera_cli render
+           ${CMAKE_CURRENT_BINARY_DIR}/no_such_model.glb)
+  add_test(NAME cli_render_not_a_scene COMMAND ${fails} "^tessera: .*CMakeLists.txt" tessera_cli render
+           ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
+  add_test(NAME cli_info_missing_file COMMAND ${fails} "^tessera: .*missing.gltf" tessera_cli info
+           ${CMAKE_CURRENT_BINARY_DIR}/missing.gltf)
+  add_test(NAME cli_render_bad_camera COMMAND ${fails} "camera 7 asked for, but the file has 2" tessera_cli render
+           ${assets}/Cameras/glTF/Cameras.gltf --camera 7 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_cam.png)
+  add_test(NAME cli_render_bad_orbit COMMAND ${fails} "--orbit takes YAW,PITCH" tessera_cli render
+           ${assets}/Box/glTF/Box.gltf --orbit 10)
+  add_test(NAME cli_render_bad_frames COMMAND ${fails} "--frames takes A-B" tessera_cli render
+           ${assets}/Box/glTF/Box.gltf --frames 5-2)
+  set_tests_properties(cli_render_gltf cli_render_sequence cli_info_gltf cli_render_missing_file
+                       cli_render_not_a_scene cli_info_missing_file cli_render_bad_camera cli_render_bad_orbit
+                       cli_render_bad_frames PROPERTIES LABELS "unit;badinput")
 endif()

@@ -298,14 +298,22 @@ struct SceneRenderer::State {
     const float fovy = radians(45.0f);
     const double t = tessera::tan(double(fovy) * 0.5);
     const double th = t * aspect;
-    // The bounding sphere fits the narrower of the two half-angles.
-    const double sin_half = std::min(t / std::sqrt(1 + t * t), th / std::sqrt(1 + th * th));
-    const float fit = float(double(r) / sin_half);
-    const float d = f.distance > 0.0f ? f.distance : fit;
     const float pitch = std::clamp(f.pitch, -89.0f, 89.0f);
     const double yaw_r = radians(f.yaw), pitch_r = radians(pitch);
     const Vec3f dir{float(tessera::cos(pitch_r) * tessera::sin(yaw_r)), float(tessera::sin(pitch_r)),
                     float(tessera::cos(pitch_r) * tessera::cos(yaw_r))};
+    // As close as keeps the eight corners of the bounds inside the view
+    // from this direction (5% margin), and never inside the bounding sphere.
+    const Vec3f right = normalize(cross(Vec3f{0, 1, 0}, dir));
+    const Vec3f up = cross(dir, right);
+    double fit = double(r) * 1.01;
+    for (int k = 0; k < 8; ++k) {
+      const Vec3f corner{(k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z};
+      const Vec3f p = corner - c;
+      const double z = dot(p, dir);
+      fit = std::max({fit, z + std::abs(dot(p, right)) / th * 1.05, z + std::abs(dot(p, up)) / t * 1.05});
+    }
+    const float d = f.distance > 0.0f ? f.distance : float(fit);
     camera.eye = c + dir * d;
     camera.center = c;
     camera.distance = d;
@@ -375,6 +383,15 @@ Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, 
     st->samplers.push_back(*made);
   }
   st->image_textures.resize(model.images.size());
+  // The images the shader samples, made now: textures cannot be written
+  // while a pass is open.
+  for (const Material& mat : model.materials)
+    for (const TextureUse* use : {&mat.base_color, &mat.emissive}) {
+      if (!use->valid() || size_t(use->texture) >= model.textures.size()) continue;
+      const int32_t image = model.textures[size_t(use->texture)].image;
+      if (image < 0) continue;
+      if (auto t = st->image_texture(image); !t) return t.error();
+    }
   st->meshes.resize(model.meshes.size());
   for (size_t m = 0; m < model.meshes.size(); ++m) {
     st->meshes[m].resize(model.meshes[m].primitives.size());

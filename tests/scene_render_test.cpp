@@ -1,0 +1,311 @@
+// Loaded scenes rendered through SceneRenderer: golden images of the
+// sample models with --shading unlit (tests/golden/scenes, 160 x 120; the
+// models' attribution is in tests/assets/gltf/ATTRIBUTION.md), animated
+// models at two times that must differ, every model rendering, the same
+// bytes for any thread count, and skinning and morphing in the vertex
+// stage against a double-precision reference.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "support/image_compare.hpp"
+#include "tessera/animation.hpp"
+#include "tessera/device.hpp"
+#include "tessera/scene.hpp"
+#include "tessera/scene_render.hpp"
+
+namespace tessera::scene {
+namespace {
+
+const std::string kAssets = TESSERA_TEST_ASSETS_DIR "/gltf/";
+constexpr uint32_t kWidth = 160, kHeight = 120;
+const test::Tolerance kGoldenTol{1, 0.0};
+
+Result<Image> render(const std::string& file, const FrameOptions& frame, Shading shading = Shading::kUnlit,
+                     uint32_t threads = 2) {
+  auto model = load_scene(kAssets + file);
+  if (!model) return model.error();
+  auto device = Device::create({.threads = threads});
+  if (!device) return device.error();
+  RenderOptions options{.width = kWidth, .height = kHeight, .shading = shading};
+  auto r = SceneRenderer::create(*device, *model, options);
+  if (!r) return r.error();
+  if (Status s = r->render(frame); !s) return s.error();
+  return r->image();
+}
+
+// Pixels that differ from the background colour of the corners.
+size_t covered(const Image& img) {
+  size_t n = 0;
+  const uint8_t* bg = img.row(0);
+  for (uint32_t y = 0; y < img.height; ++y)
+    for (uint32_t x = 0; x < img.width; ++x) {
+      const uint8_t* p = img.row(y) + 4 * x;
+      if (p[0] != bg[0] || p[1] != bg[1] || p[2] != bg[2]) ++n;
+    }
+  return n;
+}
+
+struct GoldenCase {
+  const char* golden;
+  const char* file;
+  float time = 0.0f;
+  float yaw = 0.0f, pitch = 0.0f;  // the framing camera's orbit; 0, 0 is glTF's front view
+};
+void PrintTo(const GoldenCase& c, std::ostream* os) { *os << c.golden; }
+
+class SceneGolden : public testing::TestWithParam<GoldenCase> {};
+
+TEST_P(SceneGolden, MatchesTheGolden) {
+  const GoldenCase& c = GetParam();
+  auto img = render(c.file, {.time = c.time, .yaw = c.yaw, .pitch = c.pitch});
+  ASSERT_TRUE(img.ok()) << img.error().message;
+  // Something of the model is in view: at least 2% of the image.
+  EXPECT_GT(covered(*img), size_t(kWidth * kHeight / 50)) << c.golden;
+  EXPECT_TRUE(test::matches_golden(*img, std::string("scenes/") + c.golden, kGoldenTol));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Models, SceneGolden,
+    testing::Values(GoldenCase{"box", "Box/glTF/Box.gltf", 0, 30, 20},
+                    GoldenCase{"box_textured", "BoxTextured/glTF/BoxTextured.gltf", 0, 30, 20},
+                    GoldenCase{"duck", "Duck/glTF-Binary/Duck.glb"},
+                    GoldenCase{"texture_coordinate_test", "TextureCoordinateTest/glTF/TextureCoordinateTest.gltf"},
+                    GoldenCase{"texture_settings_test", "TextureSettingsTest/glTF/TextureSettingsTest.gltf"},
+                    GoldenCase{"orientation_test", "OrientationTest/glTF/OrientationTest.gltf", 0, 45, 30},
+                    GoldenCase{"vertex_color_test", "VertexColorTest/glTF/VertexColorTest.gltf"},
+                    GoldenCase{"multi_uv_test", "MultiUVTest/glTF/MultiUVTest.gltf"},
+                    GoldenCase{"simple_sparse_accessor", "SimpleSparseAccessor/glTF/SimpleSparseAccessor.gltf"},
+                    GoldenCase{"triangle_without_indices", "TriangleWithoutIndices/glTF/TriangleWithoutIndices.gltf"},
+                    GoldenCase{"alpha_blend_mode_test", "AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf"},
+                    GoldenCase{"cesium_man_t0", "CesiumMan/glTF/CesiumMan.gltf", 0.0f},
+                    GoldenCase{"cesium_man_t1", "CesiumMan/glTF/CesiumMan.gltf", 0.5f},
+                    GoldenCase{"rigged_simple_t0", "RiggedSimple/glTF/RiggedSimple.gltf", 0.0f},
+                    GoldenCase{"rigged_simple_t1", "RiggedSimple/glTF/RiggedSimple.gltf", 1.0f},
+                    GoldenCase{"animated_cube_t0", "AnimatedCube/glTF/AnimatedCube.gltf", 0.0f, 20, 25},
+                    GoldenCase{"animated_cube_t1", "AnimatedCube/glTF/AnimatedCube.gltf", 0.25f, 20, 25}),
+    [](const testing::TestParamInfo<GoldenCase>& info) { return std::string(info.param.golden); });
+
+// The animation moves the picture: the two times of each animated model
+// differ in many pixels, not in a stray one.
+TEST(SceneAnimation, TwoTimesDiffer) {
+  struct Pair {
+    const char* file;
+    float t0, t1;
+    float yaw = 0, pitch = 0;
+  };
+  for (const Pair& p : {Pair{"CesiumMan/glTF/CesiumMan.gltf", 0.0f, 0.5f},
+                        Pair{"RiggedSimple/glTF/RiggedSimple.gltf", 0.0f, 1.0f},
+                        Pair{"AnimatedCube/glTF/AnimatedCube.gltf", 0.0f, 0.25f, 20, 25}}) {
+    // (The cube turns 180 degrees a second about +Y: a quarter second is 45.)
+    auto a = render(p.file, {.time = p.t0, .yaw = p.yaw, .pitch = p.pitch});
+    auto b = render(p.file, {.time = p.t1, .yaw = p.yaw, .pitch = p.pitch});
+    ASSERT_TRUE(a.ok() && b.ok()) << p.file;
+    const test::ImageDiff d = test::compare_images(*a, *b);
+    ASSERT_TRUE(d.comparable);
+    EXPECT_GT(d.count_over(8), size_t(100)) << p.file << " looks the same at " << p.t0 << " and " << p.t1;
+    // With the animation off both times give the rest pose, the same image.
+    auto c = render(p.file, {.animation = -1, .time = p.t0, .yaw = p.yaw, .pitch = p.pitch});
+    auto e = render(p.file, {.animation = -1, .time = p.t1, .yaw = p.yaw, .pitch = p.pitch});
+    ASSERT_TRUE(c.ok() && e.ok());
+    EXPECT_EQ(c->pixels, e->pixels) << p.file;
+  }
+}
+
+// Every shared model renders with the default shading, shows something,
+// and gives the same bytes on one thread and on three.
+TEST(SceneRender, EveryModelRendersTheSameOnAnyThreadCount) {
+  const char* files[] = {
+      "AlphaBlendModeTest/glTF/AlphaBlendModeTest.gltf",
+      "AnimatedCube/glTF/AnimatedCube.gltf",
+      "Avocado/glTF/Avocado.gltf",
+      "Box/glTF-Binary/Box.glb",
+      "BoxTextured/glTF-Embedded/BoxTextured.gltf",
+      "BoxVertexColors/glTF/BoxVertexColors.gltf",
+      "Cameras/glTF/Cameras.gltf",
+      "CesiumMan/glTF-Binary/CesiumMan.glb",
+      "DamagedHelmet/glTF-Binary/DamagedHelmet.glb",
+      "Duck/glTF/Duck.gltf",
+      "MetalRoughSpheresNoTextures/glTF/MetalRoughSpheresNoTextures.gltf",
+      "MultiUVTest/glTF-Binary/MultiUVTest.glb",
+      "NormalTangentTest/glTF/NormalTangentTest.gltf",
+      "OrientationTest/glTF-Binary/OrientationTest.glb",
+      "RiggedSimple/glTF-Binary/RiggedSimple.glb",
+      "SimpleSparseAccessor/glTF-Embedded/SimpleSparseAccessor.gltf",
+      "TextureCoordinateTest/glTF-Binary/TextureCoordinateTest.glb",
+      "TextureSettingsTest/glTF-Binary/TextureSettingsTest.glb",
+      "Triangle/glTF/Triangle.gltf",
+      "TriangleWithoutIndices/glTF-Embedded/TriangleWithoutIndices.gltf",
+      "VertexColorTest/glTF-Binary/VertexColorTest.glb",
+  };
+  for (const char* f : files) {
+    auto one = render(f, {.time = 0.25f}, Shading::kDefault, 1);
+    ASSERT_TRUE(one.ok()) << f << ": " << one.error().message;
+    EXPECT_GT(covered(*one), size_t(kWidth * kHeight / 100)) << f;
+    auto three = render(f, {.time = 0.25f}, Shading::kDefault, 3);
+    ASSERT_TRUE(three.ok()) << f;
+    EXPECT_EQ(one->pixels, three->pixels) << f;
+  }
+}
+
+TEST(SceneRender, FileCamerasAndOrbits) {
+  // Cameras.gltf has a perspective and an orthographic camera; each shows
+  // the model, and differently from the other and from the framing camera.
+  auto framing = render("Cameras/glTF/Cameras.gltf", {});
+  auto persp = render("Cameras/glTF/Cameras.gltf", {.camera = 0});
+  auto ortho = render("Cameras/glTF/Cameras.gltf", {.camera = 1});
+  ASSERT_TRUE(framing.ok() && persp.ok() && ortho.ok());
+  EXPECT_GT(covered(*persp), size_t(100));
+  EXPECT_GT(covered(*ortho), size_t(100));
+  EXPECT_NE(persp->pixels, ortho->pixels);
+  EXPECT_NE(persp->pixels, framing->pixels);
+  auto missing = render("Cameras/glTF/Cameras.gltf", {.camera = 2});
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message.find("camera 2"), std::string::npos) << missing.error().message;
+  // Turning the framing camera by 180 degrees about +Y shows the Box's back:
+  // the same silhouette mirrored, so the covered pixel count matches.
+  auto front = render("Box/glTF/Box.gltf", {.yaw = 30, .pitch = 20});
+  auto back = render("Box/glTF/Box.gltf", {.yaw = 210, .pitch = 20});
+  ASSERT_TRUE(front.ok() && back.ok());
+  EXPECT_NEAR(double(covered(*front)), double(covered(*back)), 0.02 * covered(*front));
+}
+
+// ---- Skinning and morphing against a double-precision reference ---------------
+
+// A model of loose points, each its own vertex, seen by an orthographic
+// camera of half-height 1 from +Z: a point at world (x, y) lands on pixel
+// ((x * aspect_fix + 1) / 2 * W, (1 - y) / 2 * H).
+struct PointModel {
+  Model model;
+  std::vector<Vec3f> positions;
+};
+
+Model point_scene(Primitive prim) {
+  Model m;
+  m.path = "points";
+  m.format = "test";
+  prim.topology = Topology::kPointList;
+  prim.vertex_count = uint32_t(prim.positions.size());
+  prim.bounds_min = {-1, -1, -1}, prim.bounds_max = {1, 1, 1};
+  m.meshes.push_back({.name = "points", .primitives = {prim}});
+  m.cameras.push_back({.name = "ortho", .type = Camera::Type::kOrthographic, .znear = 0.1f, .zfar = 10.0f,
+                       .xmag = 1.0f, .ymag = 1.0f});
+  Node mesh_node{.name = "mesh"};
+  mesh_node.mesh = 0;
+  Node cam{.name = "camera"};
+  cam.camera = 0;
+  cam.trs.translation = {0, 0, 5};
+  m.nodes = {mesh_node, cam};
+  m.scenes.push_back({.name = "s", .nodes = {0, 1}});
+  return m;
+}
+
+// The pixel a world point lands on in a square image of side n.
+std::pair<int, int> pixel_of(double x, double y, int n) {
+  return {int(std::floor((x + 1.0) * 0.5 * n)), int(std::floor((1.0 - y) * 0.5 * n))};
+}
+
+void expect_points_at(const Image& img, const std::vector<std::pair<double, double>>& expected) {
+  const int n = int(img.width);
+  for (size_t i = 0; i < expected.size(); ++i) {
+    auto [px, py] = pixel_of(expected[i].first, expected[i].second, n);
+    bool lit = false;
+    // The point's pixel or a neighbour (a point on a pixel edge may round
+    // either way); no other point lies within two pixels.
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = px + dx, y = py + dy;
+        if (x < 0 || y < 0 || x >= n || y >= n) continue;
+        if (img.row(uint32_t(y))[4 * x] > 128) lit = true;
+      }
+    EXPECT_TRUE(lit) << "point " << i << " expected near pixel (" << px << ", " << py << ")";
+  }
+}
+
+Result<Image> render_model(const Model& m, const FrameOptions& f) {
+  auto device = Device::create({.threads = 2});
+  if (!device) return device.error();
+  auto r = SceneRenderer::create(*device, m, {.width = 128, .height = 128, .shading = Shading::kUnlit,
+                                              .background = {0, 0, 0, 1}});
+  if (!r) return r.error();
+  if (Status s = r->render(f); !s) return s.error();
+  return r->image();
+}
+
+TEST(SceneSkinning, PointsLandWhereADoubleReferenceSkinsThem) {
+  // Two joints: joint 0 rotated 30 degrees about Z and moved, joint 1
+  // scaled and moved; each point weighted differently between them.
+  Primitive prim;
+  std::vector<std::array<double, 4>> weights;
+  for (int i = 0; i < 12; ++i) {
+    const double a = i * 0.5;
+    prim.positions.push_back({float(0.5 * tessera::cos(a)), float(0.5 * tessera::sin(a)), 0.0f});
+    const double w0 = (i % 4) / 3.0;
+    weights.push_back({w0, 1.0 - w0, 0, 0});
+  }
+  prim.joints.resize(1);
+  prim.weights.resize(1);
+  for (const auto& w : weights) {
+    prim.joints[0].push_back({0, 1, 0, 0});
+    prim.weights[0].push_back({float(w[0]), float(w[1]), 0, 0});
+  }
+  Model m = point_scene(prim);
+  Node j0{.name = "j0"}, j1{.name = "j1"};
+  const double half = 15.0 * kPi / 180.0;
+  j0.trs.rotation = {0, 0, float(tessera::sin(half)), float(tessera::cos(half))};
+  j0.trs.translation = {0.2f, -0.1f, 0};
+  j1.trs.scale = {1.4f, 0.8f, 1.0f};
+  j1.trs.translation = {-0.15f, 0.2f, 0};
+  m.nodes.push_back(j0);
+  m.nodes.push_back(j1);
+  m.scenes[0].nodes.push_back(2);
+  m.scenes[0].nodes.push_back(3);
+  m.nodes[0].skin = 0;
+  m.skins.push_back({.name = "skin", .joints = {2, 3}, .inverse_bind = {Mat4f::identity(), Mat4f::identity()}});
+  auto img = render_model(m, {.animation = -1, .camera = 0});
+  ASSERT_TRUE(img.ok()) << img.error().message;
+  // The reference: world(j) * inverse_bind(j) in double, blended by weight.
+  std::vector<std::pair<double, double>> expected;
+  const double c = std::cos(2 * half), s = std::sin(2 * half);
+  for (size_t i = 0; i < prim.positions.size(); ++i) {
+    const double x = prim.positions[i].x, y = prim.positions[i].y;
+    const double x0 = c * x - s * y + 0.2, y0 = s * x + c * y - 0.1;
+    const double x1 = 1.4 * x - 0.15, y1 = 0.8 * y + 0.2;
+    const double w = double(prim.weights[0][i].x);
+    expected.push_back({w * x0 + (1 - w) * x1, w * y0 + (1 - w) * y1});
+  }
+  expect_points_at(*img, expected);
+  // And the rest positions are not what was drawn (the skin moved them).
+  size_t unmoved = 0;
+  for (size_t i = 0; i < prim.positions.size(); ++i) {
+    auto [ex, ey] = pixel_of(expected[i].first, expected[i].second, 128);
+    auto [rx, ry] = pixel_of(prim.positions[i].x, prim.positions[i].y, 128);
+    if (std::abs(ex - rx) <= 2 && std::abs(ey - ry) <= 2) ++unmoved;
+  }
+  EXPECT_LT(unmoved, prim.positions.size() / 2);
+}
+
+TEST(SceneMorphing, PointsMoveByTheWeightedDeltas) {
+  Primitive prim;
+  Primitive::Target t0, t1;
+  for (int i = 0; i < 10; ++i) {
+    prim.positions.push_back({-0.8f + 0.16f * float(i), 0.0f, 0.0f});
+    t0.positions.push_back({0.0f, 0.5f, 0.0f});
+    t1.positions.push_back({0.05f, -0.06f * float(i), 0.0f});
+  }
+  prim.targets = {t0, t1};
+  Model m = point_scene(prim);
+  m.meshes[0].weights = {0.3f, 0.0f};
+  m.nodes[0].weights = {0.6f, 1.5f};  // the node's weights win over the mesh's
+  auto img = render_model(m, {.animation = -1, .camera = 0});
+  ASSERT_TRUE(img.ok()) << img.error().message;
+  std::vector<std::pair<double, double>> expected;
+  for (int i = 0; i < 10; ++i)
+    expected.push_back({-0.8 + 0.16 * i + 1.5 * 0.05, 0.6 * 0.5 + 1.5 * -0.06 * i});
+  expect_points_at(*img, expected);
+}
+
+}  // namespace
+}  // namespace tessera::scene
