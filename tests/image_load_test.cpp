@@ -14,6 +14,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -457,6 +459,76 @@ TEST_F(ImageLoad, MutatedJpegsNeverCrash) {
       }
     }
   }
+}
+
+
+std::span<const std::byte> byte_span(const std::vector<uint8_t>& v) {
+  return {reinterpret_cast<const std::byte*>(v.data()), v.size()};
+}
+
+// decode_image reads the same bytes as the file functions, to the same
+// pixels: a JPEG and a PNG, each compared bit for bit with load_image of
+// the same bytes written to a file.
+TEST_F(ImageLoad, DecodeImageFromMemoryMatchesTheFileReaders) {
+  const std::vector<uint8_t> jpeg = encode_jpeg({.width = 37, .height = 23}, gradient_samples(37, 23));
+  const Result<Image> from_memory = decode_image(byte_span(jpeg), "gradient.jpg");
+  ASSERT_TRUE(from_memory.ok()) << from_memory.error().message;
+  const Result<Image> from_file = load_image(write("gradient.jpg", jpeg));
+  ASSERT_TRUE(from_file.ok()) << from_file.error().message;
+  EXPECT_EQ(from_memory->width, 37u);
+  EXPECT_EQ(from_memory->height, 23u);
+  EXPECT_EQ(from_memory->channels, 4u);
+  EXPECT_EQ(from_memory->pixels, from_file->pixels);
+
+  Image rgba{.width = 5, .height = 3, .channels = 4};
+  for (uint32_t i = 0; i < 5 * 3 * 4; ++i) rgba.pixels.push_back(uint8_t(i * 17 + 3));
+  const std::string png_path = path("pattern.png");
+  ASSERT_TRUE(save_png(rgba, png_path).ok());
+  std::ifstream in(png_path, std::ios::binary);
+  const std::vector<uint8_t> png{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const Result<Image> png_image = decode_image(byte_span(png), "pattern.png");
+  ASSERT_TRUE(png_image.ok()) << png_image.error().message;
+  EXPECT_EQ(png_image->width, 5u);
+  EXPECT_EQ(png_image->height, 3u);
+  EXPECT_EQ(png_image->pixels, rgba.pixels);
+}
+
+TEST_F(ImageLoad, DecodeImageErrorsNameTheImage) {
+  expect_error(decode_image({}, "empty.png"), ErrorCode::kMalformed, {"empty.png", "empty"});
+  const std::vector<uint8_t> text = {'h', 'e', 'l', 'l', 'o', ' ', 'w', 'o', 'r', 'l', 'd'};
+  expect_error(decode_image(byte_span(text), "image 3"), ErrorCode::kMalformed, {"image 3", "not a PNG or JPEG"});
+
+  const std::vector<uint8_t> jpeg = encode_jpeg({.width = 16, .height = 16}, flat_samples(16, 16, {1, 2, 3}));
+  for (size_t cut : {size_t(3), size_t(20), jpeg.size() / 2, jpeg.size() - 1}) {
+    SCOPED_TRACE(cut);
+    const std::vector<uint8_t> part(jpeg.begin(), jpeg.begin() + long(cut));
+    expect_error(decode_image(byte_span(part), "cut.jpg"), ErrorCode::kMalformed, {"cut.jpg"});
+  }
+  Image grey{.width = 4, .height = 4, .channels = 1, .pixels = std::vector<uint8_t>(16, 7)};
+  ASSERT_TRUE(save_png(grey, path("grey.png")).ok());
+  std::ifstream in(path("grey.png"), std::ios::binary);
+  const std::vector<uint8_t> png{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  for (size_t cut : {size_t(8), size_t(30), png.size() - 5}) {
+    SCOPED_TRACE(cut);
+    const std::vector<uint8_t> part(png.begin(), png.begin() + long(cut));
+    expect_error(decode_image(byte_span(part), "cut.png"), ErrorCode::kMalformed, {"cut.png"});
+  }
+}
+
+// The caller's size limit is checked on the header, below the 16384 cap.
+TEST_F(ImageLoad, DecodeImageRefusesImagesOverTheCallersLimit) {
+  const std::vector<uint8_t> jpeg = encode_jpeg({.width = 40, .height = 24}, gradient_samples(40, 24));
+  expect_error(decode_image(byte_span(jpeg), "wide.jpg", 32), ErrorCode::kInvalidSize, {"wide.jpg", "32"});
+  EXPECT_TRUE(decode_image(byte_span(jpeg), "wide.jpg", 40).ok());
+  Image rgba{.width = 40, .height = 3, .channels = 4, .pixels = std::vector<uint8_t>(40 * 3 * 4, 200)};
+  ASSERT_TRUE(save_png(rgba, path("wide.png")).ok());
+  std::ifstream in(path("wide.png"), std::ios::binary);
+  const std::vector<uint8_t> png{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  expect_error(decode_image(byte_span(png), "wide.png", 39), ErrorCode::kInvalidSize, {"wide.png", "39"});
+  EXPECT_TRUE(decode_image(byte_span(png), "wide.png", 40).ok());
+  // A huge JPEG header from memory: refused before allocating, as from a file.
+  expect_error(decode_image(byte_span(with_size(jpeg, 60000, 60000)), "huge.jpg"), ErrorCode::kInvalidSize,
+               {"huge.jpg", "16384"});
 }
 
 }  // namespace

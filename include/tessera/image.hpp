@@ -44,6 +44,14 @@ Result<Image> load_jpeg(const std::string& path);
 // bytes, not its name; any other file is an error naming the path.
 Result<Image> load_image(const std::string& path);
 
+// The same from bytes in memory (an image a glTF file embeds, say): a PNG or
+// a JPEG by its first bytes, decoded as load_png and load_jpeg do, with
+// their limits, as 8-bit RGBA. `name` stands for the bytes in messages. An
+// image wider or taller than max_side is refused from its header, before
+// its pixels are allocated.
+Result<Image> decode_image(std::span<const std::byte> bytes, const std::string& name,
+                           uint32_t max_side = kMaxTextureSize);
+
 // A texture made from an image, as a file gives it: RGBA8 for RGB and RGBA
 // images (RGB gets alpha 255), R8 for grey ones; with srgb, RGBA8_SRGB
 // (grey expanded to RGB), whose colour the sampler decodes to linear. With

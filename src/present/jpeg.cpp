@@ -1,5 +1,6 @@
 // JPEG files through libjpeg-turbo: load_jpeg reads baseline and progressive
-// JPEGs, greyscale, YCbCr, RGB, CMYK or YCCK, into an 8-bit RGBA Image.
+// JPEGs, greyscale, YCbCr, RGB, CMYK or YCCK, into an 8-bit RGBA Image
+// (detail::decode_jpeg the same from memory, for decode_image).
 // Called by load_image (image_load.cpp) and by applications; the pipeline
 // itself never calls this. Every failure, including any malformed,
 // truncated or hostile file, becomes an Error: libjpeg's exit() on error
@@ -9,12 +10,15 @@
 #include <jerror.h>
 #include <jpeglib.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csetjmp>
 #include <cstring>
 #include <new>
+#include <span>
 #include <string>
 
+#include "present/image_decode.hpp"
 #include "present/input_file.hpp"
 #include "tessera/image.hpp"
 
@@ -116,13 +120,26 @@ void cmyk_to_rgba(uint8_t* pixels, size_t count, bool inverted) {
   }
 }
 
-}  // namespace
+// Where a JPEG is read from: an open file, or bytes in memory.
+struct JpegSource {
+  std::FILE* file = nullptr;  // when null, `bytes`
+  std::span<const uint8_t> bytes;
 
-Result<Image> load_jpeg(const std::string& path) {
-  Result<detail::FilePtr> opened = detail::open_for_reading(path);
-  if (!opened) return opened.error();
-  std::FILE* file = opened->get();
+  void attach(j_decompress_ptr cinfo) const {
+    if (file) {
+      jpeg_stdio_src(cinfo, file);
+    } else {
+      jpeg_mem_src(cinfo, bytes.data(), static_cast<unsigned long>(bytes.size()));
+    }
+  }
+  bool read_failed() const { return file && std::ferror(file); }
+};
 
+// Decodes `source`, called `name` in messages; an image over `max_side`
+// in either direction is refused once its header is read, before its
+// pixels are allocated.
+Result<Image> decode(const JpegSource& source, const std::string& name, uint32_t max_side) {
+  const uint32_t limit = std::min(max_side, kMaxDimension);
   jpeg_decompress_struct cinfo{};
   ErrorManager mgr;
   cinfo.err = jpeg_std_error(&mgr.pub);
@@ -142,49 +159,49 @@ Result<Image> load_jpeg(const std::string& path) {
   // The stdio source reports a read error as the end of the file, so the
   // file's error flag is what tells an I/O failure from a truncated file.
   auto decode_error = [&](const char* stage) {
-    if (std::ferror(file)) {
+    if (source.read_failed()) {
       const int err = errno;
-      return make_error(ErrorCode::kIo, "cannot read '" + path + "': " + std::strerror(err));
+      return make_error(ErrorCode::kIo, "cannot read '" + name + "': " + std::strerror(err));
     }
     switch (mgr.msg_code) {
       case JERR_IMAGE_TOO_BIG:
         return make_error(ErrorCode::kInvalidSize,
-                          "'" + path + "' is too large (" + mgr.message + "): the limit is " +
+                          "'" + name + "' is too large (" + mgr.message + "): the limit is " +
                               std::to_string(kMaxDimension) + " in each direction");
       case JERR_NO_BACKING_STORE:
         return make_error(ErrorCode::kInvalidSize,
-                          "'" + path + "' needs more than " + std::to_string(kMaxWorkingBytes >> 20) +
+                          "'" + name + "' needs more than " + std::to_string(kMaxWorkingBytes >> 20) +
                               " MiB of decoder memory");
       case JERR_OUT_OF_MEMORY:
         return make_error(ErrorCode::kOutOfMemory,
-                          "out of memory decoding '" + path + "': " + mgr.message);
+                          "out of memory decoding '" + name + "': " + mgr.message);
       case JERR_INPUT_EMPTY:
-        return make_error(ErrorCode::kMalformed, "'" + path + "' is not a valid JPEG: the file is empty");
+        return make_error(ErrorCode::kMalformed, "'" + name + "' is not a valid JPEG: the file is empty");
       default:
         return make_error(ErrorCode::kMalformed,
-                          "'" + path + "' is not a valid JPEG (" + stage + "): " + mgr.message);
+                          "'" + name + "' is not a valid JPEG (" + stage + "): " + mgr.message);
     }
   };
 
   if (!guarded(mgr, [&] {
         cinfo.mem->max_memory_to_use = kMaxWorkingBytes;
         cinfo.progress = &progress;
-        jpeg_stdio_src(&cinfo, file);
+        source.attach(&cinfo);
         jpeg_read_header(&cinfo, TRUE);
       })) {
     return decode_error("header");
   }
 
-  if (cinfo.image_width > kMaxDimension || cinfo.image_height > kMaxDimension) {
+  if (cinfo.image_width > limit || cinfo.image_height > limit) {
     return make_error(ErrorCode::kInvalidSize,
-                      "'" + path + "' is " + std::to_string(cinfo.image_width) + " x " +
+                      "'" + name + "' is " + std::to_string(cinfo.image_width) + " x " +
                           std::to_string(cinfo.image_height) + " pixels: the limit is " +
-                          std::to_string(kMaxDimension) + " in each direction");
+                          std::to_string(limit) + " in each direction");
   }
   // Cannot overflow: each factor is at most 16384 or 4 after the check above.
   const size_t decoded_bytes = size_t(cinfo.image_width) * cinfo.image_height * 4;
   if (decoded_bytes > kMaxDecodedBytes) {
-    return make_error(ErrorCode::kInvalidSize, "'" + path + "' would decode to " +
+    return make_error(ErrorCode::kInvalidSize, "'" + name + "' would decode to " +
                                                    std::to_string(decoded_bytes) +
                                                    " bytes, above the 1 GiB limit");
   }
@@ -205,7 +222,7 @@ Result<Image> load_jpeg(const std::string& path) {
       break;
     default:
       return make_error(ErrorCode::kUnsupported,
-                        "'" + path + "' has " + std::to_string(cinfo.num_components) +
+                        "'" + name + "' has " + std::to_string(cinfo.num_components) +
                             " colour components in no colour space libjpeg can convert to RGB");
   }
 
@@ -217,7 +234,7 @@ Result<Image> load_jpeg(const std::string& path) {
     image.pixels.resize(decoded_bytes);
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kOutOfMemory, "cannot allocate " + std::to_string(decoded_bytes) +
-                                                   " bytes to decode '" + path + "'");
+                                                   " bytes to decode '" + name + "'");
   }
 
   // jpeg_finish_decompress reads on to the EOI marker, so a file cut after
@@ -241,10 +258,25 @@ Result<Image> load_jpeg(const std::string& path) {
   // Only a suspending data source returns no rows, and the stdio one never
   // suspends; refusing it anyway keeps a future source from looping here.
   if (stalled) {
-    return make_error(ErrorCode::kMalformed, "'" + path + "' is not a valid JPEG: the decoder returned no rows");
+    return make_error(ErrorCode::kMalformed, "'" + name + "' is not a valid JPEG: the decoder returned no rows");
   }
   if (cmyk) cmyk_to_rgba(pixels, size_t(image.width) * image.height, cinfo.saw_Adobe_marker);
   return image;
 }
 
+}  // namespace
+
+Result<Image> load_jpeg(const std::string& path) {
+  Result<detail::FilePtr> opened = detail::open_for_reading(path);
+  if (!opened) return opened.error();
+  return decode(JpegSource{.file = opened->get()}, path, kMaxDimension);
+}
+
+namespace detail {
+
+Result<Image> decode_jpeg(std::span<const uint8_t> bytes, const std::string& name, uint32_t max_side) {
+  return decode(JpegSource{.bytes = bytes}, name, max_side);
+}
+
+}  // namespace detail
 }  // namespace tessera

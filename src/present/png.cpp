@@ -1,5 +1,6 @@
 // PNG files through libspng: save_png writes an 8-bit grey, RGB or RGBA
-// Image, load_png reads any PNG into 8-bit RGBA; save_png16 and load_png16
+// Image, load_png reads any PNG into 8-bit RGBA (and detail::decode_png the
+// same from memory, for decode_image); save_png16 and load_png16
 // do the same at 16 bits per sample (big-endian in the file, as PNG has
 // it; native in memory, as libspng takes and gives them). Used by `tessera render` and by the golden-image
 // tests; the pipeline itself never calls this.
@@ -9,11 +10,14 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <new>
+#include <span>
 #include <string>
 
+#include "present/image_decode.hpp"
 #include "tessera/image.hpp"
 
 namespace tessera {
@@ -141,11 +145,7 @@ uint32_t crc32(const uint8_t* data, size_t size) {
 // libspng checks IHDR's CRC only when it reads the next chunk, so a
 // corrupted width could otherwise be reported as an oversized image. IHDR
 // is always bytes 8..32: its length, type and 13 bytes of data, then CRC.
-bool ihdr_crc_matches(std::FILE* file) {
-  uint8_t head[33];
-  if (std::fseek(file, 0, SEEK_SET) != 0 || std::fread(head, 1, sizeof head, file) != sizeof head) {
-    return false;
-  }
+bool ihdr_crc_matches(const uint8_t (&head)[33]) {
   const uint32_t stored = uint32_t(head[29]) << 24 | uint32_t(head[30]) << 16 |
                           uint32_t(head[31]) << 8 | uint32_t(head[32]);
   return crc32(head + 12, 17) == stored;
@@ -177,15 +177,31 @@ Status save_encoded(const Encoded& image, const std::string& path) {
   return {};
 }
 
-// Decodes the PNG at `path` as `fmt` (SPNG_FMT_RGBA8 or SPNG_FMT_RGBA16,
-// host-endian) into `pixels`, whose samples are T.
-template <class T>
-Status decode_file(const std::string& path, spng_format fmt, uint32_t* width, uint32_t* height,
-                   std::vector<T>* pixels) {
-  std::FILE* raw = std::fopen(path.c_str(), "rb");
-  if (!raw) return io_error("cannot open", path, errno);
-  FilePtr file(raw);
+// Where a PNG is read from: an open file, or bytes in memory.
+struct PngSource {
+  std::FILE* file = nullptr;  // when null, `bytes`
+  std::span<const uint8_t> bytes;
 
+  int attach(spng_ctx* ctx) const {
+    return file ? spng_set_png_file(ctx, file) : spng_set_png_buffer(ctx, bytes.data(), bytes.size());
+  }
+  bool read_failed() const { return file && std::ferror(file); }
+  // The first 33 bytes (signature and IHDR), or false when there are fewer.
+  bool head(uint8_t (&out)[33]) const {
+    if (file) return std::fseek(file, 0, SEEK_SET) == 0 && std::fread(out, 1, sizeof out, file) == sizeof out;
+    if (bytes.size() < sizeof out) return false;
+    std::memcpy(out, bytes.data(), sizeof out);
+    return true;
+  }
+};
+
+// Decodes the PNG `source`, called `name` in messages, as `fmt`
+// (SPNG_FMT_RGBA8 or SPNG_FMT_RGBA16, host-endian) into `pixels`, whose
+// samples are T; an image over `max_side` in either direction is refused
+// before anything is allocated for it.
+template <class T>
+Status decode(const PngSource& source, const std::string& name, spng_format fmt, uint32_t max_side,
+              uint32_t* width, uint32_t* height, std::vector<T>* pixels) {
   CtxPtr ctx(spng_ctx_new(0));
   if (!ctx) return make_error(ErrorCode::kOutOfMemory, "cannot create a PNG decoder");
 
@@ -193,19 +209,19 @@ Status decode_file(const std::string& path, spng_format fmt, uint32_t* width, ui
   // rejects (short file, bad signature, bad CRC, bad zlib stream) means the
   // contents are not a valid PNG.
   auto decode_error = [&](const char* stage, int err) {
-    if (err == SPNG_IO_ERROR || std::ferror(file.get())) {
-      return make_error(ErrorCode::kIo, "cannot read '" + path + "': " + spng_strerror(err));
+    if (err == SPNG_IO_ERROR || source.read_failed()) {
+      return make_error(ErrorCode::kIo, "cannot read '" + name + "': " + spng_strerror(err));
     }
     if (err == SPNG_EMEM) {
       return make_error(ErrorCode::kOutOfMemory,
-                        "out of memory decoding '" + path + "': " + spng_strerror(err));
+                        "out of memory decoding '" + name + "': " + spng_strerror(err));
     }
     const char* why = err == SPNG_IO_EOF ? "the file is truncated or empty" : spng_strerror(err);
     return make_error(ErrorCode::kMalformed,
-                      "'" + path + "' is not a valid PNG (" + stage + "): " + why);
+                      "'" + name + "' is not a valid PNG (" + stage + "): " + why);
   };
 
-  int err = spng_set_png_file(ctx.get(), file.get());
+  int err = source.attach(ctx.get());
   if (!err) err = spng_set_chunk_limits(ctx.get(), kMaxChunkBytes, kMaxChunkCacheBytes);
   if (err) return decode_error("setup", err);
 
@@ -213,21 +229,23 @@ Status decode_file(const std::string& path, spng_format fmt, uint32_t* width, ui
   err = spng_get_ihdr(ctx.get(), &ihdr);
   if (err) return decode_error("header", err);
 
-  if (ihdr.width > kMaxDimension || ihdr.height > kMaxDimension) {
-    if (!ihdr_crc_matches(file.get())) {
-      return make_error(ErrorCode::kMalformed, "'" + path + "' is not a valid PNG (header): " +
+  const uint32_t limit = std::min(max_side, kMaxDimension);
+  if (ihdr.width > limit || ihdr.height > limit) {
+    uint8_t head[33];
+    if (!source.head(head) || !ihdr_crc_matches(head)) {
+      return make_error(ErrorCode::kMalformed, "'" + name + "' is not a valid PNG (header): " +
                                                    "invalid chunk checksum");
     }
     return make_error(ErrorCode::kInvalidSize,
-                      "'" + path + "' is " + std::to_string(ihdr.width) + " x " +
+                      "'" + name + "' is " + std::to_string(ihdr.width) + " x " +
                           std::to_string(ihdr.height) + " pixels: the limit is " +
-                          std::to_string(kMaxDimension) + " in each direction");
+                          std::to_string(limit) + " in each direction");
   }
   size_t decoded_bytes = 0;
   err = spng_decoded_image_size(ctx.get(), fmt, &decoded_bytes);
   if (err) return decode_error("header", err);
   if (decoded_bytes > kMaxDecodedBytes) {
-    return make_error(ErrorCode::kInvalidSize, "'" + path + "' would decode to " +
+    return make_error(ErrorCode::kInvalidSize, "'" + name + "' would decode to " +
                                                    std::to_string(decoded_bytes) +
                                                    " bytes, above the 1 GiB limit");
   }
@@ -238,7 +256,7 @@ Status decode_file(const std::string& path, spng_format fmt, uint32_t* width, ui
     pixels->resize(decoded_bytes / sizeof(T));
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kOutOfMemory, "cannot allocate " + std::to_string(decoded_bytes) +
-                                                   " bytes to decode '" + path + "'");
+                                                   " bytes to decode '" + name + "'");
   }
   // SPNG_DECODE_TRNS turns a tRNS chunk (palette or colour-key transparency)
   // into alpha, as RGBA output means; without it such pixels would be opaque.
@@ -251,6 +269,16 @@ Status decode_file(const std::string& path, spng_format fmt, uint32_t* width, ui
   err = spng_decode_chunks(ctx.get());
   if (err) return decode_error("after the image data", err);
   return {};
+}
+
+// decode() on the file at `path`.
+template <class T>
+Status decode_file(const std::string& path, spng_format fmt, uint32_t* width, uint32_t* height,
+                   std::vector<T>* pixels) {
+  std::FILE* raw = std::fopen(path.c_str(), "rb");
+  if (!raw) return io_error("cannot open", path, errno);
+  FilePtr file(raw);
+  return decode(PngSource{.file = file.get()}, path, fmt, kMaxDimension, width, height, pixels);
 }
 
 }  // namespace
@@ -285,4 +313,18 @@ Result<Image16> load_png16(const std::string& path) {
   return image;
 }
 
+namespace detail {
+
+Result<Image> decode_png(std::span<const uint8_t> bytes, const std::string& name, uint32_t max_side) {
+  Image image;
+  image.channels = 4;
+  if (Status s = decode(PngSource{.bytes = bytes}, name, SPNG_FMT_RGBA8, max_side, &image.width, &image.height,
+                        &image.pixels);
+      !s) {
+    return s.error();
+  }
+  return image;
+}
+
+}  // namespace detail
 }  // namespace tessera
