@@ -16,7 +16,8 @@ namespace tessera::scene {
 
 namespace {
 
-// pi/2 and pi as a double plus the rest, for results near them.
+// pi/4, pi/2 and pi as the nearest double plus the remainder, so that
+// results offset from them keep the low bits.
 constexpr double kHalfPiHi = 1.57079632679489655800e+00;
 constexpr double kHalfPiLo = 6.12323399573676603587e-17;
 constexpr double kQuarterPiHi = 7.85398163397448278999e-01;
@@ -63,8 +64,8 @@ Quatd normalized(Quatd q) {
 
 // Below this angle between q0 and q1 (radians, in quaternion space: half
 // the rotation between them), slerp is replaced by normalized lerp: nlerp's
-// angular error there is under theta^3 / 4 < 3e-19, far below float
-// precision, while sin(theta) would be a tiny divisor.
+// angular error is of order theta^3, under 1e-18 here and far below float
+// precision, and sin(theta) is no longer a tiny divisor.
 constexpr double kSlerpMinAngle = 1e-6;
 
 // The slerp of two unit quaternions in double, along the shorter arc. The
