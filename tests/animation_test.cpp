@@ -734,7 +734,8 @@ SkinnedChain skinned_chain() {
   prim.positions = {{0.1f, 0.2f, 0}, {0.3f, 1.1f, -0.2f}, {-0.2f, 1.9f, 0.4f}, {0, 2.6f, 0.1f}, {0.5f, 0.5f, 0.5f}};
   prim.vertex_count = uint32_t(prim.positions.size());
   prim.joints = {{{0, 1, 0, 0}, {0, 1, 2, 0}, {1, 2, 0, 0}, {2, 1, 0, 0}, {0, 1, 2, 0}}};
-  prim.weights = {{{1, 0, 0, 0}, {0.5f, 0.3f, 0.2f, 0}, {0.6f, 0.4f, 0, 0}, {0.9f, 0.1f, 0, 0}, {0.25f, 0.25f, 0.25f, 0.25f}}};
+  prim.weights = {
+      {{1, 0, 0, 0}, {0.5f, 0.3f, 0.2f, 0}, {0.6f, 0.4f, 0, 0}, {0.9f, 0.1f, 0, 0}, {0.25f, 0.25f, 0.25f, 0.25f}}};
   mesh.primitives.push_back(prim);
   m.meshes.push_back(mesh);
   m.scenes.push_back({.name = "chain", .nodes = {3, 4}});
@@ -897,6 +898,55 @@ TEST(Bounds, StaticAndMorphedMeshes) {
   none.nodes.resize(1);
   none.scenes.push_back({.name = "n", .nodes = {0, 5}});
   EXPECT_FALSE(scene_bounds(none, 0, rest_pose(none), &mn, &mx));
+}
+
+
+// ---- a real file ----------------------------------------------------------------
+
+// The glTF sample AnimatedCube: one LINEAR rotation channel on node 0, keys
+// at 0, 1 and 2 s: the identity, a half turn about y and a full turn
+// (written as (0, 1, 0, -4.37e-8) and (0, -8.74e-8, 0, -1)).
+TEST(RealFile, AnimatedCubeRotatesAsItsKeysSay) {
+  Result<Model> loaded = load_gltf(TESSERA_TEST_ASSETS_DIR "/gltf/AnimatedCube/glTF/AnimatedCube.gltf");
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  const Model& model = loaded.value();
+  ASSERT_EQ(model.animations.size(), 1u);
+  ASSERT_FALSE(model.nodes.empty());
+  const Animation& anim = model.animations[0];
+  ASSERT_EQ(anim.channels.size(), 1u);
+  EXPECT_EQ(anim.channels[0].path, AnimPath::kRotation);
+  EXPECT_EQ(anim.channels[0].node, 0u);
+  const AnimationSampler& s = anim.samplers.at(anim.channels[0].sampler);
+
+  Pose pose = rest_pose(model);
+  animate(model, 0, 1.0f, &pose);
+  const Quat half_turn = pose.local[0].rotation;
+  EXPECT_TRUE(same_bits(half_turn, Quat{0.0f, 1.0f, 0.0f, -4.371138828673793e-08f}));
+  // The half turn about y flips x and z.
+  EXPECT_NEAR(pose.world[0].m[0][0], -1.0f, 1e-6);
+  EXPECT_NEAR(pose.world[0].m[2][2], -1.0f, 1e-6);
+
+  // Halfway to it: dot(key 0, key 1) = -4.4e-8 < 0, so the shorter arc runs
+  // to -key 1, a quarter turn the negative way.
+  animate(model, 0, 0.5f, &pose);
+  const Quat quarter = pose.local[0].rotation;
+  EXPECT_FALSE(same_bits(quarter, half_turn));
+  auto key = [&](size_t k) {
+    return Dq{s.output.at(4 * k), s.output.at(4 * k + 1), s.output.at(4 * k + 2), s.output.at(4 * k + 3)};
+  };
+  expect_quat_near(quarter, ref_slerp(key(0), key(1), 0.5), kSlerpTol);
+  expect_quat_near(quarter, axis_angle(0, 1, 0, -kPi / 2), kSlerpTol);
+  // After the last key, the last key.
+  animate(model, 0, 7.0f, &pose);
+  EXPECT_TRUE(same_bits(pose.local[0].rotation, Quat{0.0f, -8.742277657347586e-08f, 0.0f, -1.0f}));
+
+  // The unit cube's bounds at the quarter turn: rotated 90 degrees about y, still +-1.
+  animate(model, 0, 0.5f, &pose);
+  Vec3f mn, mx;
+  ASSERT_TRUE(scene_bounds(model, uint32_t(model.default_scene), pose, &mn, &mx));
+  EXPECT_NEAR(mn.x, -1.0f, 2e-6);
+  EXPECT_NEAR(mx.y, 1.0f, 2e-6);
+  EXPECT_NEAR(mx.z, 1.0f, 2e-6);
 }
 
 }  // namespace
