@@ -34,6 +34,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <istream>
 #include <map>
@@ -327,15 +328,15 @@ class ObjScanner {
     if (part.empty() || ec != std::errc() || end != part.data() + part.size()) {
       return "corner " + quoted(word) + ": " + quoted(part) + " is not a " + what + " index";
     }
+    const int64_t resolved = value > 0 ? value - 1 : int64_t(defined) + value;
+    if (value != 0 && resolved >= 0 && uint64_t(resolved) < defined && value <= INT32_MAX && value >= -INT32_MAX) {
+      out = int32_t(resolved);
+      return std::nullopt;
+    }
     const std::string named = "corner " + quoted(word) + " names " + what + " " + std::to_string(value);
     if (value == 0) return named + " (OBJ counts from 1)";
-    const int64_t resolved = value > 0 ? value - 1 : int64_t(defined) + value;
-    if (resolved < 0 || uint64_t(resolved) >= defined || value > INT32_MAX || value < -int64_t(INT32_MAX)) {
-      return named + ", but " + std::to_string(defined) + " " + (defined == 1 ? what : plural) +
-             (defined == 1 ? " is" : " are") + " defined before it";
-    }
-    out = int32_t(resolved);
-    return std::nullopt;
+    return named + ", but " + std::to_string(defined) + " " + (defined == 1 ? what : plural) +
+           (defined == 1 ? " is" : " are") + " defined before it";
   }
 
   // i, i/j, i//k or i/j/k, each checked against what is defined so far.
