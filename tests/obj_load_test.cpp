@@ -424,6 +424,23 @@ TEST(ObjLoad, TextureNamedByAnAbsoluteForeignPathIsFoundBesideTheMtl) {
   EXPECT_FALSE(loaded->warnings.empty());
 }
 
+TEST(ObjLoad, EveryMtllibIsRead) {
+  // tinyobjloader alone stops at the first file of an mtllib line it can read.
+  const std::string dir = test_dir();
+  write_file(dir + "/one.mtl", "newmtl first\nKd 1 0 0\n");
+  write_file(dir + "/sub/two.mtl", "newmtl second\nKd 0 1 0\n");
+  write_file(dir + "/two.obj", std::string("mtllib one.mtl sub/two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n") +
+                                   "o A\nusemtl first\nf 1 2 3\no B\nusemtl second\nf 1 3 2\n");
+  tessera::Result<Model> loaded = load_obj(dir + "/two.obj");
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  ASSERT_EQ(loaded->materials.size(), 2u);
+  ASSERT_EQ(loaded->nodes.size(), 2u);
+  EXPECT_EQ(loaded->nodes[0].name, "A");
+  EXPECT_EQ(loaded->nodes[1].name, "B");
+  EXPECT_EQ(loaded->meshes.at(1).primitives.at(0).material, 1);
+  EXPECT_EQ(loaded->materials[1].base_color_factor.y, 1.0f);
+}
+
 // ---- Broken input: an error naming the file and the problem, never a crash.
 
 const char* kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
