@@ -132,17 +132,17 @@ if(TARGET tessera_cli)
   set_tests_properties(cli_render_sequence PROPERTIES PASS_REGULAR_EXPRESSION "wrote 4 frames, .*cli_cube_00.png to .*cli_cube_03.png")
   add_test(NAME cli_info_gltf COMMAND tessera_cli info ${assets}/CesiumMan/glTF-Binary/CesiumMan.glb)
   set_tests_properties(cli_info_gltf PROPERTIES PASS_REGULAR_EXPRESSION "skin 0 '[^']*': 19 joints")
-  add_test(NAME cli_render_missing_file COMMAND ${fails} "^tessera: .*no_such_model.glb" tessera_cli render
+  add_test(NAME cli_render_missing_file COMMAND ${fails} "^tessera: .*no_such_model.glb" $<TARGET_FILE:tessera_cli> render
            ${CMAKE_CURRENT_BINARY_DIR}/no_such_model.glb)
-  add_test(NAME cli_render_not_a_scene COMMAND ${fails} "^tessera: .*CMakeLists.txt" tessera_cli render
+  add_test(NAME cli_render_not_a_scene COMMAND ${fails} "^tessera: .*CMakeLists.txt" $<TARGET_FILE:tessera_cli> render
            ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
-  add_test(NAME cli_info_missing_file COMMAND ${fails} "^tessera: .*missing.gltf" tessera_cli info
+  add_test(NAME cli_info_missing_file COMMAND ${fails} "^tessera: .*missing.gltf" $<TARGET_FILE:tessera_cli> info
            ${CMAKE_CURRENT_BINARY_DIR}/missing.gltf)
-  add_test(NAME cli_render_bad_camera COMMAND ${fails} "camera 7 asked for, but the file has 2" tessera_cli render
+  add_test(NAME cli_render_bad_camera COMMAND ${fails} "camera 7 asked for, but the file has 2" $<TARGET_FILE:tessera_cli> render
            ${assets}/Cameras/glTF/Cameras.gltf --camera 7 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_cam.png)
-  add_test(NAME cli_render_bad_orbit COMMAND ${fails} "--orbit takes YAW,PITCH" tessera_cli render
+  add_test(NAME cli_render_bad_orbit COMMAND ${fails} "--orbit takes YAW,PITCH" $<TARGET_FILE:tessera_cli> render
            ${assets}/Box/glTF/Box.gltf --orbit 10)
-  add_test(NAME cli_render_bad_frames COMMAND ${fails} "--frames takes A-B" tessera_cli render
+  add_test(NAME cli_render_bad_frames COMMAND ${fails} "--frames takes A-B" $<TARGET_FILE:tessera_cli> render
            ${assets}/Box/glTF/Box.gltf --frames 5-2)
   set_tests_properties(cli_render_gltf cli_render_sequence cli_info_gltf cli_render_missing_file
                        cli_render_not_a_scene cli_info_missing_file cli_render_bad_camera cli_render_bad_orbit
