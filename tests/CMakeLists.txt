@@ -13,7 +13,12 @@ target_compile_definitions(tessera_test_support PUBLIC
   TESSERA_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
   TESSERA_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 
+# The sanitizer build runs only the unit and badinput labels (CMakePresets'
+# asan test preset), so there a suite with neither is not built at all.
 function(tessera_test name label)
+  if(TESSERA_SANITIZE AND NOT "${label}" MATCHES "unit|badinput")
+    return()
+  endif()
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE tessera_test_support GTest::gtest_main tessera_warnings)
   add_test(NAME ${name} COMMAND ${name})
@@ -52,9 +57,9 @@ tessera_test(depth_clamp_test unit depth_clamp_test.cpp)
 tessera_test(msaa_test unit msaa_test.cpp)
 tessera_test(formats_test "unit;badinput" formats_test.cpp)
 # The determinism test renders the command's built-in scene too.
-if(TARGET tessera_scenes)
+if(TARGET determinism_test AND TARGET tessera_scenes)
   target_link_libraries(determinism_test PRIVATE tessera_scenes)
-else()
+elseif(TARGET determinism_test)
   set_tests_properties(determinism_test PROPERTIES DISABLED TRUE)
 endif()
 # The landscape_* scenes at 320 x 180 against goldens and a supersampled
@@ -67,6 +72,9 @@ if(TARGET tessera_scenes)
   tessera_test(texture_golden_test golden texture_golden_test.cpp)
   tessera_test(texture_test "unit;badinput" texture_test.cpp)
   foreach(t texture_golden_test texture_test)
+    if(NOT TARGET ${t})
+      continue()
+    endif()
     target_link_libraries(${t} PRIVATE tessera_scenes)
     target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/bench/reference)
   endforeach()
@@ -78,6 +86,9 @@ endif()
 # posing against double-precision references.
 function(tessera_scene_test name label)
   tessera_test(${name} "${label}" ${ARGN})
+  if(NOT TARGET ${name})
+    return()
+  endif()
   target_link_libraries(${name} PRIVATE tessera_scene)
   target_compile_definitions(${name} PRIVATE TESSERA_TEST_ASSETS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/assets")
 endfunction()
@@ -89,7 +100,9 @@ tessera_scene_test(obj_load_test "unit;badinput" obj_load_test.cpp)
 # against double-precision references. Golden only: it decodes the large
 # models' textures, too slow for the unoptimised sanitizer build.
 tessera_scene_test(scene_render_test golden scene_render_test.cpp)
-target_link_libraries(scene_render_test PRIVATE tessera_scene_render)
+if(TARGET scene_render_test)
+  target_link_libraries(scene_render_test PRIVATE tessera_scene_render)
+endif()
 
 # The installed package used from another project (tests/consumer).
 add_test(NAME consumer_test

@@ -49,8 +49,11 @@ void add_influences(const Mat4f* joints, int32_t last, const Vec4<D>& joint, con
 struct Scene {
   using Uniforms = SceneUniforms;
   // glTF's MASK mode discards; the pipeline's alpha test would leave the
-  // stored alpha at the texel's instead of opaque.
-  static constexpr ShaderFeatures kFeatures{.discards = true};
+  // stored alpha at the texel's instead of opaque. One fragment kernel per
+  // tile layout (the one that reads blending and the other fixed-function
+  // state), as BLEND draws need it anyway: half the build time of this
+  // file, which both CI builds compile.
+  static constexpr ShaderFeatures kFeatures{.discards = true, .one_kernel_per_layout = true};
   template <class D>
   struct Attributes {
     Vec3<D> pos;
