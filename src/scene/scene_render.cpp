@@ -121,6 +121,11 @@ struct SceneRenderer::State {
   std::map<PipelineKey, Pipeline> pipelines;
   CameraState camera;
   uint64_t triangles = 0;
+  // The framing camera's bounds and the moment they were taken at.
+  bool bounds_valid = false;
+  int32_t bounds_animation = -1;
+  float bounds_time = 0.0f;
+  Vec3f bounds_lo, bounds_hi;
   // Per-frame data the shader reads by address until end_pass.
   std::vector<std::vector<Mat4f>> frame_joints;
 
@@ -282,16 +287,26 @@ struct SceneRenderer::State {
       }
       return {};
     }
-    // The framing camera.
-    Pose framing_pose;
-    const Pose* bounds_pose = &pose;
-    if (!std::isnan(f.framing_time) && f.animation >= 0 && size_t(f.animation) < model->animations.size()) {
-      framing_pose = rest_pose(*model);
-      animate(*model, uint32_t(f.animation), f.framing_time, &framing_pose);
-      bounds_pose = &framing_pose;
+    // The framing camera, on the bounds at the framing time (kept while the
+    // animation and that time stay: a sequence computes them once).
+    const bool animated = f.animation >= 0 && size_t(f.animation) < model->animations.size();
+    const int32_t anim = animated ? f.animation : -1;
+    const float when = !animated ? 0.0f : std::isnan(f.framing_time) ? f.time : f.framing_time;
+    if (!bounds_valid || bounds_animation != anim || !(bounds_time == when)) {
+      Pose framing_pose;
+      const Pose* bounds_pose = &pose;
+      if (animated && !(when == f.time)) {
+        framing_pose = rest_pose(*model);
+        animate(*model, uint32_t(anim), when, &framing_pose);
+        bounds_pose = &framing_pose;
+      }
+      if (!scene_bounds(*model, scene, *bounds_pose, &bounds_lo, &bounds_hi))
+        bounds_lo = {-1, -1, -1}, bounds_hi = {1, 1, 1};
+      bounds_valid = true;
+      bounds_animation = anim;
+      bounds_time = when;
     }
-    Vec3f lo{-1, -1, -1}, hi{1, 1, 1};
-    if (!scene_bounds(*model, scene, *bounds_pose, &lo, &hi)) lo = {-1, -1, -1}, hi = {1, 1, 1};
+    const Vec3f lo = bounds_lo, hi = bounds_hi;
     const Vec3f c = (lo + hi) * 0.5f;
     float r = length(hi - lo) * 0.5f;
     if (!(r > 1e-6f)) r = 1.0f;
