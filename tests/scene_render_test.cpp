@@ -6,6 +6,8 @@
 // stage against a double-precision reference.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -305,6 +307,130 @@ TEST(SceneMorphing, PointsMoveByTheWeightedDeltas) {
   for (int i = 0; i < 10; ++i)
     expected.push_back({-0.8 + 0.16 * i + 1.5 * 0.05, 0.6 * 0.5 + 1.5 * -0.06 * i});
   expect_points_at(*img, expected);
+}
+
+
+// ---- Materials and lights on a hand-built quad ----------------------------------
+
+// A quad filling an orthographic view exactly: world (x, y) in [-1, 1]^2 at
+// z = 0, facing +Z, uv = ((x + 1) / 2, (1 - y) / 2), so pixel (px, py) of an
+// n x n image samples uv ((px + 0.5) / n, (py + 0.5) / n).
+Model quad_scene() {
+  Primitive prim;
+  prim.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  prim.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  prim.texcoords = {{{0, 1}, {1, 1}, {1, 0}, {0, 0}}};
+  prim.indices = {0, 1, 2, 0, 2, 3};
+  prim.material = 0;
+  Model m = point_scene(prim);
+  m.meshes[0].primitives[0].topology = Topology::kTriangleList;
+  m.materials.push_back({.name = "quad"});
+  return m;
+}
+
+const uint8_t* pixel(const Image& img, uint32_t x, uint32_t y) { return img.row(y) + 4 * x; }
+
+TEST(SceneMaterials, TextureTransformMovesTheTexture) {
+  // A 2 x 2 texture: red, green on top; blue, white below. Nearest, repeat.
+  Model m = quad_scene();
+  m.images.push_back({.name = "checker", .image = Image{.width = 2, .height = 2, .channels = 4,
+                                                         .pixels = {255, 0, 0, 255, 0, 255, 0, 255,  //
+                                                                    0, 0, 255, 255, 255, 255, 255, 255}}});
+  SamplerDesc nearest{.mag_filter = Filter::kNearest, .min_filter = Filter::kNearest, .mipmap_mode = MipmapMode::kNone};
+  m.textures.push_back({.image = 0, .sampler = nearest, .sampler_given = true});
+  m.materials[0].base_color = TextureUse{.texture = 0};
+  auto plain = render_model(m, {.animation = -1, .camera = 0});
+  ASSERT_TRUE(plain.ok()) << plain.error().message;
+  auto expect_rgb = [](const Image& img, uint32_t x, uint32_t y, std::array<int, 3> rgb, const char* what) {
+    const uint8_t* p = pixel(img, x, y);
+    EXPECT_EQ((std::array<int, 3>{p[0], p[1], p[2]}), rgb) << what << " at (" << x << ", " << y << ")";
+  };
+  expect_rgb(*plain, 10, 10, {255, 0, 0}, "plain");
+  expect_rgb(*plain, 100, 10, {0, 255, 0}, "plain");
+  expect_rgb(*plain, 10, 100, {0, 0, 255}, "plain");
+  expect_rgb(*plain, 100, 100, {255, 255, 255}, "plain");
+  // Offset u by half: the columns swap.
+  m.materials[0].base_color.has_transform = true;
+  m.materials[0].base_color.offset = {0.5f, 0.0f};
+  auto shifted = render_model(m, {.animation = -1, .camera = 0});
+  ASSERT_TRUE(shifted.ok());
+  expect_rgb(*shifted, 10, 10, {0, 255, 0}, "offset");
+  expect_rgb(*shifted, 100, 10, {255, 0, 0}, "offset");
+  // Scale u by 2: the two columns twice across.
+  m.materials[0].base_color.offset = {0, 0};
+  m.materials[0].base_color.uv_scale = {2.0f, 1.0f};
+  auto scaled = render_model(m, {.animation = -1, .camera = 0});
+  ASSERT_TRUE(scaled.ok());
+  expect_rgb(*scaled, 10, 10, {255, 0, 0}, "scale");
+  expect_rgb(*scaled, 40, 10, {0, 255, 0}, "scale");
+  expect_rgb(*scaled, 74, 10, {255, 0, 0}, "scale");
+  expect_rgb(*scaled, 104, 100, {255, 255, 255}, "scale");
+  // Rotate by a quarter turn: u' = v, v' = -u, so the top-left quarter
+  // (u, v < 0.5) reads u' < 0.5 and v' in (-0.5, 0], which repeats to the
+  // lower row: blue.
+  m.materials[0].base_color.uv_scale = {1, 1};
+  m.materials[0].base_color.rotation = float(kPi / 2);
+  auto rotated = render_model(m, {.animation = -1, .camera = 0});
+  ASSERT_TRUE(rotated.ok());
+  expect_rgb(*rotated, 10, 10, {0, 0, 255}, "rotation");
+  expect_rgb(*rotated, 10, 100, {255, 255, 255}, "rotation");
+}
+
+// sRGB byte of a linear value (the reference; the pipeline rounds the same
+// curve from tables).
+int srgb_byte(double linear) {
+  linear = std::clamp(linear, 0.0, 1.0);
+  const double e = linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
+  return int(std::lround(e * 255));
+}
+
+Result<Image> render_lit(const Model& m) {
+  auto device = Device::create({.threads = 2});
+  if (!device) return device.error();
+  auto r = SceneRenderer::create(*device, m, {.width = 128, .height = 128, .shading = Shading::kDefault,
+                                              .background = {0, 0, 0, 1}});
+  if (!r) return r.error();
+  if (Status s = r->render({.animation = -1, .camera = 0}); !s) return s.error();
+  return r->image();
+}
+
+TEST(SceneLights, PunctualLightsFollowLambertAndTheirFalloff) {
+  // A white quad under one KHR_lights_punctual light (ambient 0.03 beside
+  // the file's lights): lit = 0.03 + colour * intensity * N.L * attenuation.
+  Model m = quad_scene();
+  m.lights.push_back({.name = "sun", .type = Light::Type::kDirectional, .intensity = 0.5f});
+  Node sun{.name = "sun"};
+  sun.light = 0;  // pointing down its -Z: straight at the quad
+  m.nodes.push_back(sun);
+  m.scenes[0].nodes.push_back(uint32_t(m.nodes.size() - 1));
+  auto front = render_lit(m);
+  ASSERT_TRUE(front.ok()) << front.error().message;
+  EXPECT_NEAR(pixel(*front, 64, 64)[0], srgb_byte(0.53), 1);
+  EXPECT_NEAR(pixel(*front, 3, 120)[0], srgb_byte(0.53), 1);  // the same everywhere
+  // Turned to point along +Z, it lights the quad's back: only ambient.
+  m.nodes.back().trs.rotation = {0, 1, 0, 0};
+  auto back = render_lit(m);
+  ASSERT_TRUE(back.ok());
+  EXPECT_NEAR(pixel(*back, 64, 64)[0], srgb_byte(0.03), 1);
+  // A point light one unit in front of the centre: 1 / d^2 and N.L.
+  m.lights[0] = {.name = "bulb", .type = Light::Type::kPoint, .intensity = 0.8f};
+  m.nodes.back().trs = Trs{.translation = {0, 0, 1}};
+  auto point = render_lit(m);
+  ASSERT_TRUE(point.ok());
+  for (auto [px, py] : {std::pair{64u, 64u}, std::pair{100u, 30u}, std::pair{2u, 125u}}) {
+    const double x = (px + 0.5) / 64.0 - 1.0, y = 1.0 - (py + 0.5) / 64.0;
+    const double d2 = x * x + y * y + 1.0;
+    const double lit = 0.03 + 0.8 * (1.0 / std::sqrt(d2)) / d2;
+    EXPECT_NEAR(pixel(*point, px, py)[0], srgb_byte(lit), 2) << px << ", " << py;
+  }
+  // With a range of 1.2 the window clamp(1 - (d / r)^4, 0, 1)^2 darkens the
+  // corners to ambient (d^2 = 3 there, past the range).
+  m.lights[0].range = 1.2f;
+  auto ranged = render_lit(m);
+  ASSERT_TRUE(ranged.ok());
+  EXPECT_NEAR(pixel(*ranged, 1, 1)[0], srgb_byte(0.03), 1);
+  const double w = 1.0 - std::pow(1.0 / 1.2, 4);
+  EXPECT_NEAR(pixel(*ranged, 64, 64)[0], srgb_byte(0.03 + 0.8 * w * w), 2);
 }
 
 }  // namespace
