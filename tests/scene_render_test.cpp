@@ -87,7 +87,9 @@ INSTANTIATE_TEST_SUITE_P(
                     GoldenCase{"rigged_simple_t0", "RiggedSimple/glTF/RiggedSimple.gltf", 0.0f},
                     GoldenCase{"rigged_simple_t1", "RiggedSimple/glTF/RiggedSimple.gltf", 1.0f},
                     GoldenCase{"animated_cube_t0", "AnimatedCube/glTF/AnimatedCube.gltf", 0.0f, 20, 25},
-                    GoldenCase{"animated_cube_t1", "AnimatedCube/glTF/AnimatedCube.gltf", 0.25f, 20, 25}),
+                    GoldenCase{"animated_cube_t1", "AnimatedCube/glTF/AnimatedCube.gltf", 0.25f, 20, 25},
+                    // OBJ: two groups, a red material and a textured one at 75% opacity (BLEND).
+                    GoldenCase{"obj_cube", "../obj/cube.obj", 0.0f, 30, 20}),
     [](const testing::TestParamInfo<GoldenCase>& info) { return std::string(info.param.golden); });
 
 // The animation moves the picture: the two times of each animated model
@@ -431,6 +433,42 @@ TEST(SceneLights, PunctualLightsFollowLambertAndTheirFalloff) {
   EXPECT_NEAR(pixel(*ranged, 1, 1)[0], srgb_byte(0.03), 1);
   const double w = 1.0 - std::pow(1.0 / 1.2, 4);
   EXPECT_NEAR(pixel(*ranged, 64, 64)[0], srgb_byte(0.03 + 0.8 * w * w), 2);
+}
+
+
+TEST(SceneMaterials, BlendDrawsFarToNearWhateverTheFileOrder) {
+  // Two half-transparent quads, a near red one listed first and a far blue
+  // one behind it: drawn far to near, the centre is red over blue over
+  // black; in the file's order it would be blue over red (BLEND draws test
+  // depth but do not write it).
+  Model m = quad_scene();
+  Primitive far = m.meshes[0].primitives[0];
+  for (Vec3f& p : far.positions) p.z = -1.0f;
+  far.bounds_min = {-1, -1, -1}, far.bounds_max = {1, 1, -1};
+  far.material = 1;
+  m.meshes[0].primitives[0].bounds_min = {-1, -1, 0}, m.meshes[0].primitives[0].bounds_max = {1, 1, 0};
+  m.meshes[0].primitives.push_back(far);
+  m.materials[0] = {.name = "red", .base_color_factor = {1, 0, 0, 0.5f}, .alpha_mode = AlphaMode::kBlend};
+  m.materials.push_back({.name = "blue", .base_color_factor = {0, 0, 1, 0.5f}, .alpha_mode = AlphaMode::kBlend});
+  auto img = render_model(m, {.animation = -1, .camera = 0});
+  ASSERT_TRUE(img.ok()) << img.error().message;
+  // Linear: blue 0.5 over black, then red 0.5 over that: (0.5, 0, 0.25).
+  const uint8_t* p = pixel(*img, 64, 64);
+  EXPECT_NEAR(p[0], srgb_byte(0.5), 1);
+  EXPECT_EQ(p[1], 0);
+  EXPECT_NEAR(p[2], srgb_byte(0.25), 1);
+  // MASK: a cutoff above the alpha discards the quad; below it, opaque.
+  m.meshes[0].primitives.pop_back();
+  m.materials[0] = {.name = "mask", .base_color_factor = {1, 1, 1, 0.4f}, .alpha_mode = AlphaMode::kMask,
+                    .alpha_cutoff = 0.5f};
+  auto cut = render_model(m, {.animation = -1, .camera = 0});
+  ASSERT_TRUE(cut.ok());
+  EXPECT_EQ(pixel(*cut, 64, 64)[0], 0);
+  m.materials[0].alpha_cutoff = 0.3f;
+  auto kept = render_model(m, {.animation = -1, .camera = 0});
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(pixel(*kept, 64, 64)[0], 255);
+  EXPECT_EQ(pixel(*kept, 64, 64)[3], 255);  // MASK writes opaque alpha
 }
 
 }  // namespace
