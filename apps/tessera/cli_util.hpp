@@ -30,6 +30,16 @@ inline bool parse_uint(const char* s, uint32_t max, uint32_t* out) {
   return true;
 }
 
+// --size's value: WxH, each 1..16384; fails with the option's one line.
+inline void parse_size(const std::string& v, uint32_t* width, uint32_t* height) {
+  const size_t x = v.find('x');
+  uint32_t w = 0, h = 0;
+  if (x == std::string::npos || !parse_uint(v.substr(0, x).c_str(), 16384, &w) ||
+      !parse_uint(v.substr(x + 1).c_str(), 16384, &h) || w == 0 || h == 0)
+    fail("--size takes WxH with each between 1 and 16384, not '" + v + "'");
+  *width = w, *height = h;
+}
+
 inline bool parse_simd(const std::string& v, SimdTarget* out) {
   if (v == "best") *out = SimdTarget::kBest;
   else if (v == "avx512") *out = SimdTarget::kAVX512;

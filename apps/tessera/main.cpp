@@ -280,13 +280,7 @@ int cmd_render(int argc, char** argv) {
       output = value();
       if (output.empty()) fail("the output file name is empty");
     } else if (a == "--size") {
-      std::string v = value();
-      size_t x = v.find('x');
-      uint32_t w = 0, h = 0;
-      if (x == std::string::npos || !parse_uint(v.substr(0, x).c_str(), 16384, &w) ||
-          !parse_uint(v.substr(x + 1).c_str(), 16384, &h) || w == 0 || h == 0)
-        fail("--size takes WxH with each between 1 and 16384, not '" + v + "'");
-      scene.width = w, scene.height = h;
+      tessera::app::parse_size(value(), &scene.width, &scene.height);
     } else if (a == "--filter") {
       const std::string v = value();
       if (!tessera::app::sampler_for_filter(v, &scene.floor_sampler))

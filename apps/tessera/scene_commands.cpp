@@ -159,13 +159,7 @@ int render_file(const std::string& path, int argc, char** argv) {
       output = value();
       if (output.empty()) fail("the output file name is empty");
     } else if (a == "--size") {
-      const std::string v = value();
-      const size_t x = v.find('x');
-      uint32_t w = 0, h = 0;
-      if (x == std::string::npos || !parse_uint(v.substr(0, x).c_str(), 16384, &w) ||
-          !parse_uint(v.substr(x + 1).c_str(), 16384, &h) || w == 0 || h == 0)
-        fail("--size takes WxH with each between 1 and 16384, not '" + v + "'");
-      options.width = w, options.height = h;
+      parse_size(value(), &options.width, &options.height);
     } else if (a == "--camera") {
       const std::string v = value();
       uint32_t c = 0;
