@@ -157,7 +157,13 @@ if(TARGET tessera_cli)
            ${assets}/Box/glTF/Box.gltf --orbit 10)
   add_test(NAME cli_render_bad_frames COMMAND ${fails} "--frames takes A-B" $<TARGET_FILE:tessera_cli> render
            ${assets}/Box/glTF/Box.gltf --frames 5-2)
-  set_tests_properties(cli_render_gltf cli_render_sequence cli_info_gltf cli_render_missing_file
+  # A .glb cut short, as a user's interrupted download would be: the
+  # command names it and the problem, and exits non-zero.
+  add_test(NAME cli_render_truncated_glb COMMAND bash -c
+           "head -c 700 '${assets}/Box/glTF-Binary/Box.glb' > '${CMAKE_CURRENT_BINARY_DIR}/cli_cut.glb' && \
+            bash '${CMAKE_CURRENT_SOURCE_DIR}/cli_expect_fail.sh' 'cli_cut.glb: .*(length|truncat|bytes)' \
+            '$<TARGET_FILE:tessera_cli>' render '${CMAKE_CURRENT_BINARY_DIR}/cli_cut.glb'")
+  set_tests_properties(cli_render_gltf cli_render_sequence cli_info_gltf cli_render_missing_file cli_render_truncated_glb
                        cli_render_not_a_scene cli_info_missing_file cli_render_bad_camera cli_render_bad_orbit
                        cli_render_bad_frames PROPERTIES LABELS "unit;badinput")
 endif()
