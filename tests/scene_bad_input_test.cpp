@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "gltf_builder.hpp"
+#include "support/png_bytes.hpp"
 #include "tessera/scene.hpp"
 
 namespace tessera::scene {
@@ -397,35 +398,14 @@ TEST_F(SceneBadInput, AbsurdCountsAreRefusedBeforeAllocating) {
   EXPECT_TRUE(load_bytes(glb_with(parts, b.data), "limits.glb").ok());
 }
 
-// PNG's CRC-32 (reflected polynomial 0xEDB88320), for the headers made here.
-uint32_t crc32(const uint8_t* data, size_t size) {
-  uint32_t crc = 0xFFFFFFFFu;
-  for (size_t i = 0; i < size; ++i) {
-    crc ^= data[i];
-    for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-  }
-  return crc ^ 0xFFFFFFFFu;
-}
-
-void put_be32(std::vector<uint8_t>* out, uint32_t v) {
-  for (int i = 3; i >= 0; --i) out->push_back(uint8_t(v >> (8 * i)));
-}
-
-// A PNG signature and a valid IHDR chunk claiming width x height RGBA8,
-// then an empty IEND: a decoder that allocated from the header would ask
-// for width * height * 4 bytes.
+// A PNG header claiming width x height RGBA8, then an empty IEND: a
+// decoder that allocated from the header would ask for width * height * 4
+// bytes.
 std::vector<uint8_t> png_header(uint32_t width, uint32_t height) {
-  std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
-  put_be32(&png, 13);
-  const size_t type_at = png.size();
-  for (char c : {'I', 'H', 'D', 'R'}) png.push_back(uint8_t(c));
-  put_be32(&png, width);
-  put_be32(&png, height);
-  for (uint8_t v : {8, 6, 0, 0, 0}) png.push_back(v);
-  put_be32(&png, crc32(png.data() + type_at, 17));
-  put_be32(&png, 0);
+  std::vector<uint8_t> png = test::png_header_only(width, height);
+  test::put_be32(png, 0);
   for (char c : {'I', 'E', 'N', 'D'}) png.push_back(uint8_t(c));
-  put_be32(&png, crc32(png.data() + png.size() - 4, 4));
+  test::put_be32(png, test::crc32(png.data() + png.size() - 4, 4));
   return png;
 }
 

@@ -362,8 +362,8 @@ void update_world(const Model& model, Pose* pose) {
   // the order of the node array does not matter. A parent link that points
   // outside the model, or into a cycle (never from the loader), makes the
   // node a root.
-  enum : uint8_t { kTodo, kOnStack, kDone };
-  std::vector<uint8_t> state(n, kTodo);
+  enum : uint8_t { kUnvisited, kOnStack, kDone };
+  std::vector<uint8_t> state(n, kUnvisited);
   std::vector<size_t> stack;
   for (size_t start = 0; start < n; ++start) {
     if (state[start] == kDone) continue;
@@ -373,7 +373,7 @@ void update_world(const Model& model, Pose* pose) {
       const size_t i = stack.back();
       const int32_t parent = model.nodes[i].parent;
       const bool root = parent < 0 || size_t(parent) >= n || state[size_t(parent)] == kOnStack;
-      if (!root && state[size_t(parent)] == kTodo) {
+      if (!root && state[size_t(parent)] == kUnvisited) {
         stack.push_back(size_t(parent));
         state[size_t(parent)] = kOnStack;
         continue;
