@@ -86,6 +86,9 @@ class Device {
   // bits, blue 0 and alpha 255 where the format has none). Float formats:
   // read_texture and image16_from_texels (image.hpp).
   Result<Image> read_image(Texture texture) const;
+  // What a live texture was created with (mip_levels resolved, never 0),
+  // so that passes built on the device (src/post) can check their inputs.
+  Result<TextureDesc> texture_desc(Texture texture) const;
 
   // Statistics since the last reset_stats(), summed over all workers.
   FrameStats stats() const;

@@ -1088,6 +1088,12 @@ Status Device::resolve(Texture src, Texture dst) {
   return {};
 }
 
+Result<TextureDesc> Device::texture_desc(Texture texture) const {
+  const auto* t = impl_->textures.get(texture);
+  if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "texture_desc: stale or unknown texture");
+  return t->desc;
+}
+
 Result<Image> Device::read_image(Texture texture) const {
   const auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_image: stale or unknown texture");
