@@ -25,26 +25,30 @@ inline constexpr float kInvPi = 0.318309886183790671538f;
 
 // Trowbridge-Reitz (GGX) normal distribution:
 // D = alpha^2 / (pi ((n.h)^2 (alpha^2 - 1) + 1)^2), for n.h > 0, else 0.
+// The guard on d^2 (0 / 0 for alpha = 0 at n.h = 1) sits below the peak's
+// d^2 = alpha^4 at the smallest roughness, 0.03 (6.6e-13), and bounds D by
+// 1 / (pi 1e-7).
 template <class D>
 Float<D> distribution_ggx(Float<D> n_dot_h, Float<D> alpha) {
   const Float<D> a2 = alpha * alpha;
   const Float<D> d = n_dot_h * n_dot_h * (a2 - 1.0f) + 1.0f;
-  const Float<D> value = a2 * kInvPi / max(d * d, Float<D>(1e-12f));
+  const Float<D> value = a2 * kInvPi / max(d * d, Float<D>(1e-14f));
   return select(n_dot_h > 0.0f, value, Float<D>(0.0f));
 }
 
-// Smith's separable masking-shadowing for GGX folded with the 1 / (4 n.l
-// n.v) of the microfacet model (glTF's V_GGX):
-// V = 1 / ((n.l + sqrt(a2 + (1 - a2) (n.l)^2)) (n.v + sqrt(a2 + (1 - a2) (n.v)^2))).
-// n.l and n.v are taken as at least 0.
+// Smith's height-correlated masking-shadowing for GGX folded with the
+// 1 / (4 n.l n.v) of the microfacet model (glTF's V_GGX, Appendix B.3.2):
+// V = 0.5 / (n.v sqrt(a2 + (1 - a2) (n.l)^2) + n.l sqrt(a2 + (1 - a2) (n.v)^2)).
+// n.l and n.v are taken as at least 0; the guard keeps V finite where both
+// are 0 (shade's n.l factor then makes the light's share 0).
 template <class D>
 Float<D> visibility_smith_ggx(Float<D> n_dot_l, Float<D> n_dot_v, Float<D> alpha) {
   const Float<D> a2 = alpha * alpha;
   const Float<D> nl = max(n_dot_l, Float<D>(0.0f));
   const Float<D> nv = max(n_dot_v, Float<D>(0.0f));
-  const Float<D> gl = nl + sqrt(a2 + (Float<D>(1.0f) - a2) * nl * nl);
-  const Float<D> gv = nv + sqrt(a2 + (Float<D>(1.0f) - a2) * nv * nv);
-  return Float<D>(1.0f) / max(gl * gv, Float<D>(1e-12f));
+  const Float<D> sum = nv * sqrt(a2 + (Float<D>(1.0f) - a2) * nl * nl) +
+                       nl * sqrt(a2 + (Float<D>(1.0f) - a2) * nv * nv);
+  return Float<D>(0.5f) / max(sum, Float<D>(1e-12f));
 }
 
 // Schlick's weight (1 - |v.h|)^5.
@@ -60,6 +64,16 @@ template <class D>
 Vec3<D> fresnel_schlick(const Vec3<D>& f0, Float<D> v_dot_h) {
   const Float<D> w = schlick_weight(v_dot_h);
   return f0 + (Vec3<D>(Float<D>(1.0f)) - f0) * w;
+}
+
+// normalize(v + l), and 0 where v = -l rather than the NaN of normalizing
+// the zero vector: n.h and v.h are then 0, so D and the Phong lobe give 0.
+// (x86's min and max happen to drop a NaN operand; NEON's keep it.)
+template <class D>
+Vec3<D> half_vector(const Vec3<D>& v, const Vec3<D>& l) {
+  const Vec3<D> s = v + l;
+  const Float<D> len2 = dot(s, s);
+  return s * select(len2 > 0.0f, inversesqrt(len2), Float<D>(0.0f));
 }
 
 // A metallic-roughness surface as the BRDF takes it: the diffuse colour
@@ -96,7 +110,7 @@ struct Lobes {
 
 template <class D>
 Lobes<D> evaluate(const Surface<D>& s, const Vec3<D>& n, const Vec3<D>& v, const Vec3<D>& l) {
-  const Vec3<D> h = normalize(v + l);
+  const Vec3<D> h = half_vector(v, l);
   const Float<D> n_dot_l = dot(n, l);
   const Float<D> n_dot_v = dot(n, v);
   const Float<D> n_dot_h = dot(n, h);
@@ -127,15 +141,20 @@ struct PhongTerms {
 };
 
 template <class D>
-PhongTerms<D> blinn_phong(const Vec3<D>& n, const Vec3<D>& v, const Vec3<D>& l, float shininess) {
+PhongTerms<D> blinn_phong(const Vec3<D>& n, const Vec3<D>& v, const Vec3<D>& l, Float<D> shininess) {
   const Float<D> n_dot_l = max(dot(n, l), Float<D>(0.0f));
-  const Vec3<D> h = normalize(v + l);
+  const Vec3<D> h = half_vector(v, l);
   const Float<D> n_dot_h = max(dot(n, h), Float<D>(0.0f));
   PhongTerms<D> t;
   t.diffuse = n_dot_l * kInvPi;
-  const Float<D> lobe = pow(n_dot_h, Float<D>(shininess)) * ((shininess + 8.0f) * (0.125f * kInvPi));
+  const Float<D> lobe = pow(n_dot_h, shininess) * ((shininess + 8.0f) * (0.125f * kInvPi));
   t.specular = select(n_dot_l > 0.0f, lobe * n_dot_l, Float<D>(0.0f));
   return t;
+}
+
+template <class D>
+PhongTerms<D> blinn_phong(const Vec3<D>& n, const Vec3<D>& v, const Vec3<D>& l, float shininess) {
+  return blinn_phong(n, v, l, Float<D>(shininess));
 }
 
 // The Blinn-Phong exponent that matches a GGX roughness near the peak
