@@ -171,7 +171,8 @@ TEST(ObjLoad, CubeHasAShapePerGroupAndAPrimitivePerMaterial) {
   EXPECT_FLOAT_EQ(m_red.base_color_factor.w, 1.0f);
   EXPECT_EQ(m_red.alpha_mode, AlphaMode::kOpaque);
   EXPECT_FLOAT_EQ(m_red.specular_factor.x, 0.5f);
-  EXPECT_FLOAT_EQ(m_red.roughness_factor, std::sqrt(2.0f / 100.0f));
+  EXPECT_FLOAT_EQ(m_red.roughness_factor, std::sqrt(std::sqrt(2.0f / 100.0f)));
+  EXPECT_FLOAT_EQ(m_red.shininess, 98.0f);
   EXPECT_EQ(m_red.metallic_factor, 0.0f);
   EXPECT_FALSE(m_red.base_color.valid());
 

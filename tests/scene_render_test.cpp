@@ -386,11 +386,18 @@ int srgb_byte(double linear) {
   return int(std::lround(e * 255));
 }
 
-Result<Image> render_lit(const Model& m) {
+// Blinn-Phong with no specular colour (an OBJ-style material: Ns given,
+// Ks 0) is Lambert: albedo / pi * E * N.L. No sky, no tone map.
+Result<Image> render_lit(const Model& lit) {
+  Model m = lit;
+  m.materials[0].shininess = 10.0f;
+  m.materials[0].specular_factor = {0, 0, 0};
+  m.materials[0].metallic_factor = 0.0f;
   auto device = Device::create({.threads = 2});
   if (!device) return device.error();
-  auto r = SceneRenderer::create(*device, m, {.width = 128, .height = 128, .shading = Shading::kDefault,
-                                              .background = {0, 0, 0, 1}});
+  auto r = SceneRenderer::create(*device, m, {.width = 128, .height = 128, .shading = Shading::kPhong,
+                                              .background = {0, 0, 0, 1}, .sky = false,
+                                              .tone_map = post::ToneMap::kNone});
   if (!r) return r.error();
   if (Status s = r->render({.animation = -1, .camera = 0}); !s) return s.error();
   return r->image();
@@ -398,7 +405,7 @@ Result<Image> render_lit(const Model& m) {
 
 TEST(SceneLights, PunctualLightsFollowLambertAndTheirFalloff) {
   // A white quad under one KHR_lights_punctual light (ambient 0.03 beside
-  // the file's lights): lit = 0.03 + colour * intensity * N.L * attenuation.
+  // the file's lights): lit = 0.03 + colour * intensity * N.L * attenuation / pi.
   Model m = quad_scene();
   m.lights.push_back({.name = "sun", .type = Light::Type::kDirectional, .intensity = 0.5f});
   Node sun{.name = "sun"};
@@ -407,8 +414,8 @@ TEST(SceneLights, PunctualLightsFollowLambertAndTheirFalloff) {
   m.scenes[0].nodes.push_back(uint32_t(m.nodes.size() - 1));
   auto front = render_lit(m);
   ASSERT_TRUE(front.ok()) << front.error().message;
-  EXPECT_NEAR(pixel(*front, 64, 64)[0], srgb_byte(0.53), 1);
-  EXPECT_NEAR(pixel(*front, 3, 120)[0], srgb_byte(0.53), 1);  // the same everywhere
+  EXPECT_NEAR(pixel(*front, 64, 64)[0], srgb_byte(0.03 + 0.5 / kPi), 1);
+  EXPECT_NEAR(pixel(*front, 3, 120)[0], srgb_byte(0.03 + 0.5 / kPi), 1);  // the same everywhere
   // Turned to point along +Z, it lights the quad's back: only ambient.
   m.nodes.back().trs.rotation = {0, 1, 0, 0};
   auto back = render_lit(m);
@@ -422,7 +429,7 @@ TEST(SceneLights, PunctualLightsFollowLambertAndTheirFalloff) {
   for (auto [px, py] : {std::pair{64u, 64u}, std::pair{100u, 30u}, std::pair{2u, 125u}}) {
     const double x = (px + 0.5) / 64.0 - 1.0, y = 1.0 - (py + 0.5) / 64.0;
     const double d2 = x * x + y * y + 1.0;
-    const double lit = 0.03 + 0.8 * (1.0 / std::sqrt(d2)) / d2;
+    const double lit = 0.03 + 0.8 * (1.0 / std::sqrt(d2)) / d2 / kPi;
     EXPECT_NEAR(pixel(*point, px, py)[0], srgb_byte(lit), 2) << px << ", " << py;
   }
   // With a range of 1.2 the window clamp(1 - (d / r)^4, 0, 1)^2 darkens the
@@ -432,7 +439,7 @@ TEST(SceneLights, PunctualLightsFollowLambertAndTheirFalloff) {
   ASSERT_TRUE(ranged.ok());
   EXPECT_NEAR(pixel(*ranged, 1, 1)[0], srgb_byte(0.03), 1);
   const double w = 1.0 - std::pow(1.0 / 1.2, 4);
-  EXPECT_NEAR(pixel(*ranged, 64, 64)[0], srgb_byte(0.03 + 0.8 * w * w), 2);
+  EXPECT_NEAR(pixel(*ranged, 64, 64)[0], srgb_byte(0.03 + 0.8 * w * w / kPi), 2);
 }
 
 

@@ -54,13 +54,15 @@ constexpr const char* kBenchUsage =
     "  -h, --help       show this help\n";
 
 constexpr const char* kRenderUsage =
-    "usage: tessera render FILE [options]   (a glTF or OBJ scene: tessera render FILE --help)\n"
-    "       tessera render [-o FILE] [--size WxH] [--format FORMAT] [--msaa N] [--threads N]\n"
-    "                      [--filter FILTER] [--affine] [--simd TARGET] [--tile N]\n"
+    "usage: tessera render [FILE] [options]  (a glTF or OBJ scene, or without FILE the built-in\n"
+    "                                       shading ladder: tessera render FILE --help)\n"
+    "       tessera render --classic [-o FILE] [--size WxH] [--format FORMAT] [--msaa N]\n"
+    "                      [--threads N] [--filter FILTER] [--affine] [--simd TARGET] [--tile N]\n"
     "                      [--frames N] [--stats]\n"
     "\n"
-    "Renders the built-in default scene (a lit, textured floor to the horizon, a\n"
-    "cube, spheres and a torus in perspective) to a PNG file.\n"
+    "With --classic, renders the classic built-in scene (a lit, textured floor to the\n"
+    "horizon, a cube, spheres and a torus in perspective, in fog) straight into a\n"
+    "colour target of any format, without the scene renderer.\n"
     "\n"
     "options:\n"
     "  -o, --output FILE  where to write the PNG (default: tessera.png)\n"
@@ -262,6 +264,15 @@ int cmd_info(int argc, char** argv) {
 
 int cmd_render(int argc, char** argv) {
   if (argc > 0 && argv[0][0] != '-') return tessera::app::render_file(argv[0], argc - 1, argv + 1);
+  bool classic = false;
+  for (int i = 0; i < argc; ++i) classic = classic || std::string(argv[i]) == "--classic";
+  for (int i = 0; i < argc; ++i)
+    if (!classic && (std::string(argv[i]) == "-h" || std::string(argv[i]) == "--help")) {
+      std::fputs(kRenderUsage, stdout);
+      std::fputs("\n", stdout);
+      return tessera::app::render_file("", argc, argv);
+    }
+  if (!classic) return tessera::app::render_file("", argc, argv);
   std::string output = "tessera.png";
   tessera::app::DefaultSceneOptions scene;
   tessera::DeviceDesc dev_desc;
@@ -276,6 +287,7 @@ int cmd_render(int argc, char** argv) {
     if (a == "-h" || a == "--help") {
       std::fputs(kRenderUsage, stdout);
       return 0;
+    } else if (a == "--classic") {
     } else if (a == "-o" || a == "--output") {
       output = value();
       if (output.empty()) fail("the output file name is empty");

@@ -17,6 +17,8 @@
 #include "tessera/animation.hpp"
 #include "tessera/detail/srgb_tables.hpp"
 #include "tessera/device.hpp"
+#include "tessera/environment.hpp"
+#include "tessera/post.hpp"
 #include "tessera/scene.hpp"
 #include "tessera/scene_render.hpp"
 
@@ -27,10 +29,12 @@ namespace {
 constexpr const char* kRenderFileUsage =
     "usage: tessera render FILE [-o OUT.png] [--size WxH] [--camera N] [--orbit YAW,PITCH[,DISTANCE]]\n"
     "                      [--animation N|none] [--time T] [--frames A-B] [--fps F] [--filter FILTER]\n"
-    "                      [--msaa N] [--threads N] [--background COLOUR] [--shading unlit|default]\n"
+    "                      [--msaa N] [--threads N] [--background COLOUR] [--shading MODE]\n"
+    "                      [--env FILE|sky|none] [--exposure EV] [--tone-map CURVE] [--shadows on|off]\n"
     "                      [--scene N] [--simd TARGET] [--stats]\n"
     "\n"
-    "Renders a glTF 2.0 (.gltf, .glb) or OBJ (.obj with its .mtl) scene to PNG.\n"
+    "Renders a glTF 2.0 (.gltf, .glb) or OBJ (.obj with its .mtl) scene to PNG;\n"
+    "without FILE, the built-in scene: the shading ladder side by side.\n"
     "\n"
     "options:\n"
     "  -o, --output FILE     where to write the PNG (default: the scene's name .png);\n"
@@ -56,8 +60,16 @@ constexpr const char* kRenderFileUsage =
     "                        core (default: 0)\n"
     "  --background COLOUR   #RRGGBB or #RRGGBBAA (sRGB, as in CSS), R,G,B[,A] (linear,\n"
     "                        0..1), or black, white, grey, transparent (default: #3e3e44)\n"
-    "  --shading MODE        default (lit base colour) or unlit (base colour times\n"
-    "                        vertex colour, no lighting)\n"
+    "  --shading MODE        flat (a colour per triangle), gouraud (lit per vertex),\n"
+    "                        phong (Blinn-Phong per pixel), pbr (glTF's metallic-\n"
+    "                        roughness BRDF with every map), unlit (base colour times\n"
+    "                        vertex colour, no light, no tone map); default: pbr\n"
+    "  --env FILE|sky|none   image-based light from an equirectangular .hdr or .exr,\n"
+    "                        the built-in sky and its sun (default), or none (a key\n"
+    "                        and a fill light and a constant ambient)\n"
+    "  --exposure EV         stops of exposure before the tone map (default: 0)\n"
+    "  --tone-map CURVE      aces (default), reinhard or none (clamp)\n"
+    "  --shadows on|off      shadow maps for directional and spot lights (default: on)\n"
     "  --scene N             which of the file's scenes (default: its default scene)\n"
     "  --simd TARGET         best, avx512, avx2, sse4 or neon (default: best)\n"
     "  --stats               print the last frame's pipeline statistics\n"
@@ -125,6 +137,16 @@ std::string frame_path(const std::string& pattern, uint32_t frame) {
   return (p.parent_path() / (p.stem().string() + num + p.extension().string())).string();
 }
 
+// 2^ev without libm (reproducible): 2^floor exactly, the fraction's
+// power from its Taylor series.
+float exp2_stops(float ev) {
+  const double whole = std::floor(double(ev));
+  const double x = (double(ev) - whole) * 0.69314718055994530942;
+  double term = 1.0, sum = 1.0;
+  for (int k = 1; k < 20; ++k) sum += term *= x / k;
+  return float(std::ldexp(sum, int(whole)));
+}
+
 void progress(uint32_t done, uint32_t total, double ms_per_frame) {
   constexpr int kWidth = 30;
   const int filled = int(uint64_t(done) * kWidth / std::max(total, 1u));
@@ -143,7 +165,8 @@ int render_file(const std::string& path, int argc, char** argv) {
   scene::FrameOptions frame;
   DeviceDesc dev_desc;
   std::string output;
-  bool animation_given = false, stats = false, sequence = false;
+  bool animation_given = false, stats = false, sequence = false, shading_given = false, orbit_given = false;
+  std::string env_file;
   uint32_t first = 0, last = 0;
   float fps = 24.0f;
   for (int i = 0; i < argc; ++i) {
@@ -178,6 +201,7 @@ int render_file(const std::string& path, int argc, char** argv) {
           !parse_float(parts[1], -90.0f, 90.0f, &frame.pitch) ||
           (parts.size() == 3 && !parse_float(parts[2], 1e-6f, 1e30f, &frame.distance)))
         fail("--orbit takes YAW,PITCH[,DISTANCE] in degrees (pitch -90..90) and scene units, not '" + v + "'");
+      orbit_given = true;
     } else if (a == "--animation") {
       const std::string v = value();
       uint32_t n = 0;
@@ -225,9 +249,28 @@ int render_file(const std::string& path, int argc, char** argv) {
              v + "'");
     } else if (a == "--shading") {
       const std::string v = value();
-      if (v == "unlit") options.shading = scene::Shading::kUnlit;
-      else if (v == "default") options.shading = scene::Shading::kDefault;
-      else fail("--shading takes default or unlit, not '" + v + "'");
+      if (!scene::shading_from_name(v, &options.shading))
+        fail("--shading takes flat, gouraud, phong, pbr, unlit or default, not '" + v + "'");
+      shading_given = true;
+    } else if (a == "--env") {
+      env_file = value();
+      if (env_file.empty()) fail("--env takes an .hdr or .exr file, sky or none");
+    } else if (a == "--exposure") {
+      const std::string v = value();
+      float ev = 0.0f;
+      if (!parse_float(v, -20.0f, 20.0f, &ev)) fail("--exposure takes stops from -20 to 20, not '" + v + "'");
+      options.exposure = exp2_stops(ev);
+    } else if (a == "--tone-map") {
+      const std::string v = value();
+      if (v == "aces") options.tone_map = post::ToneMap::kAces;
+      else if (v == "reinhard") options.tone_map = post::ToneMap::kReinhard;
+      else if (v == "none") options.tone_map = post::ToneMap::kNone;
+      else fail("--tone-map takes aces, reinhard or none, not '" + v + "'");
+    } else if (a == "--shadows") {
+      const std::string v = value();
+      if (v == "on") options.shadows = true;
+      else if (v == "off") options.shadows = false;
+      else fail("--shadows takes on or off, not '" + v + "'");
     } else if (a == "--scene") {
       const std::string v = value();
       uint32_t n = 0;
@@ -242,8 +285,34 @@ int render_file(const std::string& path, int argc, char** argv) {
       fail("unknown option '" + a + "' for render (see 'tessera render FILE --help')");
     }
   }
-  auto model = scene::load_scene(path);
-  if (!model) fail(model.error().message);
+  // The file, or the built-in scene: the shading ladder, seen from a
+  // little above.
+  const bool builtin = path.empty();
+  scene::BuiltinScene ladder;
+  Result<scene::Model> model = scene::Model{};
+  if (builtin) {
+    auto made = scene::builtin_scene();
+    if (!made) fail(made.error().message);
+    ladder = std::move(*made);
+    model = std::move(ladder.model);
+    if (!shading_given) options.material_shading = ladder.material_shading;
+    if (!orbit_given) frame.pitch = ladder.pitch;
+  } else {
+    model = scene::load_scene(path);
+    if (!model) fail(model.error().message);
+  }
+  // The environment: a file, the built-in sky (the default) or none.
+  scene::Environment environment;
+  if (env_file == "none") {
+    options.sky = false;
+  } else if (!env_file.empty() && env_file != "sky") {
+    auto image = load_hdr_image(env_file);
+    if (!image) fail(image.error().message);
+    auto env = scene::prefilter_equirect(*image);
+    if (!env) fail(env_file + ": " + env.error().message);
+    environment = std::move(*env);
+    options.environment = &environment;
+  }
   if (!animation_given) frame.animation = model->animations.empty() ? -1 : 0;
   if (frame.animation >= 0 && size_t(frame.animation) >= model->animations.size())
     fail(path + ": animation " + std::to_string(frame.animation) + " asked for, but the file has " +
@@ -251,7 +320,7 @@ int render_file(const std::string& path, int argc, char** argv) {
   if (frame.camera >= 0 && size_t(frame.camera) >= model->cameras.size())
     fail(path + ": camera " + std::to_string(frame.camera) + " asked for, but the file has " +
          std::to_string(model->cameras.size()));
-  if (output.empty()) output = std::filesystem::path(path).stem().string() + ".png";
+  if (output.empty()) output = builtin ? "tessera.png" : std::filesystem::path(path).stem().string() + ".png";
 
   auto device = Device::create(dev_desc);
   if (!device) fail(device.error().message);

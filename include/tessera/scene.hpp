@@ -88,11 +88,18 @@ struct Material {
   float alpha_cutoff = 0.5f;
   bool double_sided = false;
   bool unlit = false;
-  // OBJ only: the specular colour and a bump (height) map, kept for the
-  // shading issue's Blinn-Phong.
+  // Blinn-Phong's own terms, which OBJ gives: the specular colour and its
+  // map, and the exponent (Ns; 0: none given, the Phong shaders derive
+  // both from metallic and roughness). A bump (height) map: its texels'
+  // steps, times `scale`, tilt the normal.
   Vec3f specular_factor{0, 0, 0};
+  float shininess = 0.0f;
   TextureUse specular;
   TextureUse bump;
+  // A light map (baked light, Quake's), usually on TEXCOORD_1: it
+  // replaces the indirect light of the Phong shading, times `scale`. OBJ's
+  // map_Ka; glTF has none.
+  TextureUse light_map;
 };
 
 // A decoded image (8-bit RGBA) and where it came from.

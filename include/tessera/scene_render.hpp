@@ -2,44 +2,83 @@
 // textures and samplers made into GPU-side resources once, then any number
 // of frames, each at a moment of an animation and from a camera: the
 // file's own, or one that frames the scene's bounds, orbiting it by yaw and
-// pitch. Opaque and MASK primitives draw first in the file's order, BLEND
-// ones after them sorted back to front; double-sided materials are not
-// culled. Skinning and morph targets run in the vertex stage.
+// pitch. Shadow maps render first, one pass per shadowed light; then
+// opaque and MASK primitives draw in the file's order, BLEND ones after
+// them sorted back to front, into a linear HDR target that the tone map
+// turns into the image. Double-sided materials are not culled. Skinning
+// and morph targets run in the vertex stage.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <span>
+#include <vector>
 #include <string>
 
 #include "tessera/device.hpp"
 #include "tessera/image.hpp"
+#include "tessera/environment.hpp"
 #include "tessera/math.hpp"
+#include "tessera/post.hpp"
 #include "tessera/scene.hpp"
 
 namespace tessera::scene {
 
-// kUnlit: the base colour (sRGB-decoded texture times factor times vertex
-// colour), no lighting: what the scene goldens use, so that later shading
-// work does not move them. kDefault: until the shading issue, a Lambert
-// term under the file's KHR_lights_punctual lights, or a default key and
-// fill light with ambient when it has none, plus emission. Materials with
-// KHR_materials_unlit are unlit in both.
-enum class Shading : uint8_t { kDefault, kUnlit };
+// The shading ladder, each a built-in shader (src/scene/*_shader.cpp):
+// kFlat: one colour per triangle, lit with the face normal; kGouraud: lit
+// per vertex and interpolated; kPhong: Blinn-Phong per pixel with light,
+// bump, specular, roughness and occlusion maps and shadows; kPbr: glTF
+// 2.0's metallic-roughness BRDF with every map of the material, shadows
+// and image-based light. kUnlit: the base colour (sRGB-decoded texture
+// times factor times vertex colour), no lighting and no tone map: what the
+// scene goldens use. kDefault is kPbr. Materials with KHR_materials_unlit
+// are unlit under every model.
+enum class Shading : uint8_t { kDefault, kUnlit, kFlat, kGouraud, kPhong, kPbr };
+// The names `tessera render --shading` takes: default, unlit, flat,
+// gouraud, phong, pbr. False for any other.
+bool shading_from_name(const std::string& name, Shading* out);
+const char* to_string(Shading s);
 
 struct RenderOptions {
   uint32_t width = 1920;
   uint32_t height = 1080;
   uint32_t samples = 1;  // 1, 2, 4 or 8, resolved into the image
   Shading shading = Shading::kDefault;
+  // Per material (index into Model::materials), a shading model that
+  // overrides `shading` where it is not kDefault: how the built-in scene
+  // shows the whole ladder in one frame. Shorter than the materials: the
+  // rest take `shading`. Must outlive the renderer.
+  std::span<const Shading> material_shading;
   // When set, every texture is filtered with filter's mag_filter,
   // min_filter, mipmap_mode and max_anisotropy (the file's wrap modes
   // stay).
   bool override_filter = false;
   SamplerDesc filter{};
-  // Linear RGBA; the image is sRGB-encoded.
+  // Linear RGBA scene radiance: it goes through the tone map like the
+  // scene, except under kUnlit.
   std::array<float, 4> background{0.05f, 0.05f, 0.06f, 1.0f};
   int32_t scene = -1;  // -1: the file's default scene
+  // Image-based light: a prefiltered environment (environment.hpp), such
+  // as one made from an .hdr or .exr file; it must outlive the renderer.
+  // Without one, `sky` gives the built-in procedural sky, prefiltered once
+  // at create, whose sun becomes the light of files that have none.
+  // Neither: a constant ambient, and a key and a fill light fixed to the
+  // camera for files without lights.
+  const Environment* environment = nullptr;
+  bool sky = true;
+  float environment_intensity = 1.0f;  // scales the environment's light
+  // Shadow maps for directional and spot lights (up to 7), under kPhong
+  // and kPbr: depth rendered from the light with a slope-scaled bias, read
+  // with a 3 x 3 percentage-closer filter. Directional maps cover the
+  // scene's bounds.
+  bool shadows = true;
+  uint32_t shadow_map_size = 2048;  // 16..8192
+  // The output transform: the scene renders into linear RGBA16F (and
+  // resolves there), then exposure (a linear factor), the curve and sRGB
+  // encoding make the image.
+  float exposure = 1.0f;
+  post::ToneMap tone_map = post::ToneMap::kAces;
 };
 
 // Where one frame looks from and when.
@@ -82,6 +121,9 @@ class SceneRenderer {
   // one no node of the scene carries.
   Status render(const FrameOptions& frame);
   Result<Image> image() const;  // RGBA, sRGB-encoded
+  // The frame before the output transform: linear RGBA floats, rows top
+  // to bottom (resolved when multisampled), as the RGBA16F target holds it.
+  Result<std::vector<float>> linear() const;
   const CameraState& camera() const;
   uint64_t triangles() const;  // drawn by the last frame (triangle primitives)
 
@@ -90,5 +132,18 @@ class SceneRenderer {
   explicit SceneRenderer(std::unique_ptr<State> state);
   std::unique_ptr<State> state_;
 };
+
+// The built-in scene of `tessera render` without a file: the shading
+// ladder side by side on a tiled floor under the built-in sky, left to
+// right a sphere shaded flat, one Gouraud, one Blinn-Phong per pixel, and
+// a tiled, normal-mapped PBR sphere, all casting shadows from the sun.
+// Made in code (procedural meshes and textures); render it with its
+// material_shading and seen from `pitch` degrees above.
+struct BuiltinScene {
+  Model model;
+  std::vector<Shading> material_shading;
+  float pitch = 0.0f;
+};
+Result<BuiltinScene> builtin_scene();
 
 }  // namespace tessera::scene

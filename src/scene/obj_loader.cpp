@@ -21,11 +21,12 @@
 //   the face nodes. Points (`p`) are ignored with a warning.
 // - MTL: Kd and d (or 1 - Tr) are the base colour and alpha (alpha < 1:
 //   blend; map_d: alpha from that mask, then cut out at 0.5); map_Kd the
-//   base colour texture; Ks/map_Ks specular; Ns is roughness
-//   sqrt(2 / (Ns + 2)) (the Beckmann slope of Blinn-Phong's exponent, Walter
-//   et al. 2007, taken as glTF roughness), unless Pr gives it; metallic is 0
-//   unless Pm gives it; map_bump/bump the bump map (-bm its scale);
-//   norm/map_Kn the normal map; Ke/map_Ke emission.
+//   base colour texture; Ks/map_Ks specular; Ns is the Blinn-Phong
+//   exponent and, as glTF roughness, (2 / (Ns + 2))^(1/4) (alpha = r^2 the
+//   Beckmann slope of that exponent, Walter et al. 2007), unless Pr gives
+//   it; metallic is 0 unless Pm gives it; map_bump/bump the bump map (-bm
+//   its scale); norm/map_Kn the normal map; Ke/map_Ke emission; map_Ka the
+//   light map (on the one UV set OBJ has).
 #include <sys/stat.h>
 #include <tiny_obj_loader.h>
 
@@ -670,9 +671,13 @@ class MaterialMapper {
     out.specular_factor = {m.specular[0], m.specular[1], m.specular[2]};
     // No Ns: fully rough, glTF's default, rather than tinyobjloader's Ns 1.
     const float ns = std::max(m.shininess, 0.0f);
+    // Ns as GGX roughness: the r whose alpha = r^2 is the Beckmann slope
+    // of that exponent (Walter et al. 2007: alpha^2 = 2 / (Ns + 2)), so
+    // the Phong shaders' phong_shininess(r) gives Ns back.
     out.roughness_factor = source.given.pr   ? std::clamp(m.roughness, 0.0f, 1.0f)
-                           : source.given.ns ? std::sqrt(2.0f / (ns + 2.0f))
+                           : source.given.ns ? std::sqrt(std::sqrt(2.0f / (ns + 2.0f)))
                                              : 1.0f;
+    out.shininess = source.given.ns ? std::max(ns, 1.0f) : 0.0f;
     out.metallic_factor = source.given.pm ? std::clamp(m.metallic, 0.0f, 1.0f) : 0.0f;
     // Ke above 1 keeps its hue in the factor and its size in the strength.
     Vec3f ke{m.emission[0], m.emission[1], m.emission[2]};
@@ -700,7 +705,8 @@ class MaterialMapper {
     const Map maps[] = {{"map_Ks", m.specular_texname, m.specular_texopt, out.specular},
                         {"map_bump", m.bump_texname, m.bump_texopt, out.bump},
                         {"norm", m.normal_texname, m.normal_texopt, out.normal},
-                        {"map_Ke", m.emissive_texname, m.emissive_texopt, out.emissive}};
+                        {"map_Ke", m.emissive_texname, m.emissive_texopt, out.emissive},
+                        {"map_Ka", m.ambient_texname, m.ambient_texopt, out.light_map}};
     for (const Map& map : maps) {
       Result<TextureUse> use = texture(map.keyword, map.name, map.options);
       if (!use) return use.error();
@@ -722,7 +728,7 @@ class MaterialMapper {
     }
     std::string ignored;
     const std::pair<const char*, const std::string*> unused[] = {
-        {"map_Ka", &m.ambient_texname},  {"map_Ns", &m.specular_highlight_texname}, {"disp", &m.displacement_texname},
+        {"map_Ns", &m.specular_highlight_texname}, {"disp", &m.displacement_texname},
         {"refl", &m.reflection_texname}, {"map_Pr", &m.roughness_texname},          {"map_Pm", &m.metallic_texname},
         {"map_Ps", &m.sheen_texname}};
     for (const auto& [keyword, name] : unused) {

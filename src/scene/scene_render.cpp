@@ -1,16 +1,21 @@
 // SceneRenderer (scene_render.hpp): a Model's primitives as interleaved
-// vertex buffers of SceneVertex, its base-colour and emissive images as
-// sRGB textures, and per frame a pose, a camera and one pass of draws.
+// vertex buffers of SceneVertex, its images as textures (sRGB for colours,
+// linear for data), the environment's maps, and per frame a pose, a camera,
+// a depth pass per shadowed light, one pass of draws into the HDR target,
+// and the tone map into the image.
 #include "tessera/scene_render.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <tuple>
 
 #include "scene/scene_shader.hpp"
 #include "tessera/animation.hpp"
+#include "tessera/environment.hpp"
+#include "tessera/post.hpp"
 
 namespace tessera::scene {
 
@@ -90,13 +95,40 @@ struct GpuPrimitive {
   std::vector<std::vector<float>> morph;
 };
 
+enum class Program4 : uint8_t { kFlat, kGouraud, kPhong, kPbr };
+
 struct PipelineKey {
+  Program4 program;
   Topology topology;
   bool cull;
   bool clockwise;
   bool blend;
+  bool shadow;  // a depth-only pass from a light: slope-scaled bias, no culling
   auto operator<=>(const PipelineKey&) const = default;
 };
+
+// One shadow map: its light (index into the frame's lights) and texture.
+struct ShadowMap {
+  Texture depth;
+  uint32_t size = 0;
+};
+
+// The Blinn-Phong exponent of a GGX roughness (brdf.hpp's phong_shininess).
+float phong_shininess(float roughness) {
+  const float r = std::clamp(roughness, 0.03f, 1.0f);
+  const float a2 = r * r * r * r;
+  return std::clamp(2.0f / a2 - 2.0f, 1.0f, 8192.0f);
+}
+
+// World to shadow-map texture coordinates: clip space through the
+// viewport's mapping (x right, y down, depth from 0 to 1).
+Mat4f shadow_bias() {
+  Mat4f b;
+  b.m[0][0] = 0.5f, b.m[3][0] = 0.5f;
+  b.m[1][1] = -0.5f, b.m[3][1] = 0.5f;
+  b.m[2][2] = 0.5f, b.m[3][2] = 0.5f;
+  return b;
+}
 
 struct DrawItem {
   uint32_t mesh, primitive, node;
@@ -111,11 +143,18 @@ struct SceneRenderer::State {
   const Model* model = nullptr;
   RenderOptions options;
   uint32_t scene = 0;
-  Program program;
-  Texture color, depth, resolved;
+  Program programs[4];
+  Texture color, depth, resolved, final_image;
   Texture white;
+  Sampler env_sampler, lut_sampler, shadow_sampler;
+  scene::EnvironmentTextures env{};
+  bool has_env = false;
+  SunLight sun{};
+  std::optional<post::ToneMapper> tone_mapper;
+  std::vector<ShadowMap> shadow_maps;
+  std::vector<detail::SceneLight> frame_lights;
   std::vector<std::vector<GpuPrimitive>> meshes;
-  std::vector<Texture> image_textures;  // sRGB, per image; invalid until used
+  std::vector<Texture> image_textures;  // per image: [2 i] linear, [2 i + 1] sRGB; invalid until used
   std::vector<Sampler> samplers;        // per texture
   Sampler default_sampler;
   std::map<PipelineKey, Pipeline> pipelines;
@@ -140,18 +179,24 @@ struct SceneRenderer::State {
       if (t.valid()) (void)device->destroy(t);
     for (Sampler s : samplers) (void)device->destroy(s);
     for (auto& [k, p] : pipelines) (void)device->destroy(p);
-    (void)device->destroy(default_sampler);
-    for (Texture t : {color, depth, resolved, white})
+    for (Sampler s : {default_sampler, env_sampler, lut_sampler, shadow_sampler})
+      if (s.valid()) (void)device->destroy(s);
+    for (ShadowMap& m : shadow_maps) (void)device->destroy(m.depth);
+    for (Texture t : {color, depth, resolved, final_image, white, env.specular, env.brdf_lut})
       if (t.valid()) (void)device->destroy(t);
+    tone_mapper.reset();
   }
 
   Result<Pipeline> pipeline(const PipelineKey& key) {
     if (auto it = pipelines.find(key); it != pipelines.end()) return it->second;
     PipelineDesc d{};
     d.topology = key.topology;
-    d.cull = key.cull ? Cull::kBack : Cull::kNone;
+    d.cull = key.cull && !key.shadow ? Cull::kBack : Cull::kNone;
     d.front_face = key.clockwise ? FrontFace::kClockwise : FrontFace::kCounterClockwise;
     d.depth = DepthState{.test = true, .write = !key.blend, .compare = Compare::kLess};
+    // Shadow casters move back by their slope (and a little more), so a
+    // lit surface's own depth does not shadow it.
+    if (key.shadow) d.depth.bias = DepthBias{.enable = true, .constant = 4.0f, .slope = 1.5f};
     d.bindings[0] = VertexBinding{.stride = sizeof(SceneVertex)};
     const struct {
       uint32_t offset;
@@ -159,6 +204,7 @@ struct SceneRenderer::State {
     } attrs[] = {
         {offsetof(SceneVertex, position), VertexFormat::kFloat32x3},
         {offsetof(SceneVertex, normal), VertexFormat::kFloat32x3},
+        {offsetof(SceneVertex, tangent), VertexFormat::kFloat32x4},
         {offsetof(SceneVertex, uv0), VertexFormat::kFloat32x2},
         {offsetof(SceneVertex, uv1), VertexFormat::kFloat32x2},
         {offsetof(SceneVertex, color), VertexFormat::kFloat32x4},
@@ -172,18 +218,18 @@ struct SceneRenderer::State {
       d.attributes[i] = VertexAttribute{.binding = 0, .format = attrs[i].format, .offset = attrs[i].offset};
     d.attribute_count = uint32_t(std::size(attrs));
     if (key.blend) d.blend[0] = kBlendAlpha;
-    auto p = device->create_pipeline(program, d);
+    auto p = device->create_pipeline(programs[size_t(key.program)], d);
     if (!p) return p.error();
     pipelines.emplace(key, *p);
     return *p;
   }
 
-  Result<Texture> image_texture(int32_t image) {
+  Result<Texture> image_texture(int32_t image, bool srgb) {
     if (image < 0 || size_t(image) >= model->images.size())
       return error(ErrorCode::kInvalidArgument, model->path + ": texture image " + std::to_string(image) + " out of range");
-    Texture& t = image_textures[size_t(image)];
+    Texture& t = image_textures[size_t(image) * 2 + (srgb ? 1 : 0)];
     if (!t.valid()) {
-      auto made = texture_from_image(*device, model->images[size_t(image)].image, {.srgb = true, .mipmaps = true});
+      auto made = texture_from_image(*device, model->images[size_t(image)].image, {.srgb = srgb, .mipmaps = true});
       if (!made)
         return error(made.error().code, model->path + ": image '" + model->images[size_t(image)].name +
                                             "': " + made.error().message);
@@ -199,6 +245,7 @@ struct SceneRenderer::State {
     out->has_normals = prim.normals.size() == n;
     const size_t uv_sets = prim.texcoords.size();
     const bool colors = prim.colors.size() == n;
+    const bool tangents = prim.tangents.size() == n;
     out->joint_sets = 0;
     for (size_t s = 0; s < 2 && s < prim.joints.size() && s < prim.weights.size(); ++s)
       if (prim.joints[s].size() == n && prim.weights[s].size() == n) out->joint_sets = uint32_t(s + 1);
@@ -210,6 +257,10 @@ struct SceneRenderer::State {
       std::memset(&o, 0, sizeof o);
       o.position[0] = prim.positions[i].x, o.position[1] = prim.positions[i].y, o.position[2] = prim.positions[i].z;
       if (out->has_normals) o.normal[0] = prim.normals[i].x, o.normal[1] = prim.normals[i].y, o.normal[2] = prim.normals[i].z;
+      if (tangents) {
+        const Vec4f& t = prim.tangents[i];
+        o.tangent[0] = t.x, o.tangent[1] = t.y, o.tangent[2] = t.z, o.tangent[3] = t.w;
+      }
       if (uv_sets > 0 && prim.texcoords[0].size() == n) o.uv0[0] = prim.texcoords[0][i].x, o.uv0[1] = prim.texcoords[0][i].y;
       if (uv_sets > 1 && prim.texcoords[1].size() == n) o.uv1[0] = prim.texcoords[1][i].x, o.uv1[1] = prim.texcoords[1][i].y;
       const Vec4f c = colors ? prim.colors[i] : Vec4f{1, 1, 1, 1};
@@ -236,10 +287,13 @@ struct SceneRenderer::State {
       out->count = n;
     }
     for (const Primitive::Target& t : prim.targets) {
-      std::vector<float> d(size_t(n) * 6, 0.0f);
-      for (uint32_t i = 0; i < n; ++i) {
-        if (t.positions.size() == n) d[i * 6 + 0] = t.positions[i].x, d[i * 6 + 1] = t.positions[i].y, d[i * 6 + 2] = t.positions[i].z;
-        if (t.normals.size() == n) d[i * 6 + 3] = t.normals[i].x, d[i * 6 + 4] = t.normals[i].y, d[i * 6 + 5] = t.normals[i].z;
+      constexpr size_t k = detail::kMorphFloats;
+      std::vector<float> d(size_t(n) * k, 0.0f);
+      for (size_t i = 0; i < n; ++i) {
+        float* o = &d[i * k];
+        if (t.positions.size() == n) o[0] = t.positions[i].x, o[1] = t.positions[i].y, o[2] = t.positions[i].z;
+        if (t.normals.size() == n) o[3] = t.normals[i].x, o[4] = t.normals[i].y, o[5] = t.normals[i].z;
+        if (t.tangents.size() == n) o[6] = t.tangents[i].x, o[7] = t.tangents[i].y, o[8] = t.tangents[i].z;
       }
       out->morph.push_back(std::move(d));
     }
@@ -345,12 +399,62 @@ SceneRenderer::SceneRenderer(SceneRenderer&&) noexcept = default;
 SceneRenderer& SceneRenderer::operator=(SceneRenderer&&) noexcept = default;
 SceneRenderer::~SceneRenderer() = default;
 
+bool shading_from_name(const std::string& name, Shading* out) {
+  static constexpr std::pair<const char*, Shading> kNames[] = {
+      {"default", Shading::kDefault}, {"unlit", Shading::kUnlit},   {"flat", Shading::kFlat},
+      {"gouraud", Shading::kGouraud}, {"phong", Shading::kPhong}, {"pbr", Shading::kPbr}};
+  for (const auto& [n, s] : kNames)
+    if (name == n) {
+      *out = s;
+      return true;
+    }
+  return false;
+}
+
+const char* to_string(Shading s) {
+  switch (s) {
+    case Shading::kDefault: return "default";
+    case Shading::kUnlit: return "unlit";
+    case Shading::kFlat: return "flat";
+    case Shading::kGouraud: return "gouraud";
+    case Shading::kPhong: return "phong";
+    case Shading::kPbr: return "pbr";
+  }
+  return "?";
+}
+
+namespace {
+
+// The texture slot and colour space of each material map.
+struct MapSlot {
+  const TextureUse Material::*use;
+  uint32_t slot;
+  bool srgb;
+  uint32_t flag;
+};
+constexpr MapSlot kMapSlots[] = {
+    {&Material::base_color, detail::kSlotBase, true, detail::kFlagBaseTexture},
+    {&Material::emissive, detail::kSlotEmissive, true, detail::kFlagEmissiveTexture},
+    {&Material::metallic_roughness, detail::kSlotMetalRough, false, detail::kFlagMetalRoughTexture},
+    {&Material::normal, detail::kSlotNormal, false, detail::kFlagNormalTexture},
+    {&Material::occlusion, detail::kSlotOcclusion, false, detail::kFlagOcclusionTexture},
+    {&Material::light_map, detail::kSlotLightMap, true, detail::kFlagLightMap},
+    {&Material::specular, detail::kSlotSpecular, true, detail::kFlagSpecularTexture},
+    // A height map where there is no normal map.
+    {&Material::bump, detail::kSlotNormal, false, detail::kFlagBumpTexture},
+};
+
+}  // namespace
+
 Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, const RenderOptions& options) {
   auto st = std::make_unique<State>();
   st->device = &device;
   st->model = &model;
   st->options = options;
-  st->program = detail::Scene_program();
+  st->programs[size_t(Program4::kFlat)] = detail::Flat_program();
+  st->programs[size_t(Program4::kGouraud)] = detail::Gouraud_program();
+  st->programs[size_t(Program4::kPhong)] = detail::Phong_program();
+  st->programs[size_t(Program4::kPbr)] = detail::Pbr_program();
   if (options.width == 0 || options.height == 0 || options.width > kMaxRenderTargetSize ||
       options.height > kMaxRenderTargetSize)
     return error(ErrorCode::kInvalidSize, "scene image size " + std::to_string(options.width) + "x" +
@@ -363,9 +467,17 @@ Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, 
   st->scene = uint32_t(scene);
   for (const auto& c : options.background)
     if (!std::isfinite(c)) return error(ErrorCode::kInvalidArgument, "background colour must be finite");
+  if (!(options.exposure > 0.0f) || !std::isfinite(options.exposure))
+    return error(ErrorCode::kInvalidArgument, "exposure must be finite and above 0");
+  if (!(options.environment_intensity >= 0.0f) || !std::isfinite(options.environment_intensity))
+    return error(ErrorCode::kInvalidArgument, "environment intensity must be finite and at least 0");
+  if (options.shadow_map_size < 16 || options.shadow_map_size > 8192)
+    return error(ErrorCode::kInvalidSize, "shadow map size " + std::to_string(options.shadow_map_size) +
+                                              " is outside 16..8192");
 
-  auto color = device.create_texture(
-      {.width = options.width, .height = options.height, .format = Format::kRGBA8_SRGB, .samples = options.samples});
+  // The HDR target (resolved when multisampled), and the image.
+  auto color = device.create_texture({.width = options.width, .height = options.height,
+                                      .format = Format::kRGBA16_FLOAT, .samples = options.samples});
   if (!color) return color.error();
   st->color = *color;
   auto depth = device.create_texture(
@@ -373,12 +485,21 @@ Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, 
   if (!depth) return depth.error();
   st->depth = *depth;
   if (options.samples > 1) {
-    auto resolved = device.create_texture({.width = options.width, .height = options.height, .format = Format::kRGBA8_SRGB});
+    auto resolved =
+        device.create_texture({.width = options.width, .height = options.height, .format = Format::kRGBA16_FLOAT});
     if (!resolved) return resolved.error();
     st->resolved = *resolved;
   }
+  auto final_image =
+      device.create_texture({.width = options.width, .height = options.height, .format = Format::kRGBA8_SRGB});
+  if (!final_image) return final_image.error();
+  st->final_image = *final_image;
+  auto tone_mapper = post::ToneMapper::create(device);
+  if (!tone_mapper) return tone_mapper.error();
+  st->tone_mapper.emplace(std::move(*tone_mapper));
+
   Image white{.width = 1, .height = 1, .channels = 4, .pixels = {255, 255, 255, 255}};
-  auto w = texture_from_image(device, white, {.srgb = true, .mipmaps = false});
+  auto w = texture_from_image(device, white, {.srgb = false, .mipmaps = false});
   if (!w) return w.error();
   st->white = *w;
 
@@ -397,15 +518,51 @@ Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, 
     if (!made) return error(made.error().code, model.path + ": sampler: " + made.error().message);
     st->samplers.push_back(*made);
   }
-  st->image_textures.resize(model.images.size());
-  // The images the shader samples, made now: textures cannot be written
-  // while a pass is open.
+  const SamplerDesc clamp_linear{.address_u = AddressMode::kClampToEdge, .address_v = AddressMode::kClampToEdge};
+  auto es = device.create_sampler(clamp_linear);
+  if (!es) return es.error();
+  st->env_sampler = *es;
+  SamplerDesc lut = clamp_linear;
+  lut.mipmap_mode = MipmapMode::kNearest;
+  auto ls = device.create_sampler(lut);
+  if (!ls) return ls.error();
+  st->lut_sampler = *ls;
+  const SamplerDesc shadow{.mipmap_mode = MipmapMode::kNearest,
+                           .address_u = AddressMode::kClampToBorder,
+                           .address_v = AddressMode::kClampToBorder,
+                           .border_color = {1, 1, 1, 1},
+                           .compare_enable = true,
+                           .compare = Compare::kLessEqual};
+  auto ss = device.create_sampler(shadow);
+  if (!ss) return ss.error();
+  st->shadow_sampler = *ss;
+
+  // The environment: the caller's, or the built-in sky and its sun.
+  if (options.environment != nullptr || options.sky) {
+    Result<Environment> sky = Environment{};
+    const Environment* env = options.environment;
+    if (env == nullptr) {
+      sky = prefilter_sky(SkyDesc{});
+      if (!sky) return sky.error();
+      env = &*sky;
+      st->sun = sky_sun(SkyDesc{});
+    }
+    auto up = upload(device, *env);
+    if (!up) return up.error();
+    st->env = *up;
+    st->has_env = true;
+  }
+
+  // The images the shaders sample, made now (textures cannot be written
+  // while a pass is open), in the colour space of their use.
+  st->image_textures.resize(model.images.size() * 2);
   for (const Material& mat : model.materials)
-    for (const TextureUse* use : {&mat.base_color, &mat.emissive}) {
-      if (!use->valid() || size_t(use->texture) >= model.textures.size()) continue;
-      const int32_t image = model.textures[size_t(use->texture)].image;
+    for (const MapSlot& m : kMapSlots) {
+      const TextureUse& use = mat.*m.use;
+      if (!use.valid() || size_t(use.texture) >= model.textures.size()) continue;
+      const int32_t image = model.textures[size_t(use.texture)].image;
       if (image < 0) continue;
-      if (auto t = st->image_texture(image); !t) return t.error();
+      if (auto t = st->image_texture(image, m.srgb); !t) return t.error();
     }
   st->meshes.resize(model.meshes.size());
   for (size_t m = 0; m < model.meshes.size(); ++m) {
@@ -415,6 +572,19 @@ Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, 
   }
   return SceneRenderer(std::move(st));
 }
+
+namespace {
+
+// The draw of one primitive: uniforms and bindings for its material.
+struct PreparedDraw {
+  SceneUniforms u;
+  DrawDesc draw;
+  Program4 program;
+  bool cull, mirrored, blend, casts;
+  size_t item;  // into the frame's items
+};
+
+}  // namespace
 
 Status SceneRenderer::render(const FrameOptions& frame) {
   State& st = *state_;
@@ -450,19 +620,20 @@ Status SceneRenderer::render(const FrameOptions& frame) {
   auto first_blend = std::find_if(items.begin(), items.end(), [](const DrawItem& d) { return d.blend; });
   std::stable_sort(first_blend, items.end(), [](const DrawItem& a, const DrawItem& b) { return a.depth > b.depth; });
 
-  // Lights: the file's, else a key and a fill light fixed to the camera.
-  SceneUniforms base{};
-  base.view_proj = view_proj;
-  base.eye = {st.camera.eye.x, st.camera.eye.y, st.camera.eye.z, 1};
+  // Lights: the file's; else the sky's sun; else a key and a fill light
+  // fixed to the camera.
+  std::vector<detail::SceneLight>& lights = st.frame_lights;
+  lights.clear();
+  std::vector<bool> spot_or_sun;  // may cast a shadow
   {
     std::vector<uint32_t> lit(model.scenes[st.scene].nodes.begin(), model.scenes[st.scene].nodes.end());
     for (size_t i = 0; i < lit.size(); ++i) {
       const Node& node = model.nodes[lit[i]];
       for (uint32_t c : node.children) lit.push_back(c);
-      if (node.light < 0 || size_t(node.light) >= model.lights.size() || base.light_count >= detail::kMaxSceneLights) continue;
+      if (node.light < 0 || size_t(node.light) >= model.lights.size()) continue;
       const Light& L = model.lights[size_t(node.light)];
       const Mat4f& w = pose.world[lit[i]];
-      detail::SceneLight& o = base.lights[base.light_count++];
+      detail::SceneLight o{};
       const Vec3f fwd = normalize(Vec3f{-w.m[2][0], -w.m[2][1], -w.m[2][2]});  // lights point down local -Z
       o.color = {L.color.x * L.intensity, L.color.y * L.intensity, L.color.z * L.intensity, L.range};
       if (L.type == Light::Type::kDirectional) {
@@ -473,44 +644,68 @@ Status SceneRenderer::render(const FrameOptions& frame) {
           const float ci = float(tessera::cos(L.inner_cone)), co = float(tessera::cos(L.outer_cone));
           const float scale = 1.0f / std::max(0.001f, ci - co);
           o.spot = {fwd.x, fwd.y, fwd.z, scale};
-          o.spot_offset = {-co * scale, 0, 0, 0};
+          o.params.x = -co * scale;
         }
       }
+      lights.push_back(o);
+      spot_or_sun.push_back(L.type != Light::Type::kPoint);
     }
-    if (base.light_count == 0) {
-      // Over the viewer's left shoulder, and a weaker fill from the right.
+  }
+  SceneUniforms base{};
+  base.view_proj = view_proj;
+  base.eye = {st.camera.eye.x, st.camera.eye.y, st.camera.eye.z, 1};
+  if (st.has_env) {
+    base.flags |= detail::kFlagEnvironment;
+    const float k = st.options.environment_intensity;
+    for (size_t i = 0; i < 9; ++i) {
+      const Vec3f& c = st.env.irradiance_sh[i];
+      base.irradiance_sh[i] = {c.x * k, c.y * k, c.z * k, 0};
+    }
+    base.env_max_lod = float(st.env.levels - 1);
+    base.env_intensity = k;
+  }
+  if (lights.empty()) {
+    if (st.has_env && st.options.environment == nullptr) {
+      const Vec3f d = st.sun.direction, c = st.sun.color;
+      lights.push_back({{d.x, d.y, d.z, 0}, {c.x, c.y, c.z, 0}, {}, {0, -1, 0, 0}, {}});
+      spot_or_sun.push_back(true);
+    } else if (!st.has_env) {
+      // Over the viewer's left shoulder, and a weaker fill from the right,
+      // with a constant ambient.
       const Mat4f& v = st.camera.view;  // rows of its 3 x 3: right, up, back
       const Vec3f right{v.m[0][0], v.m[1][0], v.m[2][0]}, up{v.m[0][1], v.m[1][1], v.m[2][1]},
           back{v.m[0][2], v.m[1][2], v.m[2][2]};
       const Vec3f key = normalize(right * -0.45f + up * 0.65f + back * 0.6f);
       const Vec3f fill = normalize(right * 0.7f + up * -0.1f + back * 0.5f);
-      base.lights[0] = {{key.x, key.y, key.z, 0}, {0.75f, 0.75f, 0.72f, 0}, {}, {}};
-      base.lights[1] = {{fill.x, fill.y, fill.z, 0}, {0.22f, 0.23f, 0.26f, 0}, {}, {}};
-      base.light_count = 2;
+      const float pi = float(kPi);
+      lights.push_back({{key.x, key.y, key.z, 0}, {0.75f * pi, 0.75f * pi, 0.72f * pi, 0}, {}, {0, -1, 0, 0}, {}});
+      lights.push_back({{fill.x, fill.y, fill.z, 0}, {0.22f * pi, 0.23f * pi, 0.26f * pi, 0}, {}, {0, -1, 0, 0}, {}});
+      spot_or_sun.push_back(false);
+      spot_or_sun.push_back(false);
       base.ambient = {0.18f, 0.18f, 0.2f, 0};
-    } else {
-      base.ambient = {0.03f, 0.03f, 0.03f, 0};
     }
+  } else if (!st.has_env) {
+    base.ambient = {0.03f, 0.03f, 0.03f, 0};
   }
 
-  PassDesc pass{};
-  pass.color[0] = ColorAttachment{.texture = st.color, .clear = true, .clear_color = st.options.background};
-  pass.depth = DepthAttachment{.texture = st.depth, .clear = true, .clear_depth = 1.0f, .store = false};
-  if (Status s = device.begin_pass(pass); !s) return s;
+  // Each primitive's uniforms and bindings.
+  std::vector<PreparedDraw> draws;
+  draws.reserve(items.size());
   st.frame_joints.clear();
   st.frame_joints.reserve(items.size());
-  st.triangles = 0;
-  Status failed;
+  bool any_shadow_receiver = false;
   for (const DrawItem& item : items) {
     const Node& node = model.nodes[item.node];
     const Primitive& prim = model.meshes[item.mesh].primitives[item.primitive];
     const GpuPrimitive& gp = st.meshes[item.mesh][item.primitive];
     static const Material kDefaultMaterial{};
     const Material& mat = prim.material >= 0 ? model.materials[size_t(prim.material)] : kDefaultMaterial;
-    SceneUniforms u = base;
+    PreparedDraw pd{};
+    pd.u = base;
+    SceneUniforms& u = pd.u;
     const bool skinned = node.skin >= 0 && size_t(node.skin) < model.skins.size() && gp.joint_sets > 0;
     const Mat4f& world = pose.world[item.node];
-    bool mirrored = determinant3(world) < 0.0f;
+    pd.mirrored = determinant3(world) < 0.0f;
     if (skinned) {
       st.frame_joints.push_back(joint_matrices(model, uint32_t(node.skin), pose));
       const auto& joints = st.frame_joints.back();
@@ -520,7 +715,7 @@ Status SceneRenderer::render(const FrameOptions& frame) {
       u.flags |= detail::kFlagSkinned | (gp.joint_sets > 1 ? detail::kFlagSkinned8 : 0);
       u.model = Mat4f::identity();
       u.normal_matrix = Mat4f::identity();
-      mirrored = determinant3(joints[0]) < 0.0f;
+      pd.mirrored = determinant3(joints[0]) < 0.0f;
     } else {
       u.model = world;
       u.normal_matrix = normal_matrix(world);
@@ -534,46 +729,206 @@ Status SceneRenderer::render(const FrameOptions& frame) {
         ++u.morph_count;
       }
     }
+    Shading shading = st.options.shading;
+    if (prim.material >= 0 && size_t(prim.material) < st.options.material_shading.size() &&
+        st.options.material_shading[size_t(prim.material)] != Shading::kDefault)
+      shading = st.options.material_shading[size_t(prim.material)];
+    if (mat.unlit) shading = Shading::kUnlit;
+    pd.program = shading == Shading::kFlat      ? Program4::kFlat
+                 : shading == Shading::kGouraud ? Program4::kGouraud
+                 : shading == Shading::kPhong   ? Program4::kPhong
+                                                : Program4::kPbr;
+    if (shading == Shading::kUnlit) u.flags |= detail::kFlagUnlit;
     if (!gp.has_normals) u.flags |= detail::kFlagFlatNormals;
-    if (st.options.shading == Shading::kUnlit || mat.unlit) u.flags |= detail::kFlagUnlit;
     if (mat.alpha_mode == AlphaMode::kOpaque) u.flags |= detail::kFlagOpaque;
     if (mat.alpha_mode == AlphaMode::kMask) {
       u.flags |= detail::kFlagMask;
       u.alpha_cutoff = mat.alpha_cutoff;
     }
     u.base_color_factor = mat.base_color_factor;
-    DrawDesc draw{};
-    draw.textures[0] = draw.textures[1] = st.white;
-    draw.samplers[0] = draw.samplers[1] = st.default_sampler;
-    auto bind = [&](const TextureUse& use, uint32_t slot, uint32_t flag, uint32_t uv1_flag) -> Status {
-      if (!use.valid() || size_t(use.texture) >= model.textures.size()) return {};
-      const TextureData& td = model.textures[size_t(use.texture)];
-      if (td.image < 0) return {};
-      auto tex = st.image_texture(td.image);
-      if (!tex) return tex.error();
-      draw.textures[slot] = *tex;
-      draw.samplers[slot] = st.samplers[size_t(use.texture)];
-      u.flags |= flag | (use.texcoord == 1 ? uv1_flag : 0);
-      return {};
-    };
-    if (Status s = bind(mat.base_color, 0, detail::kFlagBaseTexture, detail::kFlagBaseUv1); !s) {
-      failed = s;
-      break;
-    }
-    if (Status s = bind(mat.emissive, 1, detail::kFlagEmissiveTexture, detail::kFlagEmissiveUv1); !s) {
-      failed = s;
-      break;
-    }
-    uv_rows(mat.base_color, &u.base_uv_row0, &u.base_uv_row1);
-    uv_rows(mat.emissive, &u.emissive_uv_row0, &u.emissive_uv_row1);
     const float es = mat.emissive_strength;
     u.emissive = {mat.emissive_factor.x * es, mat.emissive_factor.y * es, mat.emissive_factor.z * es, 0};
+    u.material = {mat.metallic_factor, mat.roughness_factor, mat.normal.valid() ? mat.normal.scale : mat.bump.scale,
+                  mat.occlusion.valid() ? mat.occlusion.scale : 1.0f};
+    if (mat.shininess > 0.0f) {
+      // OBJ's Blinn-Phong material as the file gives it.
+      u.specular = {mat.specular_factor.x, mat.specular_factor.y, mat.specular_factor.z, mat.shininess};
+    } else {
+      // A metallic-roughness material's reflectance at normal incidence.
+      const float m = std::clamp(mat.metallic_factor, 0.0f, 1.0f);
+      const Vec4f& b = mat.base_color_factor;
+      u.specular = {0.04f + (b.x - 0.04f) * m, 0.04f + (b.y - 0.04f) * m, 0.04f + (b.z - 0.04f) * m,
+                    phong_shininess(mat.roughness_factor)};
+    }
+    u.ambient.w = mat.light_map.valid() ? mat.light_map.scale : 1.0f;
+    DrawDesc& draw = pd.draw;
+    for (uint32_t i = 0; i < kMaxTextureBindings; ++i) {
+      draw.textures[i] = st.white;
+      draw.samplers[i] = st.default_sampler;
+    }
+    bool failed_bind = false;
+    Status bind_status;
+    for (const MapSlot& m : kMapSlots) {
+      const TextureUse& use = mat.*m.use;
+      if (!use.valid() || size_t(use.texture) >= model.textures.size()) continue;
+      if (m.flag == detail::kFlagBumpTexture && (u.flags & detail::kFlagNormalTexture) != 0) continue;
+      // Normal and height maps need tangents to place them.
+      if ((m.flag == detail::kFlagNormalTexture || m.flag == detail::kFlagBumpTexture) &&
+          prim.tangents.size() != prim.vertex_count)
+        continue;
+      const TextureData& td = model.textures[size_t(use.texture)];
+      if (td.image < 0) continue;
+      auto tex = st.image_texture(td.image, m.srgb);
+      if (!tex) {
+        bind_status = tex.error();
+        failed_bind = true;
+        break;
+      }
+      draw.textures[m.slot] = *tex;
+      draw.samplers[m.slot] = st.samplers[size_t(use.texture)];
+      u.flags |= m.flag;
+      uv_rows(use, &u.uv_row0[m.slot], &u.uv_row1[m.slot]);
+      u.uv_row0[m.slot].w = use.texcoord == 1 ? 1.0f : 0.0f;
+    }
+    if (failed_bind) return bind_status;
+    if (st.has_env) {
+      draw.textures[detail::kSlotEnvironment] = st.env.specular;
+      draw.samplers[detail::kSlotEnvironment] = st.env_sampler;
+      draw.textures[detail::kSlotBrdfLut] = st.env.brdf_lut;
+      draw.samplers[detail::kSlotBrdfLut] = st.lut_sampler;
+    }
+    pd.cull = !mat.double_sided;
+    pd.blend = item.blend;
+    pd.casts = !item.blend && prim.topology >= Topology::kTriangleList && !mat.unlit;
+    pd.item = size_t(&item - items.data());
+    if (shading == Shading::kPhong || shading == Shading::kPbr) any_shadow_receiver = true;
+    draws.push_back(pd);
+  }
 
-    auto pipe = st.pipeline({prim.topology, !mat.double_sided, mirrored, item.blend});
+  // Shadow maps: a depth pass from each directional and spot light, over
+  // the bounds of the scene as posed now.
+  uint32_t shadow_count = 0;
+  if (st.options.shadows && any_shadow_receiver) {
+    Vec3f lo{-1, -1, -1}, hi{1, 1, 1};
+    if (!scene_bounds(model, st.scene, pose, &lo, &hi)) lo = {-1, -1, -1}, hi = {1, 1, 1};
+    const Vec3f centre = (lo + hi) * 0.5f;
+    const float radius = std::max(length(hi - lo) * 0.5f, 1e-4f);
+    for (size_t li = 0; li < lights.size() && shadow_count < detail::kMaxShadowMaps; ++li) {
+      if (!spot_or_sun[li]) continue;
+      detail::SceneLight& L = lights[li];
+      const uint32_t size = L.position.w == 0.0f ? st.options.shadow_map_size
+                                                 : std::max(16u, st.options.shadow_map_size / 2);
+      Mat4f light_view, light_proj;
+      float texel_world;
+      if (L.position.w == 0.0f) {
+        const Vec3f l = normalize(Vec3f{L.position.x, L.position.y, L.position.z});
+        const Vec3f up = std::abs(l.y) > 0.99f ? Vec3f{0, 0, 1} : Vec3f{0, 1, 0};
+        light_view = look_at(centre + l * (radius * 2.0f), centre, up);
+        // The eight corners of the bounds in the light's view.
+        float x0 = 1e30f, x1 = -1e30f, y0 = 1e30f, y1 = -1e30f, z0 = 1e30f, z1 = -1e30f;
+        for (int k = 0; k < 8; ++k) {
+          const Vec3f c = transform_point(light_view, {(k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y,
+                                                       (k & 4) ? hi.z : lo.z});
+          x0 = std::min(x0, c.x), x1 = std::max(x1, c.x), y0 = std::min(y0, c.y), y1 = std::max(y1, c.y);
+          z0 = std::min(z0, c.z), z1 = std::max(z1, c.z);
+        }
+        const float half = std::max(x1 - x0, y1 - y0) * 0.5f * 1.02f;
+        const float cx = (x0 + x1) * 0.5f, cy = (y0 + y1) * 0.5f;
+        light_proj = orthographic(half, half, -z1 - radius * 0.02f, -z0 + radius * 0.02f);
+        light_proj = light_proj * translate({-cx, -cy, 0});
+        texel_world = 2.0f * half / float(size);
+      } else {
+        const Vec3f p{L.position.x, L.position.y, L.position.z};
+        const Vec3f dir = normalize(Vec3f{L.spot.x, L.spot.y, L.spot.z});
+        const Vec3f up = std::abs(dir.y) > 0.99f ? Vec3f{0, 0, 1} : Vec3f{0, 1, 0};
+        light_view = look_at(p, p + dir, up);
+        // The cone's half angle from its offset and scale: cos(outer) =
+        // -offset / scale.
+        const float cos_outer = std::clamp(-L.params.x / L.spot.w, 0.05f, 1.0f);
+        const double outer = scene::acos(cos_outer);
+        const float fovy = float(std::min(2.0 * outer + 0.05, 3.0));
+        const float dist = length(centre - p);
+        const float far_z = dist + radius;
+        const float near_z = std::max(far_z * 0.002f, dist - radius);
+        light_proj = perspective(fovy, 1.0f, near_z, far_z);
+        texel_world = 2.0f * float(tessera::tan(fovy * 0.5)) * std::max(dist, near_z) / float(size);
+      }
+      if (shadow_count >= st.shadow_maps.size()) {
+        auto t = device.create_texture({.width = size, .height = size, .format = Format::kD32_FLOAT});
+        if (!t) return t.error();
+        st.shadow_maps.push_back({*t, size});
+      } else if (st.shadow_maps[shadow_count].size != size) {
+        (void)device.destroy(st.shadow_maps[shadow_count].depth);
+        auto t = device.create_texture({.width = size, .height = size, .format = Format::kD32_FLOAT});
+        if (!t) return t.error();
+        st.shadow_maps[shadow_count] = {*t, size};
+      }
+      const Mat4f light_vp = light_proj * light_view;
+      PassDesc pass{};
+      pass.color_count = 0;
+      pass.depth = DepthAttachment{.texture = st.shadow_maps[shadow_count].depth, .clear = true, .clear_depth = 1.0f};
+      if (Status s = device.begin_pass(pass); !s) return s;
+      Status failed;
+      for (size_t d = 0; d < draws.size() && failed; ++d) {
+        const PreparedDraw& pd = draws[d];
+        if (!pd.casts) continue;
+        const DrawItem& item = items[pd.item];
+        const Primitive& prim = model.meshes[item.mesh].primitives[item.primitive];
+        const GpuPrimitive& gp = st.meshes[item.mesh][item.primitive];
+        SceneUniforms u = pd.u;
+        u.view_proj = light_vp;
+        u.flags |= detail::kFlagDepthOnly;
+        u.light_count = 0;
+        auto pipe = st.pipeline({Program4::kPbr, prim.topology, pd.cull, pd.mirrored, false, true});
+        if (!pipe) {
+          failed = pipe.error();
+          break;
+        }
+        DrawDesc draw = pd.draw;
+        draw.vertex_buffers[0] = {gp.vertices, 0};
+        if (gp.indexed) {
+          draw.index_buffer = gp.indices;
+          draw.index_type = IndexType::kUint32;
+        }
+        draw.count = gp.count;
+        draw.uniforms = as_bytes(u);
+        failed = device.draw(*pipe, draw);
+      }
+      Status ended = device.end_pass();
+      if (!failed) return failed;
+      if (!ended) return ended;
+      L.shadow = shadow_bias() * light_vp;
+      L.params.y = float(shadow_count);
+      L.params.z = texel_world * 1.5f;
+      L.params.w = 1.0f / float(size);
+      ++shadow_count;
+    }
+  }
+
+  PassDesc pass{};
+  pass.color[0] = ColorAttachment{.texture = st.color, .clear = true, .clear_color = st.options.background};
+  pass.depth = DepthAttachment{.texture = st.depth, .clear = true, .clear_depth = 1.0f, .store = false};
+  if (Status s = device.begin_pass(pass); !s) return s;
+  st.triangles = 0;
+  Status failed;
+  for (size_t d = 0; d < draws.size(); ++d) {
+    PreparedDraw& pd = draws[d];
+    const DrawItem& item = items[pd.item];
+    const Primitive& prim = model.meshes[item.mesh].primitives[item.primitive];
+    const GpuPrimitive& gp = st.meshes[item.mesh][item.primitive];
+    SceneUniforms& u = pd.u;
+    u.lights = lights.data();
+    u.light_count = uint32_t(lights.size());
+    for (uint32_t k = 0; k < shadow_count; ++k) {
+      pd.draw.textures[detail::kSlotShadow0 + k] = st.shadow_maps[k].depth;
+      pd.draw.samplers[detail::kSlotShadow0 + k] = st.shadow_sampler;
+    }
+    auto pipe = st.pipeline({pd.program, prim.topology, pd.cull, pd.mirrored, pd.blend, false});
     if (!pipe) {
       failed = pipe.error();
       break;
     }
+    DrawDesc& draw = pd.draw;
     draw.vertex_buffers[0] = {gp.vertices, 0};
     if (gp.indexed) {
       draw.index_buffer = gp.indices;
@@ -592,12 +947,29 @@ Status SceneRenderer::render(const FrameOptions& frame) {
   Status ended = device.end_pass();
   if (!failed) return failed;
   if (!ended) return ended;
-  if (st.options.samples > 1) return device.resolve(st.color, st.resolved);
-  return {};
+  if (st.options.samples > 1)
+    if (Status s = device.resolve(st.color, st.resolved); !s) return s;
+  const bool unlit = st.options.shading == Shading::kUnlit;
+  return st.tone_mapper->apply(st.options.samples > 1 ? st.resolved : st.color, st.final_image,
+                               {.exposure = unlit ? 1.0f : st.options.exposure,
+                                .curve = unlit ? post::ToneMap::kNone : st.options.tone_map});
 }
 
-Result<Image> SceneRenderer::image() const {
-  return state_->device->read_image(state_->options.samples > 1 ? state_->resolved : state_->color);
+Result<Image> SceneRenderer::image() const { return state_->device->read_image(state_->final_image); }
+
+Result<std::vector<float>> SceneRenderer::linear() const {
+  const State& st = *state_;
+  const size_t n = size_t(st.options.width) * st.options.height * 4;
+  std::vector<std::byte> halves(n * 2);
+  if (Status s = st.device->read_texture(st.options.samples > 1 ? st.resolved : st.color, halves); !s)
+    return s.error();
+  std::vector<float> out(n);
+  for (size_t i = 0; i < n; ++i) {
+    uint16_t h;
+    std::memcpy(&h, &halves[i * 2], 2);
+    out[i] = half_to_float(h);
+  }
+  return out;
 }
 
 const CameraState& SceneRenderer::camera() const { return state_->camera; }
