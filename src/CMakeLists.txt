@@ -67,3 +67,14 @@ target_include_directories(tessera_scene_render PUBLIC
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tessera_scene_render PUBLIC tessera_scene tessera tessera_present
   PRIVATE tessera_image_flags tessera_warnings)
+
+# Full-frame passes after a frame is rendered (ARCHITECTURE.md's src/post),
+# each a full-screen draw through the pipeline: the output transform
+# (exposure, tone curve, sRGB) first. Its shader compiles per SIMD target.
+add_library(tessera_post STATIC post/post.cpp post/tone_map.cpp)
+add_library(tessera::post ALIAS tessera_post)
+target_include_directories(tessera_post PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(tessera_post PUBLIC tessera
+  PRIVATE tessera_image_flags tessera_warnings)

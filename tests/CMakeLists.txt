@@ -56,6 +56,10 @@ tessera_test(clear_test unit clear_test.cpp)
 tessera_test(depth_clamp_test unit depth_clamp_test.cpp)
 tessera_test(msaa_test unit msaa_test.cpp)
 tessera_test(formats_test "unit;badinput" formats_test.cpp)
+# The output transform pass (src/post): against double-precision curves,
+# every source and target format, bad arguments, threads and SIMD targets.
+tessera_test(tone_map_test unit tone_map_test.cpp)
+target_link_libraries(tone_map_test PRIVATE tessera_post)
 # The determinism test renders the command's built-in scene too.
 if(TARGET determinism_test AND TARGET tessera_scenes)
   target_link_libraries(determinism_test PRIVATE tessera_scenes)
