@@ -35,14 +35,16 @@ target_include_directories(tessera PUBLIC
 target_link_libraries(tessera PUBLIC PkgConfig::HWY Threads::Threads
   tessera_image_flags)
 
+# OpenEXR environment maps through Debian's tinyexr (present/hdr_image.cpp).
+find_package(tinyexr REQUIRED)
 add_library(tessera_present STATIC present/png.cpp present/image16.cpp present/image_texture.cpp present/jpeg.cpp
-  present/image_load.cpp present/input_file.cpp)
+  present/image_load.cpp present/input_file.cpp present/hdr_image.cpp)
 add_library(tessera::present ALIAS tessera_present)
 target_include_directories(tessera_present PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tessera_present PUBLIC tessera PRIVATE PkgConfig::SPNG PkgConfig::JPEG
-  tessera_warnings)
+  tinyexr::tinyexr tessera_warnings)
 
 # Scenes from files (ARCHITECTURE.md's src/scene): glTF 2.0 through
 # Debian's tinygltf, OBJ through tinyobjloader, animation and posing. On top
@@ -52,7 +54,7 @@ target_link_libraries(tessera_present PUBLIC tessera PRIVATE PkgConfig::SPNG Pkg
 find_package(TinyGLTF REQUIRED)
 find_package(tinyobjloader REQUIRED)
 add_library(tessera_scene STATIC scene/gltf_loader.cpp scene/tangents.cpp scene/obj_loader.cpp
-  scene/animation.cpp scene/load_scene.cpp)
+  scene/animation.cpp scene/load_scene.cpp scene/environment.cpp)
 add_library(tessera::scene ALIAS tessera_scene)
 target_include_directories(tessera_scene PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
@@ -60,12 +62,13 @@ target_include_directories(tessera_scene PUBLIC
 target_link_libraries(tessera_scene PUBLIC tessera tessera_present
   PRIVATE TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader tessera_image_flags tessera_warnings)
 
-add_library(tessera_scene_render STATIC scene/scene_render.cpp scene/scene_shader.cpp)
+add_library(tessera_scene_render STATIC scene/scene_render.cpp scene/builtin_scene.cpp scene/pbr_shader.cpp scene/phong_shader.cpp
+  scene/flat_gouraud_shaders.cpp)
 add_library(tessera::scene_render ALIAS tessera_scene_render)
 target_include_directories(tessera_scene_render PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(tessera_scene_render PUBLIC tessera_scene tessera tessera_present
+target_link_libraries(tessera_scene_render PUBLIC tessera_scene tessera_post tessera tessera_present
   PRIVATE tessera_image_flags tessera_warnings)
 
 # Full-frame passes after a frame is rendered (ARCHITECTURE.md's src/post),
