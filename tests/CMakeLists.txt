@@ -100,6 +100,14 @@ tessera_scene_test(gltf_load_test unit gltf_load_test.cpp)
 tessera_scene_test(scene_bad_input_test badinput scene_bad_input_test.cpp)
 tessera_scene_test(animation_test unit animation_test.cpp)
 tessera_scene_test(obj_load_test "unit;badinput" obj_load_test.cpp)
+# Environment lighting: .hdr and .exr files the test writes itself, the
+# octahedral map, the sky, and the prefiltered maps against double-precision
+# integrals. Writes its EXR inputs with tinyexr.
+tessera_scene_test(environment_test "unit;badinput" environment_test.cpp)
+if(TARGET environment_test)
+  find_package(tinyexr REQUIRED)
+  target_link_libraries(environment_test PRIVATE tinyexr::tinyexr)
+endif()
 # The sample models rendered (tests/golden/scenes), skinning and morphing
 # against double-precision references. Golden only: it decodes the large
 # models' textures, too slow for the unoptimised sanitizer build.
