@@ -24,16 +24,26 @@ namespace tessera::HWY_NAMESPACE::brdf {
 inline constexpr float kInvPi = 0.318309886183790671538f;
 
 // Trowbridge-Reitz (GGX) normal distribution:
-// D = alpha^2 / (pi ((n.h)^2 (alpha^2 - 1) + 1)^2), for n.h > 0, else 0.
-// The guard on d^2 (0 / 0 for alpha = 0 at n.h = 1) sits below the peak's
-// d^2 = alpha^4 at the smallest roughness, 0.03 (6.6e-13), and bounds D by
-// 1 / (pi 1e-7).
+// D = alpha^2 / (pi ((n.h)^2 (alpha^2 - 1) + 1)^2), for n.h > 0, else 0,
+// with d = (n.h)^2 (alpha^2 - 1) + 1 summed as sin^2 + (n.h)^2 alpha^2
+// (sin^2 = 1 - (n.h)^2): in a sharp highlight d is about alpha^2 (8e-7 at
+// roughness 0.03), which 1 - (n.h)^2 of a float n.h near 1 gives to one
+// part in 7 only. `sin2_nh` is |n x h|^2, free of that cancellation
+// (evaluate passes it); from n.h alone it is (1 - n.h)(1 + n.h), two
+// roundings from the n.h given. The guard on d^2 (0 / 0 for alpha = 0 at
+// n.h = 1) sits below the peak's alpha^4 at roughness 0.03 (6.6e-13) and
+// bounds D by 1 / (pi 1e-7).
 template <class D>
-Float<D> distribution_ggx(Float<D> n_dot_h, Float<D> alpha) {
+Float<D> distribution_ggx(Float<D> n_dot_h, Float<D> sin2_nh, Float<D> alpha) {
   const Float<D> a2 = alpha * alpha;
-  const Float<D> d = n_dot_h * n_dot_h * (a2 - 1.0f) + 1.0f;
+  const Float<D> d = sin2_nh + n_dot_h * n_dot_h * a2;
   const Float<D> value = a2 * kInvPi / max(d * d, Float<D>(1e-14f));
   return select(n_dot_h > 0.0f, value, Float<D>(0.0f));
+}
+template <class D>
+Float<D> distribution_ggx(Float<D> n_dot_h, Float<D> alpha) {
+  const Float<D> c = min(n_dot_h, Float<D>(1.0f));
+  return distribution_ggx(n_dot_h, (1.0f - c) * (1.0f + c), alpha);
 }
 
 // Smith's height-correlated masking-shadowing for GGX folded with the
@@ -114,11 +124,13 @@ Lobes<D> evaluate(const Surface<D>& s, const Vec3<D>& n, const Vec3<D>& v, const
   const Float<D> n_dot_l = dot(n, l);
   const Float<D> n_dot_v = dot(n, v);
   const Float<D> n_dot_h = dot(n, h);
+  const Vec3<D> n_cross_h = cross(n, h);
   const Float<D> v_dot_h = dot(v, h);
   const Vec3<D> f = fresnel_schlick(s.f0, v_dot_h);
   Lobes<D> out;
   out.diffuse = (Vec3<D>(Float<D>(1.0f)) - f) * s.diffuse * kInvPi;
-  out.specular = f * (distribution_ggx(n_dot_h, s.alpha) * visibility_smith_ggx(n_dot_l, n_dot_v, s.alpha));
+  out.specular = f * (distribution_ggx(n_dot_h, dot(n_cross_h, n_cross_h), s.alpha) *
+                      visibility_smith_ggx(n_dot_l, n_dot_v, s.alpha));
   return out;
 }
 
@@ -158,7 +170,9 @@ PhongTerms<D> blinn_phong(const Vec3<D>& n, const Vec3<D>& v, const Vec3<D>& l, 
 }
 
 // The Blinn-Phong exponent that matches a GGX roughness near the peak
-// (Walter et al.'s Beckmann correspondence: 2 / alpha^2 - 2).
+// (Walter et al.'s Beckmann correspondence: 2 / alpha^2 - 2), with the
+// roughness clamped as metallic_roughness does and the exponent to
+// [1, 8192]: falling with roughness, 8192 up to 0.125, 1 from 0.904.
 inline float phong_shininess(float roughness) {
   const float r = roughness < 0.03f ? 0.03f : roughness > 1.0f ? 1.0f : roughness;
   const float a2 = r * r * r * r;
