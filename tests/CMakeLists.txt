@@ -60,6 +60,9 @@ tessera_test(formats_test "unit;badinput" formats_test.cpp)
 # every source and target format, bad arguments, threads and SIMD targets.
 tessera_test(tone_map_test unit tone_map_test.cpp)
 target_link_libraries(tone_map_test PRIVATE tessera_post)
+# The glTF metallic-roughness BRDF and Blinn-Phong (brdf.hpp) against
+# double-precision references, white-furnace integrals and edge inputs.
+tessera_test(brdf_test unit brdf_test.cpp)
 # The determinism test renders the command's built-in scene too.
 if(TARGET determinism_test AND TARGET tessera_scenes)
   target_link_libraries(determinism_test PRIVATE tessera_scenes)
