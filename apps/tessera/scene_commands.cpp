@@ -59,7 +59,8 @@ constexpr const char* kRenderFileUsage =
     "  --threads N           rendering threads, the calling one included; 0: one per\n"
     "                        core (default: 0)\n"
     "  --background COLOUR   #RRGGBB or #RRGGBBAA (sRGB, as in CSS), R,G,B[,A] (linear,\n"
-    "                        0..1), or black, white, grey, transparent (default: #3e3e44)\n"
+    "                        0..1), black, white, grey, transparent, or sky: the\n"
+    "                        environment (default: #3e3e44; the built-in scene: sky)\n"
     "  --shading MODE        flat (a colour per triangle), gouraud (lit per vertex),\n"
     "                        phong (Blinn-Phong per pixel), pbr (glTF's metallic-\n"
     "                        roughness BRDF with every map), unlit (base colour times\n"
@@ -165,7 +166,8 @@ int render_file(const std::string& path, int argc, char** argv) {
   scene::FrameOptions frame;
   DeviceDesc dev_desc;
   std::string output;
-  bool animation_given = false, stats = false, sequence = false, shading_given = false, orbit_given = false;
+  bool animation_given = false, stats = false, sequence = false, shading_given = false, orbit_given = false,
+       background_given = false;
   std::string env_file;
   uint32_t first = 0, last = 0;
   float fps = 24.0f;
@@ -244,8 +246,11 @@ int render_file(const std::string& path, int argc, char** argv) {
         fail("--threads takes a whole number from 0 to 256, not '" + v + "'");
     } else if (a == "--background") {
       const std::string v = value();
-      if (!parse_background(v, &options.background))
-        fail("--background takes #RRGGBB, #RRGGBBAA, R,G,B[,A] in 0..1, black, white, grey or transparent, not '" +
+      background_given = true;
+      if (v == "sky" || v == "env") {
+        options.environment_background = true;
+      } else if (!parse_background(v, &options.background))
+        fail("--background takes #RRGGBB, #RRGGBBAA, R,G,B[,A] in 0..1, black, white, grey, transparent or sky, not '" +
              v + "'");
     } else if (a == "--shading") {
       const std::string v = value();
@@ -297,6 +302,7 @@ int render_file(const std::string& path, int argc, char** argv) {
     model = std::move(ladder.model);
     if (!shading_given) options.material_shading = ladder.material_shading;
     if (!orbit_given) frame.pitch = ladder.pitch;
+    if (!background_given) options.environment_background = true;
   } else {
     model = scene::load_scene(path);
     if (!model) fail(model.error().message);

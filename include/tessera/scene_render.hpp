@@ -68,6 +68,9 @@ struct RenderOptions {
   const Environment* environment = nullptr;
   bool sky = true;
   float environment_intensity = 1.0f;  // scales the environment's light
+  // Draw the environment (sky or file) behind the scene instead of
+  // `background`, as seen through the camera (ignored without one).
+  bool environment_background = false;
   // Shadow maps for directional and spot lights (up to 7), under kPhong
   // and kPbr: depth rendered from the light with a slope-scaled bias, read
   // with a 3 x 3 percentage-closer filter. Directional maps cover the

@@ -175,7 +175,7 @@ Result<BuiltinScene> builtin_scene() {
     m.nodes.push_back(n);
     m.scenes[0].nodes.push_back(i);
   }
-  b.pitch = 20.0f;
+  b.pitch = 12.0f;
   return b;
 }
 

@@ -144,6 +144,8 @@ struct SceneRenderer::State {
   RenderOptions options;
   uint32_t scene = 0;
   Program programs[4];
+  Pipeline sky_pipeline;
+  Buffer sky_triangle;
   Texture color, depth, resolved, final_image;
   Texture white;
   Sampler env_sampler, lut_sampler, shadow_sampler;
@@ -179,6 +181,8 @@ struct SceneRenderer::State {
       if (t.valid()) (void)device->destroy(t);
     for (Sampler s : samplers) (void)device->destroy(s);
     for (auto& [k, p] : pipelines) (void)device->destroy(p);
+    if (sky_pipeline.valid()) (void)device->destroy(sky_pipeline);
+    if (sky_triangle.valid()) (void)device->destroy(sky_triangle);
     for (Sampler s : {default_sampler, env_sampler, lut_sampler, shadow_sampler})
       if (s.valid()) (void)device->destroy(s);
     for (ShadowMap& m : shadow_maps) (void)device->destroy(m.depth);
@@ -551,6 +555,21 @@ Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, 
     if (!up) return up.error();
     st->env = *up;
     st->has_env = true;
+    if (options.environment_background) {
+      // One triangle over the whole view, drawn first, neither testing
+      // nor writing depth.
+      const float corners[6] = {-1, -1, 3, -1, -1, 3};
+      auto tri = device.create_buffer({.data = std::as_bytes(std::span(corners))});
+      if (!tri) return tri.error();
+      st->sky_triangle = *tri;
+      PipelineDesc d{};
+      d.bindings[0] = VertexBinding{.stride = 8};
+      d.attributes[0] = VertexAttribute{.binding = 0, .format = VertexFormat::kFloat32x2, .offset = 0};
+      d.attribute_count = 1;
+      auto pipe = device.create_pipeline(detail::Sky_program(), d);
+      if (!pipe) return pipe.error();
+      st->sky_pipeline = *pipe;
+    }
   }
 
   // The images the shaders sample, made now (textures cannot be written
@@ -911,7 +930,20 @@ Status SceneRenderer::render(const FrameOptions& frame) {
   if (Status s = device.begin_pass(pass); !s) return s;
   st.triangles = 0;
   Status failed;
-  for (size_t d = 0; d < draws.size(); ++d) {
+  detail::SkyUniforms sky_u{};
+  if (st.sky_pipeline.valid()) {
+    if (!invert(view_proj, &sky_u.inv_view_proj)) sky_u.inv_view_proj = Mat4f::identity();
+    sky_u.eye = base.eye;
+    sky_u.intensity = st.options.environment_intensity;
+    DrawDesc draw{};
+    draw.vertex_buffers[0] = {st.sky_triangle, 0};
+    draw.count = 3;
+    draw.textures[0] = st.env.specular;
+    draw.samplers[0] = st.env_sampler;
+    draw.uniforms = as_bytes(sky_u);
+    failed = device.draw(st.sky_pipeline, draw);
+  }
+  for (size_t d = 0; d < draws.size() && failed; ++d) {
     PreparedDraw& pd = draws[d];
     const DrawItem& item = items[pd.item];
     const Primitive& prim = model.meshes[item.mesh].primitives[item.primitive];

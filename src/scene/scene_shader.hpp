@@ -8,6 +8,7 @@
 //   Pbr      (pbr_shader.cpp)            glTF 2.0 metallic-roughness with every map, image-based
 //                                        light and shadow maps; also the unlit path and the depth-only
 //                                        pass of shadow maps
+//   Sky      (sky_shader.cpp)            the environment as the background
 // Skinning and morph targets (scene_vertex.inl) run in every one's vertex
 // stage.
 #pragma once
@@ -130,6 +131,17 @@ struct SceneUniforms {
 };
 inline constexpr uint32_t kMorphFloats = 9;  // per vertex and target
 
+// The environment as the background (sky_shader.cpp): a full-screen
+// triangle (attribute: its NDC corner) at the far plane.
+struct SkyUniforms {
+  Mat4f inv_view_proj;
+  Vec4f eye;
+  float lod = 0.75f;    // the environment level shown (0: the sharpest; a little blur hides its texels)
+  float intensity = 1;  // the environment's intensity
+  float pad_[2] = {};
+};
+
+Program Sky_program();
 Program Flat_program();
 Program Gouraud_program();
 Program Phong_program();
