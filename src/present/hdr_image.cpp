@@ -289,13 +289,18 @@ Result<ImageF> decode_exr(std::span<const uint8_t> data, const std::string& name
                                  " channels; layered names are not supported");
   }
 
+  // tinyexr 1.0.1 sets the image's channel count only once it succeeds; on
+  // a chunk that fails to decode it frees the image itself (without nulling
+  // its pointers), by that count. Set here, its channel planes are freed
+  // too instead of leaking.
   EXRImage image_storage;
   InitEXRImage(&image_storage);
+  image_storage.num_channels = header->num_channels;
   err = nullptr;
   if (int r = LoadEXRImageFromMemory(&image_storage, header.get(), data.data(), data.size(), &err);
       r != TINYEXR_SUCCESS) {
-    // Not FreeEXRImage: tinyexr 1.0.1 frees a half-decoded image itself
-    // and leaves its pointers dangling; before that it allocates nothing.
+    // Not FreeEXRImage: tinyexr has freed a half-decoded image already, and
+    // before decoding it allocates nothing.
     return malformed(name, "bad or truncated OpenEXR data: " + exr_reason(r, err));
   }
   const std::unique_ptr<EXRImage, ExrImageFree> exr(&image_storage);
