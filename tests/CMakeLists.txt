@@ -130,9 +130,9 @@ tessera_test(setup_test unit setup_test.cpp)
 # values fail with one line.
 if(TARGET tessera_cli)
   add_test(NAME cli_render COMMAND tessera_cli render --size 64x36 --threads 2 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_render.png)
-  add_test(NAME cli_render_16bit COMMAND tessera_cli render --size 64x36 --threads 2 --format rgba16f
+  add_test(NAME cli_render_16bit COMMAND tessera_cli render --classic --size 64x36 --threads 2 --format rgba16f
            -o ${CMAKE_CURRENT_BINARY_DIR}/cli_render16.png)
-  add_test(NAME cli_bad_format COMMAND tessera_cli render --format rgb9)
+  add_test(NAME cli_bad_format COMMAND tessera_cli render --classic --format rgb9)
   add_test(NAME cli_bad_option COMMAND tessera_cli render --no-such-option)
   add_test(NAME cli_bad_size COMMAND tessera_cli render --size 0x10)
   add_test(NAME cli_bad_threads COMMAND tessera_cli render --threads many)
@@ -172,6 +172,21 @@ if(TARGET tessera_cli)
            ${assets}/Box/glTF/Box.gltf --orbit 10)
   add_test(NAME cli_render_bad_frames COMMAND ${fails} "--frames takes A-B" $<TARGET_FILE:tessera_cli> render
            ${assets}/Box/glTF/Box.gltf --frames 5-2)
+  # The shading ladder: every rung renders a file; a bad rung, a missing
+  # environment file or one that is not an image fails with its line.
+  foreach(rung flat gouraud phong pbr)
+    add_test(NAME cli_render_shading_${rung} COMMAND tessera_cli render ${assets}/Duck/glTF-Binary/Duck.glb
+             --size 64x48 --threads 2 --shading ${rung} -o ${CMAKE_CURRENT_BINARY_DIR}/cli_duck_${rung}.png)
+    set_tests_properties(cli_render_shading_${rung} PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*cli_duck_${rung}.png")
+  endforeach()
+  add_test(NAME cli_render_bad_shading COMMAND ${fails} "--shading takes flat, gouraud, phong, pbr" $<TARGET_FILE:tessera_cli>
+           render ${assets}/Box/glTF/Box.gltf --shading toon)
+  add_test(NAME cli_render_missing_env COMMAND ${fails} "^tessera: .*no_such_sky.hdr" $<TARGET_FILE:tessera_cli> render
+           ${assets}/Box/glTF/Box.gltf --env ${CMAKE_CURRENT_BINARY_DIR}/no_such_sky.hdr)
+  add_test(NAME cli_render_env_not_hdr COMMAND ${fails} "^tessera: .*CMakeLists.txt" $<TARGET_FILE:tessera_cli> render
+           ${assets}/Box/glTF/Box.gltf --env ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
+  add_test(NAME cli_render_bad_exposure COMMAND ${fails} "--exposure takes stops" $<TARGET_FILE:tessera_cli> render
+           --exposure nan)
   # A .glb cut short, as a user's interrupted download would be: the
   # command names it and the problem, and exits non-zero.
   add_test(NAME cli_render_truncated_glb COMMAND bash -c
@@ -180,5 +195,8 @@ if(TARGET tessera_cli)
             '$<TARGET_FILE:tessera_cli>' render '${CMAKE_CURRENT_BINARY_DIR}/cli_cut.glb'")
   set_tests_properties(cli_render_gltf cli_render_sequence cli_info_gltf cli_render_missing_file cli_render_truncated_glb
                        cli_render_not_a_scene cli_info_missing_file cli_render_bad_camera cli_render_bad_orbit
-                       cli_render_bad_frames PROPERTIES LABELS "unit;badinput")
+                       cli_render_bad_frames cli_render_shading_flat cli_render_shading_gouraud
+                       cli_render_shading_phong cli_render_shading_pbr cli_render_bad_shading
+                       cli_render_missing_env cli_render_env_not_hdr cli_render_bad_exposure
+                       PROPERTIES LABELS "unit;badinput")
 endif()
