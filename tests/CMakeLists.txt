@@ -118,6 +118,14 @@ tessera_scene_test(scene_render_test golden scene_render_test.cpp)
 if(TARGET scene_render_test)
   target_link_libraries(scene_render_test PRIVATE tessera_scene_render)
 endif()
+# The shading models rendered: Lambert, Blinn-Phong, Gouraud and flat
+# against double-precision references, a white furnace, normal and light
+# maps, shadows, and shaded goldens (tests/golden/shading) on 1 and 3
+# threads. Golden only, as scene_render_test: it decodes the large models.
+tessera_scene_test(shading_test golden shading_test.cpp)
+if(TARGET shading_test)
+  target_link_libraries(shading_test PRIVATE tessera_scene_render)
+endif()
 
 # The installed package used from another project (tests/consumer).
 add_test(NAME consumer_test
