@@ -335,12 +335,13 @@ TEST(ShadingLambert, SphereFollowsTheCosineLaw) {
 
 // Blinn-Phong (brdf.hpp's normalized form) in double at a point p of a
 // surface with normal n, grey albedo and ks, under a point light of
-// intensity I at `light` (I / d^2), seen from `eye`, plus the ambient.
+// intensity I at `light` (I / d^2), seen through an orthographic camera
+// at `eye` (every view ray parallel: v is eye's direction), plus the ambient.
 double blinn_phong_point(V3 p, V3 n, V3 light, V3 eye, double albedo, double ks, double s, double intensity) {
   const V3 d = light - p;
   const double dist2 = dot(d, d);
   const V3 l = d * (1.0 / std::sqrt(dist2));
-  const V3 v = unit(eye - p);
+  const V3 v = unit(eye);
   const V3 h = unit(v + l);
   const double nl = std::max(dot(n, l), 0.0), nh = std::max(dot(n, h), 0.0);
   const double diffuse = albedo / kPi * nl;
@@ -439,7 +440,7 @@ TEST(ShadingLadder, FlatGivesATriangleOneColour) {
   };
   // The reference colour, in double.
   const V3 nf = unit(cross(b - a, c - a));
-  const V3 h = unit(unit(kFrontEye - a) + l);
+  const V3 h = unit(unit(kFrontEye) + l);  // orthographic: one view direction
   const double nl = dot(nf, l), spec = 0.3 * 24.0 / (8.0 * kPi) * std::pow(dot(nf, h), 16.0) * nl;
   const double albedo[3] = {0.8, 0.6, 0.4};
   double want[3];
@@ -539,7 +540,7 @@ TEST(ShadingFurnace, WhiteSphereInAConstantEnvironment) {
         if (!sphere_normal_at(s, x, y, &n) || n.z < 0.3) continue;
         ++checked;
         const V3 p = frame->at(px, py);
-        const double at = std::max(dot(n, unit(kFrontEye - V3{x, y, std::sqrt(1.0 - x * x - y * y)})), 1e-4);
+        const double at = std::max(dot(n, unit(kFrontEye)), 1e-4);  // orthographic: one view direction
         for (double ch : {p.x, p.y, p.z}) {
           lo = std::min(lo, ch), hi = std::max(hi, ch);
           if (c.metallic == 1) {

@@ -44,7 +44,7 @@ struct ClassicLight {
 
 template <class D>
 ClassicLight<D> classic_light(const Vec3<D>& pos, const Vec3<D>& n, const SceneUniforms& u) {
-  const Vec3<D> v = normalize(uniform3<D>(u.eye) - pos);
+  const Vec3<D> v = normalize(to_eye(u, pos));
   ClassicLight<D> c{ambient_irradiance(n, u), Vec3<D>(Float<D>(0.0f))};
   for (uint32_t i = 0; i < u.light_count; ++i) {
     const Incoming<D> li = incoming(u.lights[i], pos);
@@ -62,8 +62,8 @@ FragmentOut<D> classic_output(const FragmentIn<D>& frag, const Vec4<D>& color, c
   const Vec4<D> base = base_color(frag, color, uv0, uv1, u);
   if ((u.flags & kFlagMask) != 0) out.discard = base.w < Float<D>(u.alpha_cutoff);
   const Float<D> alpha = (u.flags & (kFlagOpaque | kFlagMask)) != 0 ? Float<D>(1.0f) : base.w;
-  const Vec3<D> albedo = base.rgb() * (1.0f - u.material.x);
-  const Vec3<D> rgb = albedo * light.diffuse + uniform3<D>(u.specular) * light.specular + emission(frag, uv0, uv1, u);
+  const ClassicSurface<D> s = classic_surface(frag, base.rgb(), uv0, uv1, u);
+  const Vec3<D> rgb = s.albedo * light.diffuse + s.ks * light.specular + emission(frag, uv0, uv1, u);
   out.color[0] = Vec4<D>(rgb, alpha);
   return out;
 }
@@ -98,7 +98,7 @@ struct Flat {
     // The face's normal, whatever the mesh's normals say, towards the eye.
     Vec3<D> n = normalize(cross(dFdx(in.pos_world), dFdy(in.pos_world)));
     const Vec3<D> at = in.lit_at;
-    n = select(dot(n, uniform3<D>(u.eye) - at) < 0.0f, -n, n);
+    n = select(dot(n, to_eye(u, at)) < 0.0f, -n, n);
     return classic_output(frag, in.color, in.uv0, in.uv1, classic_light(at, n, u), u);
   }
 };
@@ -121,8 +121,7 @@ struct Gouraud {
   static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
     const WorldVertex<D> w = world_vertex<D>(in, u);
     // Without normals the vertex has none to light with: face the eye.
-    const Vec3<D> to_eye = uniform3<D>(u.eye) - w.pos;
-    const Vec3<D> n = (u.flags & kFlagFlatNormals) != 0 ? normalize(to_eye) : normalize(w.normal);
+    const Vec3<D> n = (u.flags & kFlagFlatNormals) != 0 ? normalize(to_eye(u, w.pos)) : normalize(w.normal);
     const ClassicLight<D> c = classic_light(w.pos, n, u);
     out.diffuse = c.diffuse;
     out.specular = c.specular;

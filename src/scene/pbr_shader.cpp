@@ -74,7 +74,7 @@ struct Pbr {
     }
     const brdf::Surface<D> surface = brdf::metallic_roughness(base.rgb(), metallic, roughness);
     const Vec3<D> n = shading_normal(frag, in.pos_world, in.n_world, in.tangent, in.uv0, in.uv1, u);
-    const Vec3<D> v = normalize(uniform3<D>(u.eye) - in.pos_world);
+    const Vec3<D> v = normalize(to_eye(u, in.pos_world));
     Vec3<D> rgb(Float<D>(0.0f));
     for (uint32_t i = 0; i < u.light_count; ++i) {
       const SceneLight& L = u.lights[i];
@@ -86,19 +86,25 @@ struct Pbr {
     // environment's harmonics, specular from its prefiltered level for the
     // roughness along the reflected ray, weighted by the split-sum
     // environment BRDF.
+    // What the specular lobe reflects of uniform light is taken from the
+    // diffuse one (1 - specular albedo), so a white surface in a uniform
+    // environment returns no more than arrives.
     const Float<D> ao = occlusion(frag, in.uv0, in.uv1, u);
-    Vec3<D> indirect = surface.diffuse * ambient_irradiance(n, u);
-    const Float<D> n_dot_v = max(dot(n, v), Float<D>(1e-4f));
+    const Vec3<D> one(Float<D>(1.0f));
+    Vec3<D> indirect;
     if ((u.flags & kFlagEnvironment) != 0) {
+      const Float<D> n_dot_v = max(dot(n, v), Float<D>(1e-4f));
       const Vec3<D> r = reflect(-v, n);
       const Float<D> rough = clamp(roughness, Float<D>(0.0f), Float<D>(1.0f));
       const Vec3<D> pre = sample_lod(frag.textures[kSlotEnvironment], frag.samplers[kSlotEnvironment],
                                      octahedral_uv(r), rough * u.env_max_lod)
                               .rgb();
       const Vec4<D> ab = sample(frag.textures[kSlotBrdfLut], frag.samplers[kSlotBrdfLut], Vec2<D>(n_dot_v, rough));
-      indirect = indirect + pre * (surface.f0 * ab.x + Vec3<D>(ab.y)) * u.env_intensity;
+      const Vec3<D> spec = surface.f0 * ab.x + Vec3<D>(ab.y);
+      indirect = surface.diffuse * (one - spec) * sh_irradiance(n, u.irradiance_sh) + pre * spec * u.env_intensity;
     } else {
-      indirect = indirect + surface.f0 * uniform3<D>(u.ambient);
+      const Vec3<D> a = uniform3<D>(u.ambient);
+      indirect = surface.diffuse * (one - surface.f0) * a + surface.f0 * a;
     }
     rgb = rgb + indirect * ao + emission(frag, in.uv0, in.uv1, u);
     out.color[0] = Vec4<D>(rgb, alpha);

@@ -59,11 +59,9 @@ struct Phong {
     const Vec4<D> base = base_color(frag, in.color, in.uv0, in.uv1, u);
     if ((u.flags & kFlagMask) != 0) out.discard = base.w < Float<D>(u.alpha_cutoff);
     const Float<D> alpha = (u.flags & (kFlagOpaque | kFlagMask)) != 0 ? Float<D>(1.0f) : base.w;
-    // The diffuse colour is the base colour less its metal (metals have
-    // none); glTF materials carry their specular colour in u.specular.
-    const Vec3<D> albedo = base.rgb() * (1.0f - u.material.x);
-    Vec3<D> ks = uniform3<D>(u.specular);
-    if ((u.flags & kFlagSpecularTexture) != 0) ks = ks * material_map(frag, in.uv0, in.uv1, u, kSlotSpecular).rgb();
+    const ClassicSurface<D> surface = classic_surface(frag, base.rgb(), in.uv0, in.uv1, u);
+    const Vec3<D>& albedo = surface.albedo;
+    const Vec3<D>& ks = surface.ks;
     Float<D> shininess(u.specular.w);
     if ((u.flags & kFlagMetalRoughTexture) != 0) {
       // The roughness map sets the exponent per texel, as phong_shininess
@@ -74,7 +72,7 @@ struct Phong {
       shininess = clamp(Float<D>(2.0f) / (r2 * r2) - 2.0f, Float<D>(1.0f), Float<D>(8192.0f));
     }
     const Vec3<D> n = shading_normal(frag, in.pos_world, in.n_world, in.tangent, in.uv0, in.uv1, u);
-    const Vec3<D> v = normalize(uniform3<D>(u.eye) - in.pos_world);
+    const Vec3<D> v = normalize(to_eye(u, in.pos_world));
     Vec3<D> rgb(Float<D>(0.0f));
     for (uint32_t i = 0; i < u.light_count; ++i) {
       const SceneLight& L = u.lights[i];

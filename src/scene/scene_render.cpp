@@ -673,6 +673,11 @@ Status SceneRenderer::render(const FrameOptions& frame) {
   SceneUniforms base{};
   base.view_proj = view_proj;
   base.eye = {st.camera.eye.x, st.camera.eye.y, st.camera.eye.z, 1};
+  if (st.camera.proj.m[3][3] == 1.0f) {
+    // Orthographic: every ray has the one direction, towards -view's z.
+    const Mat4f& v = st.camera.view;
+    base.eye = {v.m[0][2], v.m[1][2], v.m[2][2], 0};
+  }
   if (st.has_env) {
     base.flags |= detail::kFlagEnvironment;
     const float k = st.options.environment_intensity;
@@ -773,11 +778,11 @@ Status SceneRenderer::render(const FrameOptions& frame) {
       // OBJ's Blinn-Phong material as the file gives it.
       u.specular = {mat.specular_factor.x, mat.specular_factor.y, mat.specular_factor.z, mat.shininess};
     } else {
-      // A metallic-roughness material's reflectance at normal incidence.
-      const float m = std::clamp(mat.metallic_factor, 0.0f, 1.0f);
-      const Vec4f& b = mat.base_color_factor;
-      u.specular = {0.04f + (b.x - 0.04f) * m, 0.04f + (b.y - 0.04f) * m, 0.04f + (b.z - 0.04f) * m,
-                    phong_shininess(mat.roughness_factor)};
+      // A metallic-roughness material: the shaders take the reflectance
+      // from the base colour and the metal per texel; the exponent from
+      // the roughness factor.
+      u.specular = {0.04f, 0.04f, 0.04f, phong_shininess(mat.roughness_factor)};
+      u.flags |= detail::kFlagSpecularFromMetal;
     }
     u.ambient.w = mat.light_map.valid() ? mat.light_map.scale : 1.0f;
     DrawDesc& draw = pd.draw;
@@ -791,6 +796,10 @@ Status SceneRenderer::render(const FrameOptions& frame) {
       const TextureUse& use = mat.*m.use;
       if (!use.valid() || size_t(use.texture) >= model.textures.size()) continue;
       if (m.flag == detail::kFlagBumpTexture && (u.flags & detail::kFlagNormalTexture) != 0) continue;
+      // An emissive map times a black factor adds nothing: not sampled.
+      if (m.flag == detail::kFlagEmissiveTexture && u.emissive.x == 0.0f && u.emissive.y == 0.0f &&
+          u.emissive.z == 0.0f)
+        continue;
       // Normal and height maps need tangents to place them.
       if ((m.flag == detail::kFlagNormalTexture || m.flag == detail::kFlagBumpTexture) &&
           prim.tangents.size() != prim.vertex_count)
@@ -933,7 +942,7 @@ Status SceneRenderer::render(const FrameOptions& frame) {
   detail::SkyUniforms sky_u{};
   if (st.sky_pipeline.valid()) {
     if (!invert(view_proj, &sky_u.inv_view_proj)) sky_u.inv_view_proj = Mat4f::identity();
-    sky_u.eye = base.eye;
+    sky_u.eye = {st.camera.eye.x, st.camera.eye.y, st.camera.eye.z, 1};
     sky_u.intensity = st.options.environment_intensity;
     DrawDesc draw{};
     draw.vertex_buffers[0] = {st.sky_triangle, 0};

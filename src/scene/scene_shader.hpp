@@ -73,6 +73,7 @@ inline constexpr uint32_t kFlagOpaque = 1u << 12;        // alpha written as 1
 inline constexpr uint32_t kFlagMask = 1u << 13;          // discarded below alpha_cutoff, then opaque
 inline constexpr uint32_t kFlagEnvironment = 1u << 14;   // image-based light from slots 7 and 8
 inline constexpr uint32_t kFlagDepthOnly = 1u << 15;     // a shadow-map pass: only MASK's discard
+inline constexpr uint32_t kFlagSpecularFromMetal = 1u << 16;  // Blinn-Phong's ks from base and metallic
 
 // A punctual light (KHR_lights_punctual), in world space.
 struct SceneLight {

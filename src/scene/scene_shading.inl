@@ -110,6 +110,14 @@ Vec3<D> uniform3(const Vec4f& v) {
   return Vec3<D>(Vec3f{v.x, v.y, v.z});
 }
 
+// From pos towards the viewer, not normalised: to the eye's position, or
+// (eye.w = 0, orthographic cameras) along the one direction to the viewer.
+template <class D>
+Vec3<D> to_eye(const SceneUniforms& u, const Vec3<D>& pos) {
+  if (u.eye.w == 0.0f) return uniform3<D>(u.eye);
+  return uniform3<D>(u.eye) - pos;
+}
+
 // ---- Materials ------------------------------------------------------------------
 
 // The texture coordinates of material map `slot`: its UV set through its
@@ -145,6 +153,36 @@ Vec3<D> emission(const FragmentIn<D>& frag, const Vec2<D>& uv0, const Vec2<D>& u
   return e;
 }
 
+// Blinn-Phong's two colours: the diffuse albedo (the base colour less its
+// metal) and the specular colour, which is the material's own (OBJ's Ks
+// and its map) or, for metallic-roughness materials
+// (kFlagSpecularFromMetal), the reflectance at normal incidence: 4 % for
+// the dielectric, the base colour for metal, the metallic factor times the
+// map's blue channel per texel.
+template <class D>
+struct ClassicSurface {
+  Vec3<D> albedo;
+  Vec3<D> ks;
+};
+
+template <class D>
+ClassicSurface<D> classic_surface(const FragmentIn<D>& frag, const Vec3<D>& base, const Vec2<D>& uv0,
+                                  const Vec2<D>& uv1, const SceneUniforms& u) {
+  Float<D> metallic(u.material.x);
+  if ((u.flags & kFlagMetalRoughTexture) != 0 && (u.flags & kFlagSpecularFromMetal) != 0)
+    metallic = metallic * material_map(frag, uv0, uv1, u, kSlotMetalRough).z;
+  metallic = saturate(metallic);
+  ClassicSurface<D> s;
+  s.albedo = base * (Float<D>(1.0f) - metallic);
+  if ((u.flags & kFlagSpecularFromMetal) != 0) {
+    s.ks = mix(Vec3<D>(Float<D>(0.04f)), base, metallic);
+  } else {
+    s.ks = uniform3<D>(u.specular);
+    if ((u.flags & kFlagSpecularTexture) != 0) s.ks = s.ks * material_map(frag, uv0, uv1, u, kSlotSpecular).rgb();
+  }
+  return s;
+}
+
 // The occlusion map's factor on indirect light: 1 + strength (ao - 1).
 template <class D>
 Float<D> occlusion(const FragmentIn<D>& frag, const Vec2<D>& uv0, const Vec2<D>& uv1, const SceneUniforms& u) {
@@ -164,7 +202,7 @@ Vec3<D> shading_normal(const FragmentIn<D>& frag, const Vec3<D>& pos, const Vec3
   if ((u.flags & kFlagFlatNormals) != 0) {
     n = normalize(cross(dFdx(pos), dFdy(pos)));
     // A derived normal's sign follows the screen's winding: face the eye.
-    n = select(dot(n, uniform3<D>(u.eye) - pos) < 0.0f, -n, n);
+    n = select(dot(n, to_eye(u, pos)) < 0.0f, -n, n);
     return n;
   }
   n = normalize(n_in);
