@@ -94,7 +94,7 @@ struct Flat {
   }
 
   template <class D>
-  HWY_NOINLINE static FragmentOut<D> fragment(const FragmentIn<D>& frag, const Varyings<D>& in, const Uniforms& u) {
+  HWY_NOINLINE TESSERA_KERNEL_FLATTEN static FragmentOut<D> fragment(const FragmentIn<D>& frag, const Varyings<D>& in, const Uniforms& u) {
     // The face's normal, whatever the mesh's normals say, towards the eye.
     Vec3<D> n = normalize(cross(dFdx(in.pos_world), dFdy(in.pos_world)));
     const Vec3<D> at = in.lit_at;
@@ -132,7 +132,7 @@ struct Gouraud {
   }
 
   template <class D>
-  HWY_NOINLINE static FragmentOut<D> fragment(const FragmentIn<D>& frag, const Varyings<D>& in, const Uniforms& u) {
+  HWY_NOINLINE TESSERA_KERNEL_FLATTEN static FragmentOut<D> fragment(const FragmentIn<D>& frag, const Varyings<D>& in, const Uniforms& u) {
     return classic_output(frag, in.color, in.uv0, in.uv1, ClassicLight<D>{in.diffuse, in.specular}, u);
   }
 };

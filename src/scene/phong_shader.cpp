@@ -54,7 +54,7 @@ struct Phong {
   }
 
   template <class D>
-  HWY_NOINLINE static FragmentOut<D> fragment(const FragmentIn<D>& frag, const Varyings<D>& in, const Uniforms& u) {
+  HWY_NOINLINE TESSERA_KERNEL_FLATTEN static FragmentOut<D> fragment(const FragmentIn<D>& frag, const Varyings<D>& in, const Uniforms& u) {
     FragmentOut<D> out;
     const Vec4<D> base = base_color(frag, in.color, in.uv0, in.uv1, u);
     if ((u.flags & kFlagMask) != 0) out.discard = base.w < Float<D>(u.alpha_cutoff);

@@ -906,6 +906,8 @@ Status SceneRenderer::render(const FrameOptions& frame) {
         SceneUniforms u = pd.u;
         u.view_proj = light_vp;
         u.flags |= detail::kFlagDepthOnly;
+        // Only MASK's cutout needs the base colour's alpha in a depth pass.
+        if ((u.flags & detail::kFlagMask) == 0) u.flags &= ~detail::kFlagBaseTexture;
         u.light_count = 0;
         auto pipe = st.pipeline({Program4::kPbr, prim.topology, pd.cull, pd.mirrored, false, true});
         if (!pipe) {
