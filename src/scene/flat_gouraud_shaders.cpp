@@ -18,21 +18,6 @@
 HWY_BEFORE_NAMESPACE();
 namespace tessera::scene::detail::HWY_NAMESPACE {
 
-template <class D>
-struct ClassicAttributes {
-  Vec3<D> pos;
-  Vec3<D> normal;
-  Vec4<D> tangent;
-  Vec2<D> uv0;
-  Vec2<D> uv1;
-  Vec4<D> color;
-  Vec4<D> joints0;
-  Vec4<D> weights0;
-  Vec4<D> joints1;
-  Vec4<D> weights1;
-  Float<D> vertex_id;
-};
-
 // Diffuse and specular light at a point with normal n seen from the eye:
 // every punctual light's Blinn-Phong terms plus the indirect light on the
 // diffuse side.
@@ -72,7 +57,7 @@ struct Flat {
   using Uniforms = SceneUniforms;
   static constexpr ShaderFeatures kFeatures{.discards = true, .one_kernel_per_layout = true};
   template <class D>
-  using Attributes = ClassicAttributes<D>;
+  using Attributes = SceneAttributes<D>;
   template <class D>
   struct Varyings {
     Vec3<D> pos_world;
@@ -107,7 +92,7 @@ struct Gouraud {
   using Uniforms = SceneUniforms;
   static constexpr ShaderFeatures kFeatures{.discards = true, .one_kernel_per_layout = true};
   template <class D>
-  using Attributes = ClassicAttributes<D>;
+  using Attributes = SceneAttributes<D>;
   template <class D>
   struct Varyings {
     Vec3<D> diffuse;

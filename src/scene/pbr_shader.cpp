@@ -21,39 +21,13 @@ struct Pbr {
   // both CI builds compile this file.
   static constexpr ShaderFeatures kFeatures{.discards = true, .one_kernel_per_layout = true};
   template <class D>
-  struct Attributes {
-    Vec3<D> pos;
-    Vec3<D> normal;
-    Vec4<D> tangent;
-    Vec2<D> uv0;
-    Vec2<D> uv1;
-    Vec4<D> color;
-    Vec4<D> joints0;
-    Vec4<D> weights0;
-    Vec4<D> joints1;
-    Vec4<D> weights1;
-    Float<D> vertex_id;
-  };
+  using Attributes = SceneAttributes<D>;
   template <class D>
-  struct Varyings {
-    Vec3<D> pos_world;
-    Vec3<D> n_world;
-    Vec4<D> tangent;
-    Vec2<D> uv0;
-    Vec2<D> uv1;
-    Vec4<D> color;
-  };
+  using Varyings = SurfaceVaryings<D>;
 
   template <class D>
   static Vec4<D> vertex(const Attributes<D>& in, const Uniforms& u, Varyings<D>& out) {
-    const WorldVertex<D> w = world_vertex<D>(in, u);
-    out.pos_world = w.pos;
-    out.n_world = w.normal;
-    out.tangent = w.tangent;
-    out.uv0 = in.uv0;
-    out.uv1 = in.uv1;
-    out.color = in.color;
-    return u.view_proj * Vec4<D>(w.pos, 1.0f);
+    return surface_vertex(in, u, out);
   }
 
   template <class D>

@@ -53,6 +53,22 @@ void add_influences(const Mat4f* joints, int32_t last, const Vec4<D>& joint, con
   }
 }
 
+// Every scene shader's vertex attributes: SceneVertex's fields in order.
+template <class D>
+struct SceneAttributes {
+  Vec3<D> pos;
+  Vec3<D> normal;
+  Vec4<D> tangent;
+  Vec2<D> uv0;
+  Vec2<D> uv1;
+  Vec4<D> color;
+  Vec4<D> joints0;
+  Vec4<D> weights0;
+  Vec4<D> joints1;
+  Vec4<D> weights1;
+  Float<D> vertex_id;
+};
+
 // A vertex in world space: position, normal and tangent (w: the
 // bitangent's sign), after morph targets and skinning.
 template <class D>
@@ -62,9 +78,8 @@ struct WorldVertex {
   Vec4<D> tangent;
 };
 
-// Every scene shader's Attributes have these fields, in SceneVertex's order.
-template <class D, class A>
-WorldVertex<D> world_vertex(const A& in, const SceneUniforms& u) {
+template <class D>
+WorldVertex<D> world_vertex(const SceneAttributes<D>& in, const SceneUniforms& u) {
   Vec3<D> pos = in.pos;
   Vec3<D> normal = in.normal;
   Vec3<D> tangent = in.tangent.xyz();
@@ -103,6 +118,30 @@ WorldVertex<D> world_vertex(const A& in, const SceneUniforms& u) {
   }
   out.tangent.w = in.tangent.w;
   return out;
+}
+
+// What the per-pixel shaders (Phong, Pbr) interpolate, and their vertex
+// stage: the surface in world space and the material's inputs.
+template <class D>
+struct SurfaceVaryings {
+  Vec3<D> pos_world;
+  Vec3<D> n_world;
+  Vec4<D> tangent;
+  Vec2<D> uv0;
+  Vec2<D> uv1;
+  Vec4<D> color;
+};
+
+template <class D>
+Vec4<D> surface_vertex(const SceneAttributes<D>& in, const SceneUniforms& u, SurfaceVaryings<D>& out) {
+  const WorldVertex<D> w = world_vertex<D>(in, u);
+  out.pos_world = w.pos;
+  out.n_world = w.normal;
+  out.tangent = w.tangent;
+  out.uv0 = in.uv0;
+  out.uv1 = in.uv1;
+  out.color = in.color;
+  return u.view_proj * Vec4<D>(w.pos, 1.0f);
 }
 
 template <class D>
