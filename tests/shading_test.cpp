@@ -961,6 +961,165 @@ TEST(ShadingShadows, FloorShadowsWithoutAcneOrPeterPanning) {
 }
 
 
+// ---- 5. The other maps, many lights, a spot's shadow ----------------------------
+
+// An 8-bit image of one channel value per texel, grey, as a texture with
+// nearest filtering and clamped edges (exact texels in the tests below).
+int32_t add_grey_texture(Model& m, uint32_t w, uint32_t h, const std::function<uint8_t(uint32_t, uint32_t)>& value) {
+  Image im{w, h, 4, std::vector<uint8_t>(size_t(w) * h * 4)};
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      uint8_t* px = &im.pixels[(size_t(y) * w + x) * 4];
+      px[0] = px[1] = px[2] = value(x, y), px[3] = 255;
+    }
+  m.images.push_back({"grey " + std::to_string(m.images.size()), std::move(im)});
+  const SamplerDesc nearest{.mag_filter = Filter::kNearest, .min_filter = Filter::kNearest,
+                            .mipmap_mode = MipmapMode::kNone, .address_u = AddressMode::kClampToEdge,
+                            .address_v = AddressMode::kClampToEdge};
+  m.textures.push_back({.image = int32_t(m.images.size() - 1), .sampler = nearest, .sampler_given = true});
+  return int32_t(m.textures.size() - 1);
+}
+
+// Bump mapping: a height map rising 16 steps a texel to the right (+X on
+// the quad) tilts the normal to -X by the step times the bump scale:
+// n' = normalize(-scale * 16 / 255, 0, 1). Lit from the right it is darker
+// than the flat quad, from the left brighter, each as Lambert's law gives
+// for n' (nearest texels: the steps are exact, but for the last column).
+TEST(ShadingMaps, BumpMapTiltsTheNormalDownItsSlope) {
+  constexpr uint32_t kSize = 64;
+  const double scale = 8.0, tilt = scale * 16.0 / 255.0;
+  const V3 bent = unit({-tilt, 0, 1});
+  for (const bool from_right : {true, false}) {
+    SCOPED_TRACE(from_right ? "light from the right" : "light from the left");
+    const V3 l = unit({from_right ? 0.8 : -0.8, 0, 1});
+    Model m = empty_model("bumped quad");
+    Primitive quad = front_quad(1, 1, 0);
+    quad.vertex_count = uint32_t(quad.positions.size());
+    generate_tangents(quad, 0);
+    ASSERT_EQ(quad.tangents.size(), 4u);
+    add_mesh(m, std::move(quad));
+    Material mat = lambert({1, 1, 1, 1});
+    mat.bump.texture = add_grey_texture(m, 16, 16, [](uint32_t x, uint32_t) { return uint8_t(x * 16); });
+    mat.bump.scale = float(scale);
+    m.materials.push_back(mat);
+    add_directional(m, l, {1, 1, 1}, float(kPi));
+    add_ortho_camera(m, kFrontEye, Quat{}, 1.0f);
+    const RenderOptions options = lit_only(kSize, kSize, Shading::kPhong);
+    auto bumped = render(m, options, kCamera0);
+    ASSERT_TRUE(bumped.ok()) << bumped.error().message;
+    m.materials[0].bump = TextureUse{};
+    auto flat = render(m, options, kCamera0);
+    ASSERT_TRUE(flat.ok()) << flat.error().message;
+    // Away from the last texel column (its right neighbour is itself).
+    for (uint32_t y : {8u, 32u, 56u})
+      for (uint32_t x : {4u, 20u, 40u}) {
+        EXPECT_NEAR(flat->at(x, y).x, dot({0, 0, 1}, l) + kAmbient, 2e-3) << x << ", " << y;
+        EXPECT_NEAR(bumped->at(x, y).x, std::max(dot(bent, l), 0.0) + kAmbient, 3e-3) << x << ", " << y;
+      }
+    if (from_right) EXPECT_LT(bumped->at(20, 32).x, flat->at(20, 32).x - 0.2);
+    else EXPECT_GT(bumped->at(20, 32).x, flat->at(20, 32).x + 0.05);
+  }
+}
+
+// Any number of lights a draw: twelve (the old limit was eight) from the
+// front, each pi / 12, light a white Lambert quad as one light of pi does.
+TEST(ShadingLights, TwelveLightsAllCount) {
+  Model m = empty_model("quad under twelve lights");
+  add_mesh(m, front_quad(1, 1, 0));
+  m.materials.push_back(lambert({1, 1, 1, 1}));
+  for (int i = 0; i < 12; ++i) add_directional(m, {0, 0, 1}, {1, 1, 1}, float(kPi / 12));
+  add_ortho_camera(m, kFrontEye, Quat{}, 1.0f);
+  auto frame = render(m, lit_only(32, 32, Shading::kPbr), kCamera0);
+  ASSERT_TRUE(frame.ok()) << frame.error().message;
+  // PBR's white dielectric: (1 - F) / pi diffuse plus the specular lobe of
+  // roughness 1 seen and lit head-on; the sum of twelve equals one light's.
+  auto one = [&] {
+    Model single = m;
+    single.lights.resize(1);
+    single.lights[0].intensity = float(kPi);
+    std::vector<Node> nodes;
+    for (const Node& n : single.nodes)
+      if (n.light <= 0) nodes.push_back(n);
+    single.nodes = nodes;
+    single.scenes[0].nodes.clear();
+    for (uint32_t i = 0; i < single.nodes.size(); ++i) single.scenes[0].nodes.push_back(i);
+    return render(single, lit_only(32, 32, Shading::kPbr), kCamera0);
+  }();
+  ASSERT_TRUE(one.ok()) << one.error().message;
+  EXPECT_GT(frame->at(16, 16).x, 0.5);
+  EXPECT_NEAR(frame->at(16, 16).x, one->at(16, 16).x, 2e-3);
+}
+
+// A spot light straight above a box on a floor: the box's shadow falls
+// where the rays from the spot pass through the box, the floor outside the
+// cone is dark, and inside the cone beyond the shadow it is lit.
+TEST(ShadingShadows, SpotLightShadowsItsCone) {
+  Model m = empty_model("spot over a box");
+  Primitive floor;
+  floor.material = 0;
+  floor.positions = {{-3, 0, -3}, {-3, 0, 3}, {3, 0, 3}, {3, 0, -3}};
+  floor.normals.assign(4, Vec3f{0, 1, 0});
+  floor.indices = {0, 1, 2, 0, 2, 3};
+  add_mesh(m, std::move(floor));
+  add_mesh(m, box({-0.3, 0, -0.3}, {0.3, 0.6, 0.3}, 0));
+  m.materials.push_back(lambert({1, 1, 1, 1}));
+  m.lights.push_back({.name = "spot", .type = Light::Type::kSpot, .intensity = 40.0f, .inner_cone = 0.3f,
+                      .outer_cone = 0.5f});
+  Node spot{.name = "spot"};
+  spot.light = 0;
+  spot.trs.translation = {0, 3, 0};
+  spot.trs.rotation = rotation_to({0, 1, 0});  // its -Z straight down
+  add_root(m, spot);
+  auto device = Device::create({.threads = 2});
+  ASSERT_TRUE(device.ok());
+  RenderOptions options = lit_only(256, 256, Shading::kPhong);
+  auto r = SceneRenderer::create(*device, m, options);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_TRUE(r->render({.animation = -1, .pitch = 89.0f}).ok());
+  auto linear = r->linear();
+  ASSERT_TRUE(linear.ok());
+  const CameraState& cam = r->camera();
+  const Mat4f vp = cam.proj * cam.view;
+  auto floor_at = [&](double x, double z) {
+    const Vec4f c = vp * Vec4f{float(x), 0.0f, float(z), 1.0f};
+    const uint32_t px = uint32_t((c.x / c.w * 0.5 + 0.5) * 256), py = uint32_t((0.5 - c.y / c.w * 0.5) * 256);
+    const float* p = &(*linear)[(size_t(py) * 256 + px) * 4];
+    return double(p[0]);
+  };
+  // Rays from (0, 3, 0) to the floor at x cross the box's top (y = 0.6)
+  // at 0.8 x: inside it for x < 0.375. The cone's edge is at 3 tan(0.5) =
+  // 1.64.
+  for (double z : {-0.2, 0.0, 0.2}) {
+    const double shadowed = floor_at(0.34, z), lit = floor_at(0.5, z), outside = floor_at(2.2, z);
+    EXPECT_LT(shadowed, 0.1 * lit) << "z " << z;
+    EXPECT_LT(outside, 0.1 * lit) << "z " << z;
+    EXPECT_GT(lit, 0.5) << "z " << z;
+    EXPECT_NEAR(shadowed, kAmbient, 5e-3);
+  }
+  for (double x : {-0.34, 0.0}) EXPECT_LT(floor_at(-0.34, x), 0.1 * floor_at(-0.5, x));
+}
+
+// The occlusion map darkens the environment's light by its texel value
+// (strength 1): a white Lambert quad in a uniform environment of 1 reads
+// the map's value, 1 where it is white.
+TEST(ShadingMaps, OcclusionMapDarkensIndirectLight) {
+  Model m = empty_model("occluded quad");
+  add_mesh(m, front_quad(1, 1, 0));
+  Material mat = lambert({1, 1, 1, 1});
+  mat.occlusion.texture = add_grey_texture(m, 2, 1, [](uint32_t x, uint32_t) { return uint8_t(x == 0 ? 64 : 255); });
+  m.materials.push_back(mat);
+  add_ortho_camera(m, kFrontEye, Quat{}, 1.0f);
+  auto env = prefilter([](Vec3f) { return Vec3f{1, 1, 1}; });
+  ASSERT_TRUE(env.ok()) << env.error().message;
+  RenderOptions options = lit_only(32, 32, Shading::kPhong);
+  options.environment = &*env;
+  options.sky = false;
+  auto frame = render(m, options, kCamera0);
+  ASSERT_TRUE(frame.ok()) << frame.error().message;
+  EXPECT_NEAR(frame->at(8, 16).x, 64.0 / 255.0, 4e-3);   // left half: the dark texel
+  EXPECT_NEAR(frame->at(24, 16).x, 1.0, 4e-3);           // right half: unoccluded
+}
+
 // ---- Goldens, the same bytes on one and three threads -----------------------------
 
 struct GoldenCase {
