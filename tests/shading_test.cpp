@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "scene/scene_shader.hpp"
 #include "support/image_compare.hpp"
 #include "tessera/device.hpp"
 #include "tessera/environment.hpp"
@@ -1118,6 +1119,47 @@ TEST(ShadingMaps, OcclusionMapDarkensIndirectLight) {
   ASSERT_TRUE(frame.ok()) << frame.error().message;
   EXPECT_NEAR(frame->at(8, 16).x, 64.0 / 255.0, 4e-3);   // left half: the dark texel
   EXPECT_NEAR(frame->at(24, 16).x, 1.0, 4e-3);           // right half: unoccluded
+}
+
+// The scene shaders compile fragment kernels only for the tile layouts they
+// draw into (ShaderFeatures::color_tiles, depth_tiles): the Sky shader
+// draws into an RGBA16F target over D32F depth, and a draw into an RGBA8
+// target is refused with an error naming it, not run through a null kernel.
+TEST(ShadingKernels, ADrawIntoALayoutTheShaderLeftOutFails) {
+  auto device = Device::create({.threads = 1});
+  ASSERT_TRUE(device.ok());
+  const float corners[6] = {-1, -1, 3, -1, -1, 3};
+  auto tri = device->create_buffer({.data = std::as_bytes(std::span(corners))});
+  ASSERT_TRUE(tri.ok());
+  PipelineDesc d{};
+  d.bindings[0] = VertexBinding{.stride = 8};
+  d.attributes[0] = VertexAttribute{.binding = 0, .format = VertexFormat::kFloat32x2, .offset = 0};
+  d.attribute_count = 1;
+  auto pipe = device->create_pipeline(scene::detail::Sky_program(), d);
+  ASSERT_TRUE(pipe.ok()) << pipe.error().message;
+  const scene::detail::SkyUniforms u{};
+  const DrawDesc draw{.vertex_buffers = {VertexBufferView{*tri, 0}}, .count = 3, .uniforms = as_bytes(u)};
+  for (const bool supported : {false, true}) {
+    const Format color_format = supported ? Format::kRGBA16_FLOAT : Format::kRGBA8_UNORM;
+    auto color = device->create_texture({.width = 16, .height = 16, .format = color_format});
+    auto depth = device->create_texture({.width = 16, .height = 16, .format = Format::kD32_FLOAT});
+    ASSERT_TRUE(color.ok() && depth.ok());
+    PassDesc pass{};
+    pass.color[0] = ColorAttachment{.texture = *color};
+    pass.depth = DepthAttachment{.texture = *depth};
+    ASSERT_TRUE(device->begin_pass(pass).ok());
+    const Status s = device->draw(*pipe, draw);
+    if (supported) {
+      EXPECT_TRUE(s.ok()) << s.error().message;
+    } else {
+      ASSERT_FALSE(s.ok());
+      EXPECT_EQ(s.error().code, ErrorCode::kUnsupported);
+      EXPECT_NE(s.error().message.find("Sky"), std::string::npos) << s.error().message;
+      EXPECT_NE(s.error().message.find("no fragment kernel for 8-bit RGBA tiles"), std::string::npos)
+          << s.error().message;
+    }
+    EXPECT_TRUE(device->end_pass().ok());
+  }
 }
 
 // ---- Goldens, the same bytes on one and three threads -----------------------------

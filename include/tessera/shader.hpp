@@ -56,7 +56,21 @@ struct ShaderFeatures {
   // half the code and build time of the shader, at some fill rate on draws
   // that use none of that state. For shaders many and cheap, as in tests.
   bool one_kernel_per_layout = false;
+  // The tile layouts its fragment kernels are compiled for (kColorTiles*,
+  // kDepthTiles* below): all by default. A shader only ever drawn into,
+  // say, RGBA16F targets with a D32F depth buffer compiles one kernel per
+  // SIMD target instead of nine; a draw into a pass of a layout it left
+  // out fails with an error.
+  uint8_t color_tiles = 7;
+  uint8_t depth_tiles = 7;
 };
+// ShaderFeatures::color_tiles: passes whose colour targets are 8-bit RGBA
+// (RGBA8, BGRA8, RGBA8_SRGB, RGB565, RG8), or that have none; R8; float
+// (RGBA32F, RGBA16F).
+inline constexpr uint8_t kColorTiles8Bit = 1, kColorTilesR8 = 2, kColorTilesFloat = 4;
+// ShaderFeatures::depth_tiles: no depth buffer; D32F (and D32F_S8); D24S8
+// (and D16).
+inline constexpr uint8_t kDepthTilesNone = 1, kDepthTilesD32F = 2, kDepthTilesD24S8 = 4;
 
 namespace detail {
 
@@ -2210,21 +2224,31 @@ TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
 
 // One fragment kernel per (colour layout, depth layout), plain or (kFF)
 // with the fixed-function state.
+// One fragment kernel per (colour layout, depth layout) the shader's
+// features name (ShaderFeatures::color_tiles, depth_tiles); the others stay
+// null, and the device refuses draws that would need them.
+template <class S, bool kFF, ColorLayout CL, DepthLayout DL>
+void fill_fragment_kernel(FragmentKernel (&table)[size_t(ColorLayout::kCount)][size_t(DepthLayout::kCount)]) {
+  constexpr ShaderFeatures f = features_of<S>();
+  constexpr uint8_t cbit = CL == ColorLayout::kRGBA8 ? kColorTiles8Bit : CL == ColorLayout::kR8 ? kColorTilesR8
+                                                                                                 : kColorTilesFloat;
+  constexpr uint8_t dbit = DL == DepthLayout::kNone ? kDepthTilesNone : DL == DepthLayout::kD32F ? kDepthTilesD32F
+                                                                                                  : kDepthTilesD24S8;
+  if constexpr ((f.color_tiles & cbit) != 0 && (f.depth_tiles & dbit) != 0)
+    table[size_t(CL)][size_t(DL)] = &run_fragment<S, CL, DL, kFF>;
+}
+
 template <class S, bool kFF>
 void fill_fragment_kernels(FragmentKernel (&table)[size_t(ColorLayout::kCount)][size_t(DepthLayout::kCount)]) {
-  constexpr auto C0 = size_t(ColorLayout::kRGBA8), C1 = size_t(ColorLayout::kR8),
-                 C2 = size_t(ColorLayout::kRGBA32F);
-  constexpr auto Z0 = size_t(DepthLayout::kNone), Z1 = size_t(DepthLayout::kD32F),
-                 Z2 = size_t(DepthLayout::kD24S8);
-  table[C0][Z0] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kNone, kFF>;
-  table[C0][Z1] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD32F, kFF>;
-  table[C0][Z2] = &run_fragment<S, ColorLayout::kRGBA8, DepthLayout::kD24S8, kFF>;
-  table[C1][Z0] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kNone, kFF>;
-  table[C1][Z1] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD32F, kFF>;
-  table[C1][Z2] = &run_fragment<S, ColorLayout::kR8, DepthLayout::kD24S8, kFF>;
-  table[C2][Z0] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kNone, kFF>;
-  table[C2][Z1] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD32F, kFF>;
-  table[C2][Z2] = &run_fragment<S, ColorLayout::kRGBA32F, DepthLayout::kD24S8, kFF>;
+  fill_fragment_kernel<S, kFF, ColorLayout::kRGBA8, DepthLayout::kNone>(table);
+  fill_fragment_kernel<S, kFF, ColorLayout::kRGBA8, DepthLayout::kD32F>(table);
+  fill_fragment_kernel<S, kFF, ColorLayout::kRGBA8, DepthLayout::kD24S8>(table);
+  fill_fragment_kernel<S, kFF, ColorLayout::kR8, DepthLayout::kNone>(table);
+  fill_fragment_kernel<S, kFF, ColorLayout::kR8, DepthLayout::kD32F>(table);
+  fill_fragment_kernel<S, kFF, ColorLayout::kR8, DepthLayout::kD24S8>(table);
+  fill_fragment_kernel<S, kFF, ColorLayout::kRGBA32F, DepthLayout::kNone>(table);
+  fill_fragment_kernel<S, kFF, ColorLayout::kRGBA32F, DepthLayout::kD32F>(table);
+  fill_fragment_kernel<S, kFF, ColorLayout::kRGBA32F, DepthLayout::kD24S8>(table);
 }
 
 template <class S>

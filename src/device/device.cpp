@@ -676,6 +676,14 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   for (const BlendState& b : fs.blend) fixed_function = fixed_function || b.enable || b.write_mask != kWriteAll;
   rec.fragment = (fixed_function ? pipe->kernels->fragment_ff
                                  : pipe->kernels->fragment)[size_t(pass.color_layout)][size_t(pass.depth_layout)];
+  if (rec.fragment == nullptr)
+    return invalid(ErrorCode::kUnsupported,
+                   std::string("draw: shader ") + info.name + " has no fragment kernel for " +
+                       layout_text(pass.color_layout) + " tiles with " +
+                       (pass.depth_layout == detail::DepthLayout::kNone   ? "no depth buffer"
+                        : pass.depth_layout == detail::DepthLayout::kD32F ? "D32F depth"
+                                                                          : "D24S8 depth") +
+                       " (its ShaderFeatures::color_tiles and depth_tiles leave them out)");
   if (fs.depth_test) {
     if (ds.compare == Compare::kLess || ds.compare == Compare::kLessEqual) rec.hiz_test = detail::HizView::Test::kLess;
     if (ds.compare == Compare::kGreater || ds.compare == Compare::kGreaterEqual)
