@@ -34,7 +34,10 @@ Vec3<D> mul_rows(const float (&m)[3][3], const Vec3<D>& v) {
 
 struct ToneMapShader {
   using Uniforms = ToneMapUniforms;
-  static constexpr ShaderFeatures kFeatures{.one_kernel_per_layout = true};
+  // Kernels for the targets apply() takes (8-bit RGBA and float tiles),
+  // without depth: two a SIMD target instead of nine.
+  static constexpr ShaderFeatures kFeatures{
+      .one_kernel_per_layout = true, .color_tiles = kColorTiles8Bit | kColorTilesFloat, .depth_tiles = kDepthTilesNone};
   template <class D>
   struct Attributes {
     Vec2<D> posClip;

@@ -55,7 +55,10 @@ FragmentOut<D> classic_output(const FragmentIn<D>& frag, const Vec4<D>& color, c
 
 struct Flat {
   using Uniforms = SceneUniforms;
-  static constexpr ShaderFeatures kFeatures{.discards = true, .one_kernel_per_layout = true};
+  static constexpr ShaderFeatures kFeatures{.discards = true,
+                                            .one_kernel_per_layout = true,
+                                            .color_tiles = kColorTilesFloat,
+                                            .depth_tiles = kDepthTilesD32F};
   template <class D>
   using Attributes = SceneAttributes<D>;
   template <class D>
@@ -90,7 +93,10 @@ struct Flat {
 
 struct Gouraud {
   using Uniforms = SceneUniforms;
-  static constexpr ShaderFeatures kFeatures{.discards = true, .one_kernel_per_layout = true};
+  static constexpr ShaderFeatures kFeatures{.discards = true,
+                                            .one_kernel_per_layout = true,
+                                            .color_tiles = kColorTilesFloat,
+                                            .depth_tiles = kDepthTilesD32F};
   template <class D>
   using Attributes = SceneAttributes<D>;
   template <class D>

@@ -19,7 +19,12 @@ struct Pbr {
   // stored alpha at the texel's instead of opaque. One fragment kernel per
   // tile layout: BLEND draws need the one that reads blending anyway, and
   // both CI builds compile this file.
-  static constexpr ShaderFeatures kFeatures{.discards = true, .one_kernel_per_layout = true};
+  // Kernels for the HDR target and for depth-only shadow passes (whose
+  // pass has the 8-bit layout), both over D32F depth.
+  static constexpr ShaderFeatures kFeatures{.discards = true,
+                                            .one_kernel_per_layout = true,
+                                            .color_tiles = kColorTiles8Bit | kColorTilesFloat,
+                                            .depth_tiles = kDepthTilesD32F};
   template <class D>
   using Attributes = SceneAttributes<D>;
   template <class D>

@@ -16,7 +16,10 @@ namespace tessera::scene::detail::HWY_NAMESPACE {
 
 struct Phong {
   using Uniforms = SceneUniforms;
-  static constexpr ShaderFeatures kFeatures{.discards = true, .one_kernel_per_layout = true};
+  static constexpr ShaderFeatures kFeatures{.discards = true,
+                                            .one_kernel_per_layout = true,
+                                            .color_tiles = kColorTilesFloat,
+                                            .depth_tiles = kDepthTilesD32F};
   template <class D>
   using Attributes = SceneAttributes<D>;
   template <class D>

@@ -95,10 +95,11 @@ struct GpuPrimitive {
   std::vector<std::vector<float>> morph;
 };
 
-enum class Program4 : uint8_t { kFlat, kGouraud, kPhong, kPbr };
+// The four programs of the ladder (unlit draws with kPbr).
+enum class ShaderModel : uint8_t { kFlat, kGouraud, kPhong, kPbr };
 
 struct PipelineKey {
-  Program4 program;
+  ShaderModel program;
   Topology topology;
   bool cull;
   bool clockwise;
@@ -107,7 +108,7 @@ struct PipelineKey {
   auto operator<=>(const PipelineKey&) const = default;
 };
 
-// One shadow map: its light (index into the frame's lights) and texture.
+// One shadow map: its depth texture and side, kept from frame to frame.
 struct ShadowMap {
   Texture depth;
   uint32_t size = 0;
@@ -455,10 +456,10 @@ Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, 
   st->device = &device;
   st->model = &model;
   st->options = options;
-  st->programs[size_t(Program4::kFlat)] = detail::Flat_program();
-  st->programs[size_t(Program4::kGouraud)] = detail::Gouraud_program();
-  st->programs[size_t(Program4::kPhong)] = detail::Phong_program();
-  st->programs[size_t(Program4::kPbr)] = detail::Pbr_program();
+  st->programs[size_t(ShaderModel::kFlat)] = detail::Flat_program();
+  st->programs[size_t(ShaderModel::kGouraud)] = detail::Gouraud_program();
+  st->programs[size_t(ShaderModel::kPhong)] = detail::Phong_program();
+  st->programs[size_t(ShaderModel::kPbr)] = detail::Pbr_program();
   if (options.width == 0 || options.height == 0 || options.width > kMaxRenderTargetSize ||
       options.height > kMaxRenderTargetSize)
     return error(ErrorCode::kInvalidSize, "scene image size " + std::to_string(options.width) + "x" +
@@ -598,7 +599,7 @@ namespace {
 struct PreparedDraw {
   SceneUniforms u;
   DrawDesc draw;
-  Program4 program;
+  ShaderModel program;
   bool cull, mirrored, blend, casts;
   size_t item;  // into the frame's items
 };
@@ -758,10 +759,10 @@ Status SceneRenderer::render(const FrameOptions& frame) {
         st.options.material_shading[size_t(prim.material)] != Shading::kDefault)
       shading = st.options.material_shading[size_t(prim.material)];
     if (mat.unlit) shading = Shading::kUnlit;
-    pd.program = shading == Shading::kFlat      ? Program4::kFlat
-                 : shading == Shading::kGouraud ? Program4::kGouraud
-                 : shading == Shading::kPhong   ? Program4::kPhong
-                                                : Program4::kPbr;
+    pd.program = shading == Shading::kFlat      ? ShaderModel::kFlat
+                 : shading == Shading::kGouraud ? ShaderModel::kGouraud
+                 : shading == Shading::kPhong   ? ShaderModel::kPhong
+                                                : ShaderModel::kPbr;
     if (shading == Shading::kUnlit) u.flags |= detail::kFlagUnlit;
     if (!gp.has_normals) u.flags |= detail::kFlagFlatNormals;
     if (mat.alpha_mode == AlphaMode::kOpaque) u.flags |= detail::kFlagOpaque;
@@ -909,7 +910,7 @@ Status SceneRenderer::render(const FrameOptions& frame) {
         // Only MASK's cutout needs the base colour's alpha in a depth pass.
         if ((u.flags & detail::kFlagMask) == 0) u.flags &= ~detail::kFlagBaseTexture;
         u.light_count = 0;
-        auto pipe = st.pipeline({Program4::kPbr, prim.topology, pd.cull, pd.mirrored, false, true});
+        auto pipe = st.pipeline({ShaderModel::kPbr, prim.topology, pd.cull, pd.mirrored, false, true});
         if (!pipe) {
           failed = pipe.error();
           break;

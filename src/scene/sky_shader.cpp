@@ -14,7 +14,8 @@ namespace tessera::scene::detail::HWY_NAMESPACE {
 
 struct Sky {
   using Uniforms = SkyUniforms;
-  static constexpr ShaderFeatures kFeatures{.one_kernel_per_layout = true};
+  static constexpr ShaderFeatures kFeatures{
+      .one_kernel_per_layout = true, .color_tiles = kColorTilesFloat, .depth_tiles = kDepthTilesD32F};
   template <class D>
   struct Attributes {
     Vec2<D> ndc;
