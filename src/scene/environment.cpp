@@ -24,6 +24,22 @@
 namespace tessera::scene {
 namespace {
 
+// The order-2 harmonics basis (environment.hpp's order and constants) at a
+// unit direction, in T's precision: double for projections, float for
+// evaluation.
+template <class T>
+void sh_basis(T x, T y, T z, T (&out)[9]) {
+  out[0] = kShConstants[0];
+  out[1] = kShConstants[1] * y;
+  out[2] = kShConstants[2] * z;
+  out[3] = kShConstants[3] * x;
+  out[4] = kShConstants[4] * x * y;
+  out[5] = kShConstants[5] * y * z;
+  out[6] = kShConstants[6] * (T(3) * z * z - T(1));
+  out[7] = kShConstants[7] * x * z;
+  out[8] = kShConstants[8] * (x * x - y * y);
+}
+
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kLn2 = 0.693147180559945309417;
 
@@ -521,15 +537,8 @@ struct ShSums {
   }
   double acc[9][3] = {};
   void add(double x, double y, double z, const float* rgb, double w) {
-    const double basis[9] = {kShConstants[0],
-                             kShConstants[1] * y,
-                             kShConstants[2] * z,
-                             kShConstants[3] * x,
-                             kShConstants[4] * x * y,
-                             kShConstants[5] * y * z,
-                             kShConstants[6] * (3.0 * z * z - 1.0),
-                             kShConstants[7] * x * z,
-                             kShConstants[8] * (x * x - y * y)};
+    double basis[9];
+    sh_basis(x, y, z, basis);
     for (int k = 0; k < 9; ++k) {
       const double bw = basis[k] * w;
       for (int c = 0; c < 3; ++c) acc[k][c] += double(rgb[c]) * bw;
@@ -722,15 +731,8 @@ Vec2f integrate_brdf(float n_dot_v, float roughness, uint32_t samples) {
 
 Vec3f evaluate_sh(const std::array<Vec3f, 9>& sh, Vec3f n) {
   const float x = n.x, y = n.y, z = n.z;
-  const float basis[9] = {kShConstants[0],
-                          kShConstants[1] * y,
-                          kShConstants[2] * z,
-                          kShConstants[3] * x,
-                          kShConstants[4] * x * y,
-                          kShConstants[5] * y * z,
-                          kShConstants[6] * (3.0f * z * z - 1.0f),
-                          kShConstants[7] * x * z,
-                          kShConstants[8] * (x * x - y * y)};
+  float basis[9];
+  sh_basis(x, y, z, basis);
   Vec3f out{};
   for (size_t i = 0; i < 9; ++i) out = out + sh[i] * basis[i];
   return out;

@@ -17,10 +17,9 @@ struct Pbr {
   using Uniforms = SceneUniforms;
   // glTF's MASK mode discards; the pipeline's alpha test would leave the
   // stored alpha at the texel's instead of opaque. One fragment kernel per
-  // tile layout: BLEND draws need the one that reads blending anyway, and
-  // both CI builds compile this file.
-  // Kernels for the HDR target and for depth-only shadow passes (whose
-  // pass has the 8-bit layout), both over D32F depth.
+  // tile layout (BLEND draws need the one that reads blending anyway), and
+  // only for the layouts it draws with: the HDR target and depth-only
+  // shadow passes (whose pass has the 8-bit layout), both over D32F depth.
   static constexpr ShaderFeatures kFeatures{.discards = true,
                                             .one_kernel_per_layout = true,
                                             .color_tiles = kColorTiles8Bit | kColorTilesFloat,
