@@ -31,6 +31,7 @@ tessera_test(image_test "unit;badinput" image_test.cpp)
 # Makes its JPEG inputs with libjpeg's compressor rather than keeping binaries.
 tessera_test(image_load_test "unit;badinput" image_load_test.cpp)
 target_link_libraries(image_load_test PRIVATE PkgConfig::JPEG)
+tessera_test(text_test unit text_test.cpp)
 tessera_test(reference_raster_test unit reference_raster_test.cpp)
 tessera_test(reference_sampler_test "unit;property" reference_sampler_test.cpp)
 tessera_test(sampler_test "unit;property" sampler_test.cpp)
