@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -476,6 +477,192 @@ TEST(SceneMaterials, BlendDrawsFarToNearWhateverTheFileOrder) {
   ASSERT_TRUE(kept.ok());
   EXPECT_EQ(pixel(*kept, 64, 64)[0], 255);
   EXPECT_EQ(pixel(*kept, 64, 64)[3], 255);  // MASK writes opaque alpha
+}
+
+// What `tessera view` changes while it runs: configure() takes new
+// options, remaking only their parts, and a frame afterwards is the same,
+// byte for byte, as from a renderer made with those options.
+TEST(SceneConfigure, AFrameAfterConfigureIsTheFrameOfAFreshRenderer) {
+  auto model = load_scene(kAssets + "BoxTextured/glTF-Binary/BoxTextured.glb");
+  ASSERT_TRUE(model) << model.error().message;
+  auto device = Device::create({.threads = 2});
+  ASSERT_TRUE(device);
+  const FrameOptions frame{.yaw = 35.0f, .pitch = 25.0f};
+  RenderOptions base{.width = kWidth, .height = kHeight};
+  auto fresh = [&](const RenderOptions& o) -> Image {
+    auto r = SceneRenderer::create(*device, *model, o);
+    EXPECT_TRUE(r) << r.error().message;
+    EXPECT_TRUE(r->render(frame));
+    return r->image().value();
+  };
+  auto live = SceneRenderer::create(*device, *model, base);
+  ASSERT_TRUE(live) << live.error().message;
+  std::vector<RenderOptions> steps;
+  RenderOptions o = base;
+  o.width = 96, o.height = 64;  // new targets
+  steps.push_back(o);
+  o.override_filter = true;  // new samplers
+  o.filter = {.mag_filter = Filter::kNearest, .min_filter = Filter::kNearest, .mipmap_mode = MipmapMode::kNone};
+  steps.push_back(o);
+  o.samples = 4;
+  o.shading = Shading::kPhong;
+  steps.push_back(o);
+  o.wireframe = true;
+  o.affine = true;
+  o.sky = false;  // a new environment: none
+  steps.push_back(o);
+  steps.push_back(base);
+  Image previous;
+  for (size_t i = 0; i < steps.size(); ++i) {
+    ASSERT_TRUE(live->configure(steps[i])) << i;
+    ASSERT_TRUE(live->render(frame));
+    auto img = live->image();
+    ASSERT_TRUE(img);
+    EXPECT_EQ(img->width, steps[i].width);
+    EXPECT_EQ(img->height, steps[i].height);
+    const Image want = fresh(steps[i]);
+    EXPECT_TRUE(img->pixels == want.pixels) << "step " << i;
+    EXPECT_FALSE(img->pixels == previous.pixels) << "step " << i << " changed nothing";
+    Image into;
+    ASSERT_TRUE(live->read_image(&into));
+    EXPECT_TRUE(into.pixels == img->pixels && into.width == img->width && into.height == img->height);
+    previous = *img;
+  }
+}
+
+TEST(SceneConfigure, RefusedOptionsLeaveTheRendererAsItWas) {
+  auto model = load_scene(kAssets + "Box/glTF-Binary/Box.glb");
+  ASSERT_TRUE(model);
+  auto device = Device::create({.threads = 1});
+  ASSERT_TRUE(device);
+  const RenderOptions base{.width = 64, .height = 48};
+  auto r = SceneRenderer::create(*device, *model, base);
+  ASSERT_TRUE(r);
+  ASSERT_TRUE(r->render({}));
+  const Image before = r->image().value();
+  RenderOptions bad = base;
+  bad.width = 0;
+  EXPECT_EQ(r->configure(bad).error().code, ErrorCode::kInvalidSize);
+  bad = base;
+  bad.samples = 3;
+  EXPECT_FALSE(r->configure(bad));
+  bad = base;
+  bad.wireframe_color = {0, std::nanf(""), 0};
+  EXPECT_FALSE(r->configure(bad));
+  bad = base;
+  bad.scene = 7;
+  EXPECT_FALSE(r->configure(bad));
+  EXPECT_EQ(r->options().width, 64u);
+  EXPECT_EQ(r->options().samples, 1u);
+  ASSERT_TRUE(r->render({}));
+  EXPECT_TRUE(r->image()->pixels == before.pixels);
+}
+
+// The wireframe overlay draws the edges of the faces in front, in its
+// colour, over the shaded image and nowhere else.
+TEST(SceneRender, WireframeDrawsTheVisibleEdgesInItsColour) {
+  auto model = load_scene(kAssets + "Box/glTF-Binary/Box.glb");
+  ASSERT_TRUE(model);
+  auto device = Device::create({.threads = 2});
+  ASSERT_TRUE(device);
+  RenderOptions o{.width = kWidth, .height = kHeight, .shading = Shading::kUnlit};
+  o.wireframe_color = {1.0f, 0.0f, 1.0f};
+  const FrameOptions frame{.yaw = 30.0f, .pitch = 20.0f};
+  auto plain = SceneRenderer::create(*device, *model, o);
+  ASSERT_TRUE(plain);
+  ASSERT_TRUE(plain->render(frame));
+  const Image a = plain->image().value();
+  o.wireframe = true;
+  auto wired = SceneRenderer::create(*device, *model, o);
+  ASSERT_TRUE(wired);
+  ASSERT_TRUE(wired->render(frame));
+  const Image b = wired->image().value();
+  size_t changed = 0, magenta = 0;
+  for (size_t i = 0; i < a.pixels.size(); i += 4) {
+    if (std::equal(&a.pixels[i], &a.pixels[i] + 3, &b.pixels[i])) continue;
+    ++changed;
+    magenta += b.pixels[i] == 255 && b.pixels[i + 1] == 0 && b.pixels[i + 2] == 255;
+  }
+  // Three faces face the camera: nine edges and three diagonals of
+  // roughly 40 pixels each; the six hidden faces' edges behind them add
+  // nothing. Every changed pixel is the wire's colour.
+  EXPECT_GT(changed, 250u);
+  EXPECT_LT(changed, 1200u);
+  EXPECT_EQ(magenta, changed);
+  // From straight ahead only the front face shows: across its middle rows
+  // the wire crosses at its left and right edges and its diagonal; the
+  // hidden faces' edges, which perspective would put inside it, are not
+  // drawn.
+  auto front = SceneRenderer::create(*device, *model, o);
+  ASSERT_TRUE(front);
+  ASSERT_TRUE(front->render({}));
+  const Image f = front->image().value();
+  auto wire = [&](uint32_t x, uint32_t y) {
+    const uint8_t* p = f.row(y) + 4 * x;
+    return p[0] == 255 && p[1] == 0 && p[2] == 255;
+  };
+  for (uint32_t y = kHeight * 3 / 8; y < kHeight * 5 / 8; ++y) {
+    uint32_t runs = 0;
+    for (uint32_t x = 0; x < kWidth; ++x) runs += wire(x, y) && (x == 0 || !wire(x - 1, y));
+    EXPECT_EQ(runs, 3u) << "row " << y;
+  }
+}
+
+// Affine texturing bends the texture on faces seen at an angle and leaves
+// a face square to the view as it was.
+TEST(SceneRender, AffineTexturingDiffersOnlyWhereDepthVariesAcrossAFace) {
+  auto model = load_scene(kAssets + "BoxTextured/glTF-Binary/BoxTextured.glb");
+  ASSERT_TRUE(model);
+  auto device = Device::create({.threads = 2});
+  ASSERT_TRUE(device);
+  RenderOptions o{.width = kWidth, .height = kHeight, .shading = Shading::kUnlit};
+  auto differing = [&](const FrameOptions& frame) {
+    RenderOptions p = o;
+    auto r0 = SceneRenderer::create(*device, *model, p);
+    p.affine = true;
+    auto r1 = SceneRenderer::create(*device, *model, p);
+    EXPECT_TRUE(r0 && r1);
+    EXPECT_TRUE(r0->render(frame) && r1->render(frame));
+    const Image a = r0->image().value(), b = r1->image().value();
+    size_t n = 0;
+    for (size_t i = 0; i < a.pixels.size(); i += 4) n += !std::equal(&a.pixels[i], &a.pixels[i] + 3, &b.pixels[i]);
+    return n;
+  };
+  EXPECT_GT(differing({.yaw = 40.0f, .pitch = 30.0f}), 300u);
+  // Square on: 1/w is the same at the face's corners, so nothing swims
+  // (a pixel or two may round the other way).
+  EXPECT_LT(differing({}), 20u);
+}
+
+// The framing camera looks at FrameOptions::target when it is given, and
+// frame_camera tells the camera a frame would have without rendering it.
+TEST(SceneRender, TargetMovesTheFramingCameraAndFrameCameraPredictsIt) {
+  auto model = load_scene(kAssets + "Box/glTF-Binary/Box.glb");
+  ASSERT_TRUE(model);
+  auto device = Device::create({.threads = 1});
+  ASSERT_TRUE(device);
+  auto r = SceneRenderer::create(*device, *model, {.width = 64, .height = 48});
+  ASSERT_TRUE(r);
+  FrameOptions frame{.yaw = 20.0f, .pitch = 10.0f};
+  auto predicted = r->frame_camera(frame);
+  ASSERT_TRUE(predicted);
+  ASSERT_TRUE(r->render(frame));
+  EXPECT_EQ(std::memcmp(&predicted->view, &r->camera().view, sizeof(Mat4f)), 0);
+  EXPECT_EQ(std::memcmp(&predicted->proj, &r->camera().proj, sizeof(Mat4f)), 0);
+  EXPECT_EQ(predicted->distance, r->camera().distance);
+  const Image centred = r->image().value();
+  frame.target = predicted->center + Vec3f{0.5f, 0.0f, 0.0f};
+  frame.distance = predicted->distance;
+  auto moved = r->frame_camera(frame);
+  ASSERT_TRUE(moved);
+  EXPECT_EQ(moved->center.x, frame.target.x);
+  EXPECT_NEAR(moved->eye.x - predicted->eye.x, 0.5f, 1e-5f);
+  // frame_camera leaves the last frame's camera alone.
+  EXPECT_EQ(std::memcmp(&predicted->view, &r->camera().view, sizeof(Mat4f)), 0);
+  ASSERT_TRUE(r->render(frame));
+  EXPECT_FALSE(r->image()->pixels == centred.pixels);
+  // A file camera that is not there is an error here too.
+  EXPECT_FALSE(r->frame_camera({.camera = 3}));
 }
 
 }  // namespace

@@ -82,6 +82,16 @@ struct RenderOptions {
   // encoding make the image.
   float exposure = 1.0f;
   post::ToneMap tone_map = post::ToneMap::kAces;
+  // Every triangle's edges drawn over the shaded scene, one pixel wide in
+  // wireframe_color (linear RGB, through the output transform like the
+  // scene), hidden where a surface is in front of them and on culled back
+  // faces.
+  bool wireframe = false;
+  std::array<float, 3> wireframe_color{0.05f, 1.0f, 0.25f};
+  // PipelineDesc::affine for the scene's draws: texture coordinates and
+  // the other varyings interpolated linearly on the screen, as the first
+  // texture mappers did, so textures swim on surfaces seen at an angle.
+  bool affine = false;
 };
 
 // Where one frame looks from and when.
@@ -99,6 +109,9 @@ struct FrameOptions {
   // The framing camera frames the bounds at this animation time rather
   // than at `time`, so that a sequence keeps one camera (NaN: `time`).
   float framing_time = __builtin_nanf("");
+  // The point the framing camera looks at and orbits (NaN: the centre of
+  // the bounds), as a viewer pans it.
+  Vec3f target{__builtin_nanf(""), __builtin_nanf(""), __builtin_nanf("")};
 };
 
 // What a frame's camera was.
@@ -120,10 +133,25 @@ class SceneRenderer {
   SceneRenderer& operator=(SceneRenderer&&) noexcept;
   ~SceneRenderer();
 
+  // Takes new options for the frames after it, remaking only what they
+  // change: the targets for a new size or sample count, the samplers for
+  // a new filter, the environment for a new one; the shading, the output
+  // transform, the wireframe and affine switches cost nothing. The
+  // scene's meshes and textures stay. Fails as create does, and then
+  // keeps the old options.
+  Status configure(const RenderOptions& options);
+  const RenderOptions& options() const;
+
   // One frame, run to completion. Fails for a camera index out of range or
   // one no node of the scene carries.
   Status render(const FrameOptions& frame);
   Result<Image> image() const;  // RGBA, sRGB-encoded
+  // The same into *out, reusing its memory when it already has the size
+  // (a viewer reads every frame).
+  Status read_image(Image* out) const;
+  // The camera render(frame) would use, without rendering: the pose at
+  // frame.time, the file's camera or the framing camera and its distance.
+  Result<CameraState> frame_camera(const FrameOptions& frame);
   // The frame before the output transform: linear RGBA floats, rows top
   // to bottom (resolved when multisampled), as the RGBA16F target holds it.
   Result<std::vector<float>> linear() const;

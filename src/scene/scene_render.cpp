@@ -105,6 +105,8 @@ struct PipelineKey {
   bool clockwise;
   bool blend;
   bool shadow;  // a depth-only pass from a light: slope-scaled bias, no culling
+  bool affine = false;  // RenderOptions::affine
+  bool wire = false;    // the wireframe overlay: edges, pulled towards the eye, tested, not written
   auto operator<=>(const PipelineKey&) const = default;
 };
 
@@ -145,21 +147,23 @@ struct SceneRenderer::State {
   RenderOptions options;
   uint32_t scene = 0;
   Program programs[4];
+  // What configure() remakes when the options change: the targets, the
+  // samplers and the lighting (make_targets, make_samplers, make_lighting).
+  Texture color, depth, resolved, final_image;
+  std::vector<Sampler> samplers;  // per texture
+  Sampler default_sampler;
   Pipeline sky_pipeline;
   Buffer sky_triangle;
-  Texture color, depth, resolved, final_image;
-  Texture white;
-  Sampler env_sampler, lut_sampler, shadow_sampler;
   scene::EnvironmentTextures env{};
   bool has_env = false;
   SunLight sun{};
+  Texture white;
+  Sampler env_sampler, lut_sampler, shadow_sampler;
   std::optional<post::ToneMapper> tone_mapper;
   std::vector<ShadowMap> shadow_maps;
   std::vector<detail::SceneLight> frame_lights;
   std::vector<std::vector<GpuPrimitive>> meshes;
   std::vector<Texture> image_textures;  // per image: [2 i] linear, [2 i + 1] sRGB; invalid until used
-  std::vector<Sampler> samplers;        // per texture
-  Sampler default_sampler;
   std::map<PipelineKey, Pipeline> pipelines;
   CameraState camera;
   uint64_t triangles = 0;
@@ -180,16 +184,103 @@ struct SceneRenderer::State {
       }
     for (Texture t : image_textures)
       if (t.valid()) (void)device->destroy(t);
-    for (Sampler s : samplers) (void)device->destroy(s);
     for (auto& [k, p] : pipelines) (void)device->destroy(p);
-    if (sky_pipeline.valid()) (void)device->destroy(sky_pipeline);
-    if (sky_triangle.valid()) (void)device->destroy(sky_triangle);
-    for (Sampler s : {default_sampler, env_sampler, lut_sampler, shadow_sampler})
+    destroy_targets();
+    destroy_samplers();
+    destroy_lighting();
+    for (Sampler s : {env_sampler, lut_sampler, shadow_sampler})
       if (s.valid()) (void)device->destroy(s);
     for (ShadowMap& m : shadow_maps) (void)device->destroy(m.depth);
-    for (Texture t : {color, depth, resolved, final_image, white, env.specular, env.brdf_lut})
-      if (t.valid()) (void)device->destroy(t);
+    if (white.valid()) (void)device->destroy(white);
     tone_mapper.reset();
+  }
+
+  // The HDR target (resolved when multisampled), its depth and the image,
+  // at the options' size and sample count.
+  Status make_targets(const RenderOptions& o) {
+    auto make = [&](Format format, uint32_t samples, Texture* out) -> Status {
+      auto t = device->create_texture({.width = o.width, .height = o.height, .format = format, .samples = samples});
+      if (!t) return t.error();
+      *out = *t;
+      return {};
+    };
+    Status s = make(Format::kRGBA16_FLOAT, o.samples, &color);
+    if (s) s = make(Format::kD32_FLOAT, o.samples, &depth);
+    if (s && o.samples > 1) s = make(Format::kRGBA16_FLOAT, 1, &resolved);
+    if (s) s = make(Format::kRGBA8_SRGB, 1, &final_image);
+    return s;
+  }
+  void destroy_targets() {
+    for (Texture* t : {&color, &depth, &resolved, &final_image})
+      if (t->valid()) (void)device->destroy(*t), *t = Texture{};
+  }
+
+  // The samplers of the file's textures (and of the white one), with the
+  // options' filter when it overrides theirs.
+  Status make_samplers(const RenderOptions& o) {
+    auto ds = device->create_sampler(o.override_filter ? o.filter : SamplerDesc{});
+    if (!ds) return ds.error();
+    default_sampler = *ds;
+    for (const TextureData& t : model->textures) {
+      SamplerDesc s = t.sampler;
+      if (o.override_filter) {
+        s.mag_filter = o.filter.mag_filter;
+        s.min_filter = o.filter.min_filter;
+        s.mipmap_mode = o.filter.mipmap_mode;
+        s.max_anisotropy = o.filter.max_anisotropy;
+      }
+      auto made = device->create_sampler(s);
+      if (!made) return error(made.error().code, model->path + ": sampler: " + made.error().message);
+      samplers.push_back(*made);
+    }
+    return {};
+  }
+  void destroy_samplers() {
+    for (Sampler s : samplers) (void)device->destroy(s);
+    samplers.clear();
+    if (default_sampler.valid()) (void)device->destroy(default_sampler), default_sampler = Sampler{};
+  }
+
+  // The environment: the caller's, or the built-in sky and its sun; and
+  // the background pipeline that draws it.
+  Status make_lighting(const RenderOptions& o) {
+    if (o.environment == nullptr && !o.sky) return {};
+    Result<Environment> sky = Environment{};
+    const Environment* e = o.environment;
+    if (e == nullptr) {
+      sky = prefilter_sky(SkyDesc{});
+      if (!sky) return sky.error();
+      e = &*sky;
+      sun = sky_sun(SkyDesc{});
+    }
+    auto up = scene::upload(*device, *e);
+    if (!up) return up.error();
+    env = *up;
+    has_env = true;
+    if (!o.environment_background) return {};
+    // One triangle over the whole view, drawn first, neither testing nor
+    // writing depth.
+    const float corners[6] = {-1, -1, 3, -1, -1, 3};
+    auto tri = device->create_buffer({.data = std::as_bytes(std::span(corners))});
+    if (!tri) return tri.error();
+    sky_triangle = *tri;
+    PipelineDesc d{};
+    d.bindings[0] = VertexBinding{.stride = 8};
+    d.attributes[0] = VertexAttribute{.binding = 0, .format = VertexFormat::kFloat32x2, .offset = 0};
+    d.attribute_count = 1;
+    auto pipe = device->create_pipeline(detail::Sky_program(), d);
+    if (!pipe) return pipe.error();
+    sky_pipeline = *pipe;
+    return {};
+  }
+  void destroy_lighting() {
+    if (sky_pipeline.valid()) (void)device->destroy(sky_pipeline), sky_pipeline = Pipeline{};
+    if (sky_triangle.valid()) (void)device->destroy(sky_triangle), sky_triangle = Buffer{};
+    for (Texture* t : {&env.specular, &env.brdf_lut})
+      if (t->valid()) (void)device->destroy(*t), *t = Texture{};
+    env = {};
+    has_env = false;
+    sun = {};
   }
 
   Result<Pipeline> pipeline(const PipelineKey& key) {
@@ -202,6 +293,15 @@ struct SceneRenderer::State {
     // Shadow casters move back by their slope (and a little more), so a
     // lit surface's own depth does not shadow it.
     if (key.shadow) d.depth.bias = DepthBias{.enable = true, .constant = 4.0f, .slope = 1.5f};
+    d.affine = key.affine;
+    if (key.wire) {
+      // An edge's one-pixel quad reaches half a pixel into the triangles
+      // beside it, whose depth may fall away faster than along the edge:
+      // twice the slope, and a few steps more, keeps it in front of them.
+      d.polygon_mode = PolygonMode::kLine;
+      d.depth = DepthState{.test = true, .write = false, .compare = Compare::kLessEqual};
+      d.depth.bias = DepthBias{.enable = true, .constant = -8.0f, .slope = -2.0f};
+    }
     d.bindings[0] = VertexBinding{.stride = sizeof(SceneVertex)};
     const struct {
       uint32_t offset;
@@ -222,7 +322,7 @@ struct SceneRenderer::State {
     for (uint32_t i = 0; i < std::size(attrs); ++i)
       d.attributes[i] = VertexAttribute{.binding = 0, .format = attrs[i].format, .offset = attrs[i].offset};
     d.attribute_count = uint32_t(std::size(attrs));
-    if (key.blend) d.blend[0] = kBlendAlpha;
+    if (key.blend && !key.wire) d.blend[0] = kBlendAlpha;
     auto p = device->create_pipeline(programs[size_t(key.program)], d);
     if (!p) return p.error();
     pipelines.emplace(key, *p);
@@ -366,7 +466,9 @@ struct SceneRenderer::State {
       bounds_time = when;
     }
     const Vec3f lo = bounds_lo, hi = bounds_hi;
-    const Vec3f c = (lo + hi) * 0.5f;
+    const Vec3f mid = (lo + hi) * 0.5f;
+    const bool targeted = std::isfinite(f.target.x) && std::isfinite(f.target.y) && std::isfinite(f.target.z);
+    const Vec3f c = targeted ? f.target : mid;
     float r = length(hi - lo) * 0.5f;
     if (!(r > 1e-6f)) r = 1.0f;
     const float fovy = radians(45.0f);
@@ -392,8 +494,11 @@ struct SceneRenderer::State {
     camera.center = c;
     camera.distance = d;
     camera.view = look_at(camera.eye, c, Vec3f{0, 1, 0});
-    const float near_z = std::max(d - r * 1.5f, d * 0.002f);
-    const float far_z = d + r * 1.5f;
+    // Near and far around the bounds as seen from the eye (the distance
+    // to their centre is d unless the target moved off it).
+    const float dc = targeted ? length(camera.eye - mid) : d;
+    const float near_z = std::max(dc - r * 1.5f, d * 0.002f);
+    const float far_z = std::max(dc + r * 1.5f, near_z * 2.0f);
     camera.proj = perspective(fovy, aspect, near_z, far_z);
     return {};
   }
@@ -449,6 +554,24 @@ constexpr MapSlot kMapSlots[] = {
     {&Material::bump, detail::kSlotNormal, false, detail::kFlagBumpTexture},
 };
 
+// The options' values that no device call checks.
+Status validate(const RenderOptions& o) {
+  if (o.width == 0 || o.height == 0 || o.width > kMaxRenderTargetSize || o.height > kMaxRenderTargetSize)
+    return error(ErrorCode::kInvalidSize,
+                 "scene image size " + std::to_string(o.width) + "x" + std::to_string(o.height) + " is outside 1..16384");
+  for (const auto& c : o.background)
+    if (!std::isfinite(c)) return error(ErrorCode::kInvalidArgument, "background colour must be finite");
+  for (const auto& c : o.wireframe_color)
+    if (!std::isfinite(c)) return error(ErrorCode::kInvalidArgument, "wireframe colour must be finite");
+  if (!(o.exposure > 0.0f) || !std::isfinite(o.exposure))
+    return error(ErrorCode::kInvalidArgument, "exposure must be finite and above 0");
+  if (!(o.environment_intensity >= 0.0f) || !std::isfinite(o.environment_intensity))
+    return error(ErrorCode::kInvalidArgument, "environment intensity must be finite and at least 0");
+  if (o.shadow_map_size < 16 || o.shadow_map_size > 8192)
+    return error(ErrorCode::kInvalidSize, "shadow map size " + std::to_string(o.shadow_map_size) + " is outside 16..8192");
+  return {};
+}
+
 }  // namespace
 
 Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, const RenderOptions& options) {
@@ -460,45 +583,14 @@ Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, 
   st->programs[size_t(ShaderModel::kGouraud)] = detail::Gouraud_program();
   st->programs[size_t(ShaderModel::kPhong)] = detail::Phong_program();
   st->programs[size_t(ShaderModel::kPbr)] = detail::Pbr_program();
-  if (options.width == 0 || options.height == 0 || options.width > kMaxRenderTargetSize ||
-      options.height > kMaxRenderTargetSize)
-    return error(ErrorCode::kInvalidSize, "scene image size " + std::to_string(options.width) + "x" +
-                                              std::to_string(options.height) + " is outside 1..16384");
   if (model.scenes.empty()) return error(ErrorCode::kInvalidArgument, model.path + ": the file has no scene");
   const int32_t scene = options.scene >= 0 ? options.scene : model.default_scene;
   if (scene < 0 || size_t(scene) >= model.scenes.size())
     return error(ErrorCode::kInvalidArgument, model.path + ": scene " + std::to_string(scene) +
                                                   " asked for, but the file has " + std::to_string(model.scenes.size()));
   st->scene = uint32_t(scene);
-  for (const auto& c : options.background)
-    if (!std::isfinite(c)) return error(ErrorCode::kInvalidArgument, "background colour must be finite");
-  if (!(options.exposure > 0.0f) || !std::isfinite(options.exposure))
-    return error(ErrorCode::kInvalidArgument, "exposure must be finite and above 0");
-  if (!(options.environment_intensity >= 0.0f) || !std::isfinite(options.environment_intensity))
-    return error(ErrorCode::kInvalidArgument, "environment intensity must be finite and at least 0");
-  if (options.shadow_map_size < 16 || options.shadow_map_size > 8192)
-    return error(ErrorCode::kInvalidSize, "shadow map size " + std::to_string(options.shadow_map_size) +
-                                              " is outside 16..8192");
-
-  // The HDR target (resolved when multisampled), and the image.
-  auto color = device.create_texture({.width = options.width, .height = options.height,
-                                      .format = Format::kRGBA16_FLOAT, .samples = options.samples});
-  if (!color) return color.error();
-  st->color = *color;
-  auto depth = device.create_texture(
-      {.width = options.width, .height = options.height, .format = Format::kD32_FLOAT, .samples = options.samples});
-  if (!depth) return depth.error();
-  st->depth = *depth;
-  if (options.samples > 1) {
-    auto resolved =
-        device.create_texture({.width = options.width, .height = options.height, .format = Format::kRGBA16_FLOAT});
-    if (!resolved) return resolved.error();
-    st->resolved = *resolved;
-  }
-  auto final_image =
-      device.create_texture({.width = options.width, .height = options.height, .format = Format::kRGBA8_SRGB});
-  if (!final_image) return final_image.error();
-  st->final_image = *final_image;
+  if (Status s = validate(options); !s) return s.error();
+  if (Status s = st->make_targets(options); !s) return s.error();
   auto tone_mapper = post::ToneMapper::create(device);
   if (!tone_mapper) return tone_mapper.error();
   st->tone_mapper.emplace(std::move(*tone_mapper));
@@ -507,22 +599,7 @@ Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, 
   auto w = texture_from_image(device, white, {.srgb = false, .mipmaps = false});
   if (!w) return w.error();
   st->white = *w;
-
-  auto ds = device.create_sampler(options.override_filter ? options.filter : SamplerDesc{});
-  if (!ds) return ds.error();
-  st->default_sampler = *ds;
-  for (const TextureData& t : model.textures) {
-    SamplerDesc s = t.sampler;
-    if (options.override_filter) {
-      s.mag_filter = options.filter.mag_filter;
-      s.min_filter = options.filter.min_filter;
-      s.mipmap_mode = options.filter.mipmap_mode;
-      s.max_anisotropy = options.filter.max_anisotropy;
-    }
-    auto made = device.create_sampler(s);
-    if (!made) return error(made.error().code, model.path + ": sampler: " + made.error().message);
-    st->samplers.push_back(*made);
-  }
+  if (Status s = st->make_samplers(options); !s) return s.error();
   const SamplerDesc clamp_linear{.address_u = AddressMode::kClampToEdge, .address_v = AddressMode::kClampToEdge};
   auto es = device.create_sampler(clamp_linear);
   if (!es) return es.error();
@@ -541,37 +618,7 @@ Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, 
   auto ss = device.create_sampler(shadow);
   if (!ss) return ss.error();
   st->shadow_sampler = *ss;
-
-  // The environment: the caller's, or the built-in sky and its sun.
-  if (options.environment != nullptr || options.sky) {
-    Result<Environment> sky = Environment{};
-    const Environment* env = options.environment;
-    if (env == nullptr) {
-      sky = prefilter_sky(SkyDesc{});
-      if (!sky) return sky.error();
-      env = &*sky;
-      st->sun = sky_sun(SkyDesc{});
-    }
-    auto up = upload(device, *env);
-    if (!up) return up.error();
-    st->env = *up;
-    st->has_env = true;
-    if (options.environment_background) {
-      // One triangle over the whole view, drawn first, neither testing
-      // nor writing depth.
-      const float corners[6] = {-1, -1, 3, -1, -1, 3};
-      auto tri = device.create_buffer({.data = std::as_bytes(std::span(corners))});
-      if (!tri) return tri.error();
-      st->sky_triangle = *tri;
-      PipelineDesc d{};
-      d.bindings[0] = VertexBinding{.stride = 8};
-      d.attributes[0] = VertexAttribute{.binding = 0, .format = VertexFormat::kFloat32x2, .offset = 0};
-      d.attribute_count = 1;
-      auto pipe = device.create_pipeline(detail::Sky_program(), d);
-      if (!pipe) return pipe.error();
-      st->sky_pipeline = *pipe;
-    }
-  }
+  if (Status s = st->make_lighting(options); !s) return s.error();
 
   // The images the shaders sample, made now (textures cannot be written
   // while a pass is open), in the colour space of their use.
@@ -592,6 +639,52 @@ Result<SceneRenderer> SceneRenderer::create(Device& device, const Model& model, 
   }
   return SceneRenderer(std::move(st));
 }
+
+Status SceneRenderer::configure(const RenderOptions& options) {
+  State& st = *state_;
+  if (Status s = validate(options); !s) return s;
+  const Model& model = *st.model;
+  const int32_t scene = options.scene >= 0 ? options.scene : model.default_scene;
+  if (scene < 0 || size_t(scene) >= model.scenes.size())
+    return error(ErrorCode::kInvalidArgument, model.path + ": scene " + std::to_string(scene) +
+                                                  " asked for, but the file has " + std::to_string(model.scenes.size()));
+  const RenderOptions& old = st.options;
+  const bool targets = options.width != old.width || options.height != old.height || options.samples != old.samples;
+  const auto filter_key = [](const RenderOptions& o) {
+    return std::make_tuple(o.override_filter, o.filter.mag_filter, o.filter.min_filter, o.filter.mipmap_mode,
+                           o.filter.max_anisotropy);
+  };
+  const bool filters = filter_key(options) != filter_key(old);
+  const bool lighting = options.environment != old.environment || options.sky != old.sky ||
+                        options.environment_background != old.environment_background;
+  // Each part is made anew beside the old one, which is destroyed only
+  // once every new part is made: a failure leaves the renderer as it was.
+  State fresh;
+  fresh.device = st.device;
+  fresh.model = st.model;
+  Status made;
+  if (targets) made = fresh.make_targets(options);
+  if (made && filters) made = fresh.make_samplers(options);
+  if (made && lighting) made = fresh.make_lighting(options);
+  if (made) {
+    if (targets) {
+      std::swap(st.color, fresh.color), std::swap(st.depth, fresh.depth);
+      std::swap(st.resolved, fresh.resolved), std::swap(st.final_image, fresh.final_image);
+    }
+    if (filters) std::swap(st.samplers, fresh.samplers), std::swap(st.default_sampler, fresh.default_sampler);
+    if (lighting) {
+      std::swap(st.sky_pipeline, fresh.sky_pipeline), std::swap(st.sky_triangle, fresh.sky_triangle);
+      std::swap(st.env, fresh.env), std::swap(st.has_env, fresh.has_env), std::swap(st.sun, fresh.sun);
+    }
+    if (scene != int32_t(st.scene)) st.bounds_valid = false;
+    st.scene = uint32_t(scene);
+    st.options = options;
+  }
+  // `fresh` now holds whichever parts are not in use and destroys them.
+  return made;
+}
+
+const RenderOptions& SceneRenderer::options() const { return state_->options; }
 
 namespace {
 
@@ -967,7 +1060,7 @@ Status SceneRenderer::render(const FrameOptions& frame) {
       pd.draw.textures[detail::kSlotShadow0 + k] = st.shadow_maps[k].depth;
       pd.draw.samplers[detail::kSlotShadow0 + k] = st.shadow_sampler;
     }
-    auto pipe = st.pipeline({pd.program, prim.topology, pd.cull, pd.mirrored, pd.blend, false});
+    auto pipe = st.pipeline({pd.program, prim.topology, pd.cull, pd.mirrored, pd.blend, false, st.options.affine});
     if (!pipe) {
       failed = pipe.error();
       break;
@@ -988,6 +1081,28 @@ Status SceneRenderer::render(const FrameOptions& frame) {
     if ((prim.topology == Topology::kTriangleStrip || prim.topology == Topology::kTriangleFan) && gp.count >= 3)
       st.triangles += gp.count - 2;
   }
+  // The wireframe: each triangle primitive again, its edges in one
+  // unlit colour, posed and culled as it was drawn.
+  for (size_t d = 0; d < draws.size() && failed && st.options.wireframe; ++d) {
+    const PreparedDraw& pd = draws[d];
+    const DrawItem& item = items[pd.item];
+    const Primitive& prim = model.meshes[item.mesh].primitives[item.primitive];
+    if (prim.topology < Topology::kTriangleList) continue;
+    SceneUniforms u = pd.u;
+    u.flags = (u.flags & (detail::kFlagSkinned | detail::kFlagSkinned8)) | detail::kFlagUnlit | detail::kFlagOpaque |
+              detail::kFlagConstantColor;
+    const auto& c = st.options.wireframe_color;
+    u.base_color_factor = {c[0], c[1], c[2], 1.0f};
+    auto pipe = st.pipeline({ShaderModel::kPbr, prim.topology, pd.cull, pd.mirrored, false, false,
+                             st.options.affine, true});
+    if (!pipe) {
+      failed = pipe.error();
+      break;
+    }
+    DrawDesc draw = pd.draw;
+    draw.uniforms = as_bytes(u);
+    failed = device.draw(*pipe, draw);
+  }
   Status ended = device.end_pass();
   if (!failed) return failed;
   if (!ended) return ended;
@@ -1000,6 +1115,28 @@ Status SceneRenderer::render(const FrameOptions& frame) {
 }
 
 Result<Image> SceneRenderer::image() const { return state_->device->read_image(state_->final_image); }
+
+Status SceneRenderer::read_image(Image* out) const {
+  const State& st = *state_;
+  out->width = st.options.width;
+  out->height = st.options.height;
+  out->channels = 4;
+  out->pixels.resize(size_t(out->width) * out->height * 4);
+  return st.device->read_texture(st.final_image, std::as_writable_bytes(std::span(out->pixels)));
+}
+
+Result<CameraState> SceneRenderer::frame_camera(const FrameOptions& frame) {
+  State& st = *state_;
+  Pose pose = rest_pose(*st.model);
+  if (frame.animation >= 0 && size_t(frame.animation) < st.model->animations.size())
+    animate(*st.model, uint32_t(frame.animation), frame.time, &pose);
+  const CameraState last = st.camera;
+  const Status s = st.set_camera(frame, pose);
+  const CameraState made = st.camera;
+  st.camera = last;
+  if (!s) return s.error();
+  return made;
+}
 
 Result<std::vector<float>> SceneRenderer::linear() const {
   const State& st = *state_;

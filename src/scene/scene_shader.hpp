@@ -74,6 +74,7 @@ inline constexpr uint32_t kFlagMask = 1u << 13;          // discarded below alph
 inline constexpr uint32_t kFlagEnvironment = 1u << 14;   // image-based light from slots 7 and 8
 inline constexpr uint32_t kFlagDepthOnly = 1u << 15;     // a shadow-map pass: only MASK's discard
 inline constexpr uint32_t kFlagSpecularFromMetal = 1u << 16;  // Blinn-Phong's ks from base and metallic
+inline constexpr uint32_t kFlagConstantColor = 1u << 17;  // vertex colours ignored: the wireframe's one colour
 
 // A punctual light (KHR_lights_punctual), in world space.
 struct SceneLight {

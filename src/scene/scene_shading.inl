@@ -140,7 +140,7 @@ Vec4<D> surface_vertex(const SceneAttributes<D>& in, const SceneUniforms& u, Sur
   out.tangent = w.tangent;
   out.uv0 = in.uv0;
   out.uv1 = in.uv1;
-  out.color = in.color;
+  out.color = (u.flags & kFlagConstantColor) != 0 ? Vec4<D>(Float<D>(1.0f)) : in.color;
   return u.view_proj * Vec4<D>(w.pos, 1.0f);
 }
 
