@@ -225,3 +225,15 @@ if(X11_FOUND AND X11_XTest_FOUND)
   set_tests_properties(x11_drive_selftest PROPERTIES LABELS window RUN_SERIAL TRUE TIMEOUT 60
                        SKIP_RETURN_CODE 77)
 endif()
+
+# --wireframe, --affine and --target on the command line (the viewer's
+# screenshots print them), and a bad --target.
+if(TARGET tessera_cli)
+  add_test(NAME cli_render_wireframe_affine COMMAND tessera_cli render ${assets}/BoxTextured/glTF-Binary/BoxTextured.glb
+           --size 64x48 --threads 2 --wireframe --affine --orbit 30,20 --target 0.1,0,0
+           -o ${CMAKE_CURRENT_BINARY_DIR}/cli_box_wire.png)
+  set_tests_properties(cli_render_wireframe_affine PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*cli_box_wire.png")
+  add_test(NAME cli_render_bad_target COMMAND ${fails} "--target takes X,Y,Z" $<TARGET_FILE:tessera_cli> render
+           ${assets}/Box/glTF/Box.gltf --target 1,2)
+  set_tests_properties(cli_render_wireframe_affine cli_render_bad_target PROPERTIES LABELS "unit;badinput")
+endif()

@@ -8,6 +8,6 @@ target_include_directories(tessera_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${PROJECT_SOURCE_DIR}/bench/reference)
 target_link_libraries(tessera_scenes PUBLIC tessera PRIVATE tessera_image_flags tessera_warnings)
 
-add_executable(tessera_cli main.cpp scene_commands.cpp)
+add_executable(tessera_cli main.cpp scene_commands.cpp scene_setup.cpp)
 set_target_properties(tessera_cli PROPERTIES OUTPUT_NAME tessera)
 target_link_libraries(tessera_cli PRIVATE tessera_scenes tessera_scene_render tessera_scene tessera tessera_present tessera_warnings)
