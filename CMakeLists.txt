@@ -16,6 +16,7 @@ option(TESSERA_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(TESSERA_BUILD_APPS "Build the tessera command" ON)
 option(TESSERA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TESSERA_REDUCED_TARGETS "Compile only the baseline SIMD target (faster sanitizer builds)" OFF)
+option(TESSERA_BUILD_VIEWER "Build the window library and `tessera view` (needs SDL2)" ON)
 
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)

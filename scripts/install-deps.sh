@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs from Debian 12 (bookworm) packages everything Tessera needs to build
 # and test: compiler, CMake, Ninja, pkg-config, Highway, libspng,
-# libjpeg-turbo, GoogleTest, GoogleMock, Google Benchmark and git, the XTEST
-# client library, Xvfb and xauth (x11_drive, the window tests), and any
+# libjpeg-turbo, GoogleTest, GoogleMock, Google Benchmark, git, SDL2 (the
+# viewer's window), the XTEST client library, Xvfb and xauth (x11_drive, the
+# window tests), and any
 # further packages named as arguments (install-llvmpipe.sh passes its own).
 # Does nothing when all are installed; uses sudo only when not run as root.
 # Called by render.sh, test.sh, .ci/run and install-llvmpipe.sh.
@@ -12,6 +13,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libhwy-dev libspng-dev libjpeg62-turbo-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtinygltf-dev libtinyobjloader-dev libtinyexr-dev clang-14 libclang-rt-14-dev
+  libsdl2-dev
   libxtst-dev xvfb xauth
   "$@"
 )

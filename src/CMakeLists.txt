@@ -47,6 +47,21 @@ target_include_directories(tessera_present PUBLIC
 target_link_libraries(tessera_present PUBLIC tessera PRIVATE PkgConfig::SPNG PkgConfig::JPEG
   tinyexr::tinyexr tessera_warnings)
 
+# Windows to present frames in (present/window_sdl.cpp, window.hpp): SDL2's
+# video subsystem and the window system's software framebuffer.
+if(TESSERA_BUILD_VIEWER)
+  find_package(SDL2 CONFIG)
+  if(NOT TARGET SDL2::SDL2)
+    message(FATAL_ERROR "The viewer needs SDL2: install libsdl2-dev (scripts/install-deps.sh does), "
+                        "or configure with -DTESSERA_BUILD_VIEWER=OFF")
+  endif()
+  add_library(tessera_window STATIC present/window_sdl.cpp)
+  add_library(tessera::window ALIAS tessera_window)
+  target_include_directories(tessera_window PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+  target_link_libraries(tessera_window PUBLIC tessera_present PRIVATE SDL2::SDL2 tessera_warnings)
+endif()
+
 # Scenes from files (ARCHITECTURE.md's src/scene): glTF 2.0 through
 # Debian's tinygltf, OBJ through tinyobjloader, animation and posing. On top
 # of the pipeline and the present library; the renderer of a loaded scene

@@ -128,6 +128,16 @@ if(TARGET shading_test)
   target_link_libraries(shading_test PRIVATE tessera_scene_render)
 endif()
 
+# The viewer's keys and mouse without a window (apps/tessera/
+# viewer_controls.hpp): the orbit camera against SceneRenderer's framing,
+# the live settings, the render line a screenshot prints, the overlay.
+if(TARGET tessera_viewer_controls)
+  tessera_test(viewer_controls_test unit viewer_controls_test.cpp)
+  if(TARGET viewer_controls_test)
+    target_link_libraries(viewer_controls_test PRIVATE tessera_viewer_controls)
+  endif()
+endif()
+
 # The installed package used from another project (tests/consumer).
 add_test(NAME consumer_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
@@ -236,4 +246,33 @@ if(TARGET tessera_cli)
   add_test(NAME cli_render_bad_target COMMAND ${fails} "--target takes X,Y,Z" $<TARGET_FILE:tessera_cli> render
            ${assets}/Box/glTF/Box.gltf --target 1,2)
   set_tests_properties(cli_render_wireframe_affine cli_render_bad_target PROPERTIES LABELS "unit;badinput")
+endif()
+
+# The viewer (apps/tessera/view_command.cpp). Without a display it says so
+# in one line and exits non-zero; its options fail as render's do. In a
+# window under Xvfb (viewer_window_test.sh, label window, serial: one X
+# server at a time): keys, a drag and the wheel move the camera and switch
+# settings, screenshots equal `tessera render` with the line they print,
+# and the captured window shows that picture. png_diff compares PNGs there.
+if(TARGET tessera_cli AND TESSERA_BUILD_VIEWER)
+  add_test(NAME cli_view_no_display COMMAND env -u DISPLAY -u WAYLAND_DISPLAY -u SDL_VIDEODRIVER
+           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_expect_fail.sh "^tessera: no display to open a window on"
+           $<TARGET_FILE:tessera_cli> view ${assets}/Box/glTF-Binary/Box.glb --size 64x48)
+  add_test(NAME cli_view_bad_option COMMAND ${fails} "unknown option '--nope' for view" $<TARGET_FILE:tessera_cli>
+           view --nope)
+  add_test(NAME cli_view_missing_file COMMAND ${fails} "^tessera: .*no_such_model.glb" $<TARGET_FILE:tessera_cli>
+           view ${CMAKE_CURRENT_BINARY_DIR}/no_such_model.glb)
+  add_test(NAME cli_view_bad_size COMMAND ${fails} "--size takes WxH" $<TARGET_FILE:tessera_cli> view --size 0x5)
+  set_tests_properties(cli_view_no_display cli_view_bad_option cli_view_missing_file cli_view_bad_size
+                       PROPERTIES LABELS "unit;badinput")
+  if(TARGET x11_drive)
+    add_executable(png_diff support/png_diff.cpp)
+    target_link_libraries(png_diff PRIVATE tessera_present tessera_warnings)
+    add_test(NAME viewer_window_test
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer_window_test.sh $<TARGET_FILE:tessera_cli>
+                     $<TARGET_FILE:x11_drive> $<TARGET_FILE:png_diff> ${CMAKE_CURRENT_BINARY_DIR}/viewer_window_work
+                     ${assets})
+    set_tests_properties(viewer_window_test PROPERTIES LABELS window RUN_SERIAL TRUE TIMEOUT 300
+                         SKIP_RETURN_CODE 77)
+  endif()
 endif()

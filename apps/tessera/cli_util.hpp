@@ -54,5 +54,7 @@ inline bool parse_simd(const std::string& v, SimdTarget* out) {
 // argv holds the options after the file name.
 int render_file(const std::string& path, int argc, char** argv);
 int info_file(const std::string& path);
+// `tessera view [FILE] ...` (view_command.cpp); path empty: the built-in scene.
+int view_file(const std::string& path, int argc, char** argv);
 
 }  // namespace tessera::app

@@ -1,5 +1,5 @@
-// The tessera command. `tessera render` draws the built-in scene into a PNG;
-// later stages add bench, view and scene files as subcommands here.
+// The tessera command: render (a scene file or the built-in scene to PNG),
+// view (the same in a window), bench and info, each a subcommand here.
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -24,6 +24,7 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  render    render a glTF or OBJ file, or the built-in scene, to PNG\n"
+    "  view      show a glTF or OBJ file, or the built-in scene, in a window\n"
     "  bench     time the reference benchmark scenes (fill rate, triangle rate)\n"
     "  info      what a glTF or OBJ file holds, or the SIMD targets here\n"
     "\n"
@@ -403,5 +404,13 @@ int main(int argc, char** argv) {
   if (cmd == "render") return cmd_render(argc - 2, argv + 2);
   if (cmd == "info") return cmd_info(argc - 2, argv + 2);
   if (cmd == "bench") return cmd_bench(argc - 2, argv + 2);
+  if (cmd == "view") {
+#if TESSERA_HAS_VIEWER
+    if (argc > 2 && argv[2][0] != '-') return tessera::app::view_file(argv[2], argc - 3, argv + 3);
+    return tessera::app::view_file("", argc - 2, argv + 2);
+#else
+    fail("this tessera was built without the viewer (SDL2 was not found, or TESSERA_BUILD_VIEWER=OFF)");
+#endif
+  }
   fail("unknown command '" + cmd + "' (see 'tessera --help')");
 }

@@ -41,6 +41,7 @@ constexpr const char* kUsage =
     "       x11_drive scroll [--delay MS] TITLE UP|DOWN N\n"
     "       x11_drive capture TITLE OUT.png\n"
     "       x11_drive close TITLE\n"
+    "       x11_drive resize TITLE WxH\n"
     "       x11_drive selftest [--title T] [--size WxH] [--depth 16|24|32] [--visual truecolor|directcolor]\n"
     "                          [--wm-delete yes|no] [--timeout S]\n"
     "       x11_drive check-pattern IMAGE.png WxH\n"
@@ -612,6 +613,26 @@ int run_close(int argc, char** argv) {
   return 0;
 }
 
+// ---- resize ------------------------------------------------------------
+
+// As a user dragging the window's corner would: without a window manager
+// the request takes effect at once, and the client sees a ConfigureNotify.
+int run_resize(int argc, char** argv) {
+  if (argc != 4) return fail("resize takes TITLE WxH");
+  const auto size = parse_size(argv[3]);
+  if (!size) return fail("resize takes WxH, not '" + std::string(argv[3]) + "'");
+  Connection x(open_display());
+  if (!x.display) return fail("cannot open display " + display_name());
+  auto target = find_window(x.display, argv[2]);
+  if (!target) return fail(not_found(argv[2]));
+  g_x_error = 0;
+  XResizeWindow(x.display, target->id, unsigned(size->first), unsigned(size->second));
+  XSync(x.display, False);
+  if (g_x_error) return fail("cannot resize window " + hex_id(target->id));
+  std::printf("%s %dx%d\n", hex_id(target->id).c_str(), size->first, size->second);
+  return 0;
+}
+
 // ---- selftest ----------------------------------------------------------
 
 // The self-test window's pattern: red ramps left to right and green top to
@@ -874,6 +895,7 @@ int main(int argc, char** argv) {
   if (command == "scroll") return run_scroll(argc, argv);
   if (command == "capture") return run_capture(argc, argv);
   if (command == "close") return run_close(argc, argv);
+  if (command == "resize") return run_resize(argc, argv);
   if (command == "selftest") return run_selftest(argc, argv);
   if (command == "check-pattern") return run_check_pattern(argc, argv);
   if (command == "--help" || command == "-h") {
