@@ -48,18 +48,33 @@ wait_for_line() {
 render_args() { grep '^wrote ' view.log | sed -n "${1}p" | sed 's/.*the same frame: tessera render //'; }
 # field OPTION ARGS: the value after OPTION.
 field() { sed -n "s/.*$1 \([^ ]*\).*/\1/p" <<<"$2"; }
+# wait_showing: until the viewer says it shows its first frame (60 s):
+# only then is it reading its events.
+wait_showing() {
+  for _ in $(seq 600); do
+    grep -q '^showing ' view.log 2>/dev/null && return 0
+    kill -0 "$viewer_pid" 2>/dev/null || fail "the viewer exited early"
+    sleep 0.1
+  done
+  fail "no frame shown within 60 s"
+}
+# wait_exit HOW: until the viewer has exited (20 s), with status 0.
+wait_exit() {
+  for _ in $(seq 200); do
+    kill -0 "$viewer_pid" 2>/dev/null || break
+    sleep 0.1
+  done
+  kill -0 "$viewer_pid" 2>/dev/null && fail "$1 did not end the viewer within 20 s"
+  wait "$viewer_pid"
+  local status=$?
+  viewer_pid=
+  [[ $status -eq 0 ]] || fail "the viewer exited with status $status after $1"
+}
 
 "$tessera" view --size 320x240 --threads 2 --screenshot "$work/shot_#.png" >view.log 2>view.err &
 viewer_pid=$!
 "$drive" wait "$title" 60 || fail "no window appeared"
-# Input only once the viewer is reading its events: it says so with the
-# first frame it shows.
-for _ in $(seq 600); do
-  grep -q '^showing ' view.log 2>/dev/null && break
-  kill -0 "$viewer_pid" 2>/dev/null || fail "the viewer exited early"
-  sleep 0.1
-done
-grep -q '^showing ' view.log || fail "no frame shown within 60 s"
+wait_showing
 
 # 1: as it opened, overlay on.
 "$drive" key "$title" p || fail "could not send keys"
@@ -128,15 +143,7 @@ echo "screenshot 3: tessera render $third"
 "$png_diff" render_3.png shot_3.png || fail "screenshot 3 is not what tessera render draws"
 
 "$drive" key "$title" q || fail "could not send q"
-for _ in $(seq 200); do
-  kill -0 "$viewer_pid" 2>/dev/null || break
-  sleep 0.1
-done
-kill -0 "$viewer_pid" 2>/dev/null && fail "Q did not close the viewer within 20 s"
-wait "$viewer_pid"
-status=$?
-viewer_pid=
-[[ $status -eq 0 ]] || fail "the viewer exited with status $status"
+wait_exit Q
 
 # An animated file plays: the window changes from one moment to the next,
 # until space pauses it; a screenshot of the paused frame names its time.
@@ -146,11 +153,7 @@ viewer_pid=
 viewer_pid=$!
 title="AnimatedCube"
 "$drive" wait "$title" 60 >/dev/null || fail "no window appeared for the animation"
-for _ in $(seq 600); do
-  grep -q '^showing ' view.log 2>/dev/null && break
-  sleep 0.1
-done
-grep -q '^showing ' view.log || fail "no frame of the animation shown within 60 s"
+wait_showing
 # changes A B: whether two captures 0.7 s apart differ.
 moving() {
   "$drive" capture "$title" "$1.png" >/dev/null || fail "could not capture the window"
@@ -173,13 +176,5 @@ echo "animation: tessera render $anim"
 "$png_diff" render_anim.png paused_b.png --max-diff 1 --max-share 0.001 >/dev/null ||
   fail "the window does not show the paused frame"
 "$drive" close "$title" >/dev/null || fail "could not close the window"
-for _ in $(seq 200); do
-  kill -0 "$viewer_pid" 2>/dev/null || break
-  sleep 0.1
-done
-kill -0 "$viewer_pid" 2>/dev/null && fail "closing the window did not end the viewer within 20 s"
-wait "$viewer_pid"
-status=$?
-viewer_pid=
-[[ $status -eq 0 ]] || fail "the viewer exited with status $status after its window closed"
+wait_exit "closing the window"
 echo "viewer window test: all checks passed"

@@ -10,8 +10,17 @@ HWY_BEFORE_NAMESPACE();
 namespace tessera::app::HWY_NAMESPACE {
 using namespace tessera::HWY_NAMESPACE;
 
+// The fragment kernels each shader compiles (ShaderFeatures::color_tiles,
+// depth_tiles): the layouts its users draw into. The benchmark scenes use
+// RGBA8 over D32F or no depth; the texture tests also draw VertexColor and
+// TexturedColor into float targets and over stencil formats.
+constexpr ShaderFeatures kTestedFeatures{.color_tiles = kColorTiles8Bit | kColorTilesFloat};
+constexpr ShaderFeatures kBenchFeatures{.color_tiles = kColorTiles8Bit,
+                                        .depth_tiles = kDepthTilesNone | kDepthTilesD32F};
+
 struct VertexColor {
   using Uniforms = BenchUniforms;
+  static constexpr ShaderFeatures kFeatures = kTestedFeatures;
   template <class D>
   struct Attributes {
     Vec3<D> pos;
@@ -36,6 +45,7 @@ struct VertexColor {
 
 struct TexturedColor {
   using Uniforms = BenchUniforms;
+  static constexpr ShaderFeatures kFeatures = kTestedFeatures;
   template <class D>
   struct Attributes {
     Vec3<D> pos;
@@ -65,6 +75,7 @@ struct TexturedColor {
 // defines it (no vertex colour to interpolate or multiply by).
 struct Textured {
   using Uniforms = BenchUniforms;
+  static constexpr ShaderFeatures kFeatures = kBenchFeatures;
   template <class D>
   struct Attributes {
     Vec3<D> pos;

@@ -13,6 +13,10 @@ using namespace tessera::HWY_NAMESPACE;
 
 struct Lit {
   using Uniforms = LitUniforms;
+  // The classic scene's targets: 8-bit or float colour (never R8) over
+  // D32F; only those kernels are compiled.
+  static constexpr ShaderFeatures kFeatures{.color_tiles = kColorTiles8Bit | kColorTilesFloat,
+                                            .depth_tiles = kDepthTilesD32F};
   template <class D>
   struct Attributes {
     Vec3<D> pos;

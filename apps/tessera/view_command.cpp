@@ -135,13 +135,20 @@ void render_loop(Shared& sh, const ViewContext& ctx) {
   for (;;) {
     std::unique_lock lock(sh.mutex);
     if (sh.quit) return;
-    const ViewerControls controls = sh.controls;
+    ViewerControls controls = sh.controls;
     const uint64_t screenshots_asked = sh.screenshots_asked;
     lock.unlock();
-    const ViewerSettings& settings = controls.settings();
+    ViewerSettings settings = controls.settings();
     if (settings != applied) {
-      if (Status s = renderer.configure(controls.render_options(ctx.base_options)); !s)
+      if (Status s = renderer.configure(controls.render_options(ctx.base_options)); !s) {
+        // Refused (too many samples for the memory, say): the controls go
+        // back to what is drawn, so the overlay and screenshots say true.
         info.message = "cannot apply that: " + s.error().message;
+        std::lock_guard refused(sh.mutex);
+        sh.controls.set_settings(applied);
+        controls = sh.controls;
+        settings = applied;
+      }
       applied = settings;
     }
     const Clock::time_point now = Clock::now();

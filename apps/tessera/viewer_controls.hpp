@@ -80,6 +80,8 @@ class ViewerControls {
   // Multiplies the distance by kZoomStep per step (negative: away).
   void zoom(float steps);
   void reset();
+  // Puts the settings back, as after options the renderer refused.
+  void set_settings(const ViewerSettings& settings) { settings_ = settings; }
 
   // The settings' options for the renderer: filter, shading, samples,
   // wireframe, affine and the size over `base` (the command line's).
