@@ -18,7 +18,6 @@ template <class T>
 using SmoothOf = T;
 using ClipColor = ColorShader<SmoothOf>;
 using FlatColor = ColorShader<Flat>;
-using NoPerspColor = ColorShader<NoPerspective>;
 
 struct Probe {
   using Uniforms = TestUniforms;
@@ -65,7 +64,13 @@ struct PassColor {
   }
 };
 
+// The narrowly used shaders compile only the tile layouts their tests draw
+// into (ShaderFeatures::color_tiles, depth_tiles): the kernels of the test
+// shaders are most of the suite's build.
 struct Derivs : PassColor {
+  static constexpr ShaderFeatures kFeatures{.one_kernel_per_layout = true,
+                                            .color_tiles = kColorTiles8Bit | kColorTilesFloat,
+                                            .depth_tiles = kDepthTilesNone | kDepthTilesD32F};
   template <class D>
   static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
     FragmentOut<D> out;
@@ -76,7 +81,8 @@ struct Derivs : PassColor {
 };
 
 struct Discard : PassColor {
-  static constexpr ShaderFeatures kFeatures{.discards = true, .one_kernel_per_layout = true};
+  static constexpr ShaderFeatures kFeatures{
+      .discards = true, .one_kernel_per_layout = true, .color_tiles = kColorTiles8Bit | kColorTilesFloat};
   template <class D>
   static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms& u) {
     FragmentOut<D> out;
@@ -87,7 +93,8 @@ struct Discard : PassColor {
 };
 
 struct DepthOut : PassColor {
-  static constexpr ShaderFeatures kFeatures{.writes_depth = true, .one_kernel_per_layout = true};
+  static constexpr ShaderFeatures kFeatures{
+      .writes_depth = true, .one_kernel_per_layout = true, .color_tiles = kColorTiles8Bit | kColorTilesFloat};
   template <class D>
   static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
     FragmentOut<D> out;
@@ -98,7 +105,10 @@ struct DepthOut : PassColor {
 };
 
 struct SampleMask : PassColor {
-  static constexpr ShaderFeatures kFeatures{.writes_sample_mask = true, .one_kernel_per_layout = true};
+  static constexpr ShaderFeatures kFeatures{.writes_sample_mask = true,
+                                            .one_kernel_per_layout = true,
+                                            .color_tiles = kColorTiles8Bit | kColorTilesFloat,
+                                            .depth_tiles = kDepthTilesNone | kDepthTilesD32F};
   template <class D>
   static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms& u) {
     FragmentOut<D> out;
@@ -115,7 +125,6 @@ HWY_AFTER_NAMESPACE();
 
 TESSERA_REGISTER_SHADER(tessera::test, ClipColor)
 TESSERA_REGISTER_SHADER(tessera::test, FlatColor)
-TESSERA_REGISTER_SHADER(tessera::test, NoPerspColor)
 TESSERA_REGISTER_SHADER(tessera::test, Probe)
 TESSERA_REGISTER_SHADER(tessera::test, Derivs)
 TESSERA_REGISTER_SHADER(tessera::test, Discard)

@@ -16,9 +16,8 @@ struct TestUniforms {
 
 // Attributes {Vec4 pos, Vec4 color}; smooth colour out.
 Program ClipColor_program();
-// The same with the colour Flat (provoking vertex) or NoPerspective.
+// The same with the colour Flat (provoking vertex).
 Program FlatColor_program();
-Program NoPerspColor_program();
 // Attributes {Vec4 pos, Vec4 value}; three outputs: value smooth,
 // no-perspective and flat (for RGBA32F targets).
 Program Probe_program();

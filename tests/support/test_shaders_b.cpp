@@ -13,8 +13,11 @@ using namespace tessera::HWY_NAMESPACE;
 
 #include "support/test_shader_parts.inl"
 
+// The narrowly used shaders compile only the tile layouts their tests draw
+// into (ShaderFeatures::color_tiles, depth_tiles): the kernels of the test
+// shaders are most of the suite's build. Instanced: RGBA8 targets.
 struct Instanced {
-  static constexpr ShaderFeatures kFeatures{.one_kernel_per_layout = true};
+  static constexpr ShaderFeatures kFeatures{.one_kernel_per_layout = true, .color_tiles = kColorTiles8Bit};
   using Uniforms = TestUniforms;
   template <class D>
   struct Attributes {
@@ -40,7 +43,11 @@ struct Instanced {
 };
 
 struct Funcs : ColorShader<NoPerspective> {
-  static constexpr ShaderFeatures kFeatures{.color_outputs = 3, .one_kernel_per_layout = true};
+  // Drawn by shader_test only, into float targets.
+  static constexpr ShaderFeatures kFeatures{.color_outputs = 3,
+                                            .one_kernel_per_layout = true,
+                                            .color_tiles = kColorTiles8Bit | kColorTilesFloat,
+                                            .depth_tiles = kDepthTilesNone | kDepthTilesD32F};
   template <class D>
   static FragmentOut<D, 3> fragment(const FragmentIn<D>&, const Varyings<D>& in, const Uniforms&) {
     FragmentOut<D, 3> out;
@@ -109,10 +116,14 @@ struct DualColor {
   }
 };
 
-// Multisampling probes.
+// Multisampling probes, read back from float targets (and CentroidProbe
+// from 8-bit ones over depth too).
 struct CentroidProbe {
   using Uniforms = TestUniforms;
-  static constexpr ShaderFeatures kFeatures{.color_outputs = 2, .one_kernel_per_layout = true};
+  static constexpr ShaderFeatures kFeatures{.color_outputs = 2,
+                                            .one_kernel_per_layout = true,
+                                            .color_tiles = kColorTiles8Bit | kColorTilesFloat,
+                                            .depth_tiles = kDepthTilesNone | kDepthTilesD32F};
   template <class D>
   using Attributes = PosColor<D>;
   template <class D>
@@ -136,6 +147,9 @@ struct CentroidProbe {
 };
 
 struct FragCoord : Solid {
+  static constexpr ShaderFeatures kFeatures{.one_kernel_per_layout = true,
+                                            .color_tiles = kColorTilesFloat,
+                                            .depth_tiles = kDepthTilesNone | kDepthTilesD32F};
   template <class D>
   static FragmentOut<D> fragment(const FragmentIn<D>& frag, const Varyings<D>&, const Uniforms&) {
     FragmentOut<D> out;
@@ -145,7 +159,8 @@ struct FragCoord : Solid {
 };
 
 struct SampleBits : Solid {
-  static constexpr ShaderFeatures kFeatures{.writes_sample_mask = true, .one_kernel_per_layout = true};
+  static constexpr ShaderFeatures kFeatures{
+      .writes_sample_mask = true, .one_kernel_per_layout = true, .color_tiles = kColorTiles8Bit | kColorTilesFloat};
   template <class D>
   static FragmentOut<D> fragment(const FragmentIn<D>&, const Varyings<D>&, const Uniforms& u) {
     FragmentOut<D> out;
