@@ -8,7 +8,8 @@
 # input made, that `tessera render` with that line draws the screenshot's
 # very bytes (the overlay aside in the first), that the window shows that
 # picture (captured through X, within one step of 8-bit rounding on 0.1 %
-# of pixels), that a resized window gets frames of its size, and that Q
+# of pixels), that a resized window gets frames of its size and that MSAA,
+# shading and affine texturing switch live, and that Q
 # closes the viewer with status 0. Then an animated file: it plays, space
 # pauses it, and the paused frame's screenshot line draws it again; closing
 # the window ends the viewer with status 0. Skips (77) where
@@ -131,13 +132,16 @@ done
 [[ -n "$shown" ]] || fail "the window never showed what tessera render draws: $("$png_diff" window.png render_2.png)"
 echo "window: $("$png_diff" window.png render_2.png)"
 
-# 3: the window resized, as by its corner: the frame follows it.
+# 3: the window resized, as by its corner: the frame follows it; M (2x
+# MSAA), S (flat shading) and A (affine texturing) switch live.
 "$drive" resize "$title" 400x300 >/dev/null || fail "could not resize the window"
-"$drive" key "$title" p || fail "could not send keys"
+"$drive" key "$title" m s a p || fail "could not send keys"
 wait_for_line 3
 third=$(render_args 3)
 echo "screenshot 3: tessera render $third"
 [[ "$(field --size "$third")" == 400x300 ]] || fail "after the resize the frame should be 400x300: $third"
+[[ "$(field --msaa "$third")" == 2 && "$(field --shading "$third")" == flat && " $third " == *" --affine "* ]] ||
+  fail "M, S and A should give 2x MSAA, flat shading and affine texturing: $third"
 # shellcheck disable=SC2086
 "$tessera" render $third --threads 2 -o render_3.png >/dev/null || fail "tessera render $third failed"
 "$png_diff" render_3.png shot_3.png || fail "screenshot 3 is not what tessera render draws"

@@ -31,7 +31,7 @@ namespace tessera::app {
 namespace {
 
 constexpr const char* kViewUsage =
-    "usage: tessera view [FILE] [--size WxH] [--frames N] [--screenshot PATTERN] [--no-overlay]\n"
+    "usage: tessera view [FILE] [--frames N] [--screenshot PATTERN] [--no-overlay]\n"
     "                    [and the render options of tessera render]\n"
     "\n"
     "Shows a glTF 2.0 or OBJ scene (without FILE, the built-in scene) in a window,\n"
@@ -46,9 +46,9 @@ constexpr const char* kViewUsage =
     "F1 the statistics overlay, space pauses the animation; P or F12 writes a\n"
     "screenshot; Q or Escape quits.\n"
     "\n"
+    "The frame follows the window's size as it is resized (--size: its first).\n"
+    "\n"
     "options:\n"
-    "  --size WxH            the window's first size (default: 1280x720); the frame\n"
-    "                        follows the window as it is resized\n"
     "  --frames N            quit after N frames and print the frames per second\n"
     "  --screenshot PATTERN  screenshot files; a run of # becomes the next free number\n"
     "                        (default: tessera_view_####.png)\n"
