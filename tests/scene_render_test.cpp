@@ -91,7 +91,7 @@ INSTANTIATE_TEST_SUITE_P(
                     GoldenCase{"animated_cube_t1", "AnimatedCube/glTF/AnimatedCube.gltf", 0.25f, 20, 25},
                     // OBJ: two groups, a red material and a textured one at 75% opacity (BLEND).
                     GoldenCase{"obj_cube", "../obj/cube.obj", 0.0f, 30, 20}),
-    [](const testing::TestParamInfo<GoldenCase>& info) { return std::string(info.param.golden); });
+    [](const testing::TestParamInfo<GoldenCase>& param_info) { return std::string(param_info.param.golden); });
 
 // The animation moves the picture: the two times of each animated model
 // differ in many pixels, not in a stray one.
