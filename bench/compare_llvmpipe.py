@@ -14,12 +14,14 @@ import math
 import os
 import platform
 import re
+import shlex
 import shutil
 import statistics
 import struct
 import subprocess
 import sys
 import tempfile
+import time
 import zlib
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -357,11 +359,34 @@ def image_checked(scene):
     return is_fill(scene) or scene in IMAGE_CHECKED
 
 
+def git_commit():
+    """The repository's commit, "+changes" when the tree differs from it."""
+    try:
+        head = subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"], stdout=subprocess.PIPE,
+                              stderr=subprocess.DEVNULL, text=True, timeout=30)
+        dirty = subprocess.run(["git", "-C", REPO, "status", "--porcelain", "--untracked-files=no"],
+                               stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, timeout=30)
+    except (OSError, subprocess.TimeoutExpired):
+        return "unknown"
+    if head.returncode != 0:
+        return "unknown"
+    return head.stdout.strip() + (" +changes" if dirty.returncode == 0 and dirty.stdout.strip() else "")
+
+
+def command_line(argv):
+    """The command that reproduces this report, run from the repository top."""
+    return "python3 " + " ".join(shlex.quote(a) for a in [os.path.join("bench", "compare_llvmpipe.py")] + argv)
+
+
 def report(args, renderers, scenes, skipped, results, images):
     md = args.markdown
     heading = (lambda t: print("\n### " + t + "\n")) if md else (lambda t: print("\n" + t))
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     facts = [
+        ("Date", time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime(args.started))),
+        ("Command", ("`%s`" if md else "%s") % command_line(args.argv)),
+        ("Commit", git_commit()),
+        ("Machine", "%s, %s" % (platform.system(), platform.release())),
         ("CPU", "%s (%d logical CPUs)" % (cpu_model(), os.cpu_count() or 0)),
         ("Tessera", "SIMD target %s" % renderers.simd),
         ("llvmpipe", "Mesa %s, %s" % (mesa_version(renderers.gl_version), renderers.gl_renderer or "renderer unknown")),
@@ -427,11 +452,14 @@ def parse_args(argv):
     p.add_argument("--min-seconds", default=None, metavar="S", help="passed on: timed seconds at least")
     p.add_argument("--out", default=None, metavar="DIR",
                    help="keep the images (DIR/<renderer>-<N>t/<scene>.png) and every run (DIR/runs.csv) here")
-    p.add_argument("--markdown", action="store_true", help="print the tables as Markdown")
+    p.add_argument("--markdown", action="store_true",
+                   help="print the report as Markdown: the date, commit, machine and command line, then the tables")
     p.add_argument("--cpus", default=None, metavar="LIST",
                    help="run both renderers on these CPUs only, e.g. 0 or 0,1 or 0-3 (default: any): "
                         "on machines whose CPUs differ in speed, one-thread runs otherwise land on either")
     args = p.parse_args(argv)
+    args.argv = list(argv)
+    args.started = time.time()
     try:
         args.threads = [int(t) for t in args.threads.split(",") if t.strip()]
     except ValueError:
