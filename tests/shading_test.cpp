@@ -1,4 +1,4 @@
-// The shading ladder through SceneRenderer (issue 7), on scenes built in
+// The shading ladder through SceneRenderer, on scenes built in
 // code and on two sample models: Lambert's cosine law on a sphere against a
 // double-precision reference, the highlight that Gouraud shading misses and
 // flat shading's one colour per triangle, a white furnace under a constant

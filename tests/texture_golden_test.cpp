@@ -1,12 +1,12 @@
-// The landscape_* scenes of SCENES.md at 320 x 180 (same camera, 16:9,
-// near 0.1, far 3000): the crate floor to the horizon through each of the
-// four filters. Each image is checked against what its filter must give,
+// The landscape_* benchmark scenes (docs/bench-scenes.md) at 320 x 180
+// (same camera, 16:9, near 0.1, far 3000): the crate floor to the horizon
+// through each of the four filters. Each image is checked against what its filter must give,
 // then against tests/golden/landscape_FILTER.png (max channel difference 1,
 // no pixel over), and all four are scored against a ground truth made by
 // the renderer itself: the floor rendered kSupersample times larger through
-// level 0 bilinear and box-averaged in double, as SCENES.md's
-// gt_landscape.png is defined. Anisotropic filtering must come closest to it
-// far away, where the filters differ most.
+// level 0 bilinear and box-averaged in double, as bench/gt_landscape.png
+// is defined. Anisotropic filtering must come closest to it far away,
+// where the filters differ most.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -32,7 +32,7 @@ namespace {
 constexpr uint32_t kWidth = 320, kHeight = 180;
 // 8 x 8 samples a pixel: the 2560 x 1440 ground truth renders in about
 // 0.3 s in release. Its regular grid aliases against the planks near the
-// horizon: against SCENES.md's gt_landscape.png box-averaged 6 x 6 to this
+// horizon: against bench/gt_landscape.png box-averaged 6 x 6 to this
 // size it is 58 dB near but only 40 dB in the far band, so it understates
 // the best filter's far PSNR (aniso16: 38 dB here, 42.5 dB against the
 // exact one). 16 x 16 costs five times as long and gains 0.2 dB there, so
@@ -44,7 +44,7 @@ constexpr uint32_t kSupersample = 8;
 constexpr Tolerance kGoldenTol{.max_channel_diff = 1, .max_share_over = 0.0};
 
 struct Filtering {
-  const char* scene;  // SCENES.md's name, and the golden's
+  const char* scene;  // the benchmark scene's name, and the golden's
   Filter filter;
   MipmapMode mips;
   float anisotropy;
@@ -68,7 +68,7 @@ struct TexVertex {
 };
 
 // The floor y = 0, x in [-1000, 1000], z in [-2000, 10], uv = (x / 2, z / 2),
-// as SCENES.md's two triangles. It passes behind the camera, so the near
+// as the benchmark's two triangles. It passes behind the camera, so the near
 // plane clips it.
 constexpr std::array<TexVertex, 4> kFloor{{
     {-1000, 0, 10, 1, 1, 1, 1, -500, 5},
@@ -145,7 +145,7 @@ const uint8_t* pixel(const Image& img, uint32_t x, uint32_t y) {
   return img.pixels.data() + (size_t(y) * img.width + x) * img.channels;
 }
 
-// psnr_bands.py's horizon: the PNG row holding the horizon of a camera
+// bench/landscape_bands.py's horizon: the PNG row holding the horizon of a camera
 // pitched 12 degrees down with fovy 60, floor(H/2 (1 - tan 12 / tan 30));
 // 56 of 180 rows. The rows of the band [first, end) it bounds.
 uint32_t horizon_row(uint32_t height) {
@@ -158,7 +158,7 @@ struct Band {
   uint32_t first, end;
 };
 
-// psnr_bands.py's bands: whole, near (the lower half) and far (the horizon
+// bench/landscape_bands.py's bands: whole, near (the lower half) and far (the horizon
 // down to the middle).
 std::array<Band, 3> bands(uint32_t height) {
   return {{{"whole", 0, height}, {"near", height / 2, height}, {"far", horizon_row(height), height / 2}}};
@@ -183,7 +183,7 @@ Truth box_downsample(const Image& big, uint32_t k) {
 }
 
 // 10 log10(255^2 / MSE) over R, G and B of rows [first, end), as
-// psnr_bands.py computes it (against a ground truth kept in double).
+// bench/landscape_bands.py computes it (against a ground truth kept in double).
 double psnr(const Image& img, const Truth& truth, const Band& band) {
   double sse = 0.0;
   for (uint32_t y = band.first; y < band.end; ++y)
@@ -196,7 +196,7 @@ double psnr(const Image& img, const Truth& truth, const Band& band) {
   return sse == 0.0 ? INFINITY : 10.0 * std::log10(255.0 * 255.0 * samples / sse);
 }
 
-// generate_mipmaps gives SCENES.md's chain, level by level, so the
+// generate_mipmaps gives the benchmark's crate chain, level by level, so the
 // trilinear and anisotropic goldens record filtering of the specified
 // texels.
 TEST(TextureGolden, CrateChainIsTheSpecifiedOne) {

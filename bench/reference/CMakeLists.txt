@@ -1,5 +1,5 @@
-# tessera-gl-reference: renders the scenes of SCENES.md through OpenGL on
-# Mesa's llvmpipe (headless EGL), so Tessera's figures and images have a
+# tessera-gl-reference: renders the benchmark scenes (docs/bench-scenes.md)
+# through OpenGL on Mesa's llvmpipe (headless EGL), so Tessera's figures and images have a
 # reference. A standalone project, not part of the main build or ctest:
 #   cmake -S bench/reference -B build/gl-reference -G Ninja -DCMAKE_BUILD_TYPE=Release
 #   cmake --build build/gl-reference

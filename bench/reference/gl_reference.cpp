@@ -1,5 +1,5 @@
-// tessera-gl-reference: renders the benchmark scenes of SCENES.md through
-// OpenGL on Mesa's llvmpipe, headless, and times them by the spec's rules
+// tessera-gl-reference: renders the benchmark scenes (docs/bench-scenes.md)
+// through OpenGL on Mesa's llvmpipe, headless, and times them by their rules
 // (2 warm-up frames, then at least N frames and S seconds; median ms), so
 // Tessera's `bench` figures and images can be compared frame for frame.
 // Options and output match Tessera's; threads come from LP_NUM_THREADS.
@@ -29,7 +29,7 @@ constexpr const char* kUsage =
     "usage: tessera-gl-reference [--scene NAME[,NAME...]] [--frames N] [--min-seconds S]\n"
     "                            [--png-dir DIR] [--csv] [--list]\n"
     "\n"
-    "Renders the reference benchmark scenes (SCENES.md) with OpenGL on Mesa's\n"
+    "Renders the benchmark scenes (docs/bench-scenes.md) with OpenGL on Mesa's\n"
     "llvmpipe through headless EGL and prints the median time per frame.\n"
     "Set the rasterizer threads with LP_NUM_THREADS=N.\n"
     "\n"
@@ -358,7 +358,7 @@ void render_frame(const SceneObjects& obj) {
   glFinish();
 }
 
-// SCENES.md asks for 10 timed frames, but llvmpipe's anisotropic filter
+// The timing rules ask for 10 timed frames, but llvmpipe's anisotropic filter
 // takes about 10 s a frame here, which would make a full run take minutes.
 // Unless --frames is given, a scene stops short of 10 once it has 3 frames
 // (a median that one outlier cannot move) and has run for this long, or

@@ -1,6 +1,6 @@
-// The scenes of SCENES.md as data: each scene's vertices, indices, camera
-// and pipeline state, built on the CPU from the spec's formulas and with no
-// OpenGL in them. gl_reference.cpp turns a SceneDesc into buffers, a program
+// The benchmark scenes (docs/bench-scenes.md) as data: each scene's
+// vertices, indices, camera and pipeline state, built on the CPU from their
+// formulas and with no OpenGL in them. gl_reference.cpp turns a SceneDesc into buffers, a program
 // and state, and times it.
 #pragma once
 
@@ -216,7 +216,7 @@ inline const std::vector<SceneDesc>& scenes() {
        Filter::kBilinear, 1, false, false, false, fill_flat_mesh, identity},
       {"fill_blend", RateUnit::kMpixels, kFillFragments, Shading::kTextureTimesColor, Filter::kBilinear, 1,
        false, true, false, fill_blend_mesh, identity},
-      // Ours, not SCENES.md's: fill_blend with the flat colour c_k instead
+      // Added to the original set: fill_blend with the flat colour c_k instead
       // of the texel times it, so blending is measured before textures exist.
       {"fill_blend_flat", RateUnit::kMpixels, kFillFragments, Shading::kColor, Filter::kNearest, 1, false,
        true, false, fill_blend_mesh, identity},
