@@ -71,7 +71,7 @@ elseif(TARGET determinism_test)
   set_tests_properties(determinism_test PROPERTIES DISABLED TRUE)
 endif()
 # The landscape_* scenes at 320 x 180 against goldens and a supersampled
-# ground truth, with the benchmark's camera and shader and SCENES.md's crate
+# ground truth, with the benchmark's camera and shader and its crate texture
 # (bench/reference/crate.hpp). Labelled golden only: its 2560 x 1440 ground
 # truth is too slow for the sanitizer job, which runs unit and badinput.
 # And textures through the device: draws with the same TexturedColor
@@ -143,6 +143,10 @@ add_test(NAME consumer_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer_work)
 set_tests_properties(consumer_test PROPERTIES LABELS consumer TIMEOUT 900)
+# The README quotes the example the consumer test builds, word for word.
+add_test(NAME readme_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_example_check.sh
+  ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_SOURCE_DIR}/consumer/example.cpp)
+set_tests_properties(readme_example PROPERTIES LABELS unit)
 tessera_test(setup_test unit setup_test.cpp)
 
 # The command line: a render succeeds and writes its PNG; bad options and
