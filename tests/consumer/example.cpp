@@ -1,7 +1,7 @@
 // The README's example, built against the installed package by run.sh:
 // one triangle through the consumer's Gradient shader into a 256 x 256
 // RGBA8 texture, read back and written to a PNG (argv[1], or triangle.png).
-// Everything below the first #include is what README.md quotes;
+// From the first #include to the end, this file is what README.md quotes;
 // tests/readme_example_check.sh fails when the two differ.
 #include <cstdio>
 
