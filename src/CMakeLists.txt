@@ -18,6 +18,7 @@ tessera_stage(bin bin/binner.cpp)
 tessera_stage(raster raster/rasterizer.cpp)
 tessera_stage(output output/tile_buffer.cpp output/tile_store_simd.cpp output/blend.cpp)
 tessera_stage(texture texture/sampler.cpp)
+tessera_stage(blit blit/texel_copy.cpp blit/mipmaps.cpp blit/resolve.cpp blit/accumulate.cpp)
 tessera_stage(device device/device.cpp device/front_end.cpp device/back_end.cpp)
 
 add_library(tessera STATIC
@@ -25,7 +26,7 @@ add_library(tessera STATIC
   $<TARGET_OBJECTS:tessera_assemble> $<TARGET_OBJECTS:tessera_clip>
   $<TARGET_OBJECTS:tessera_setup> $<TARGET_OBJECTS:tessera_bin>
   $<TARGET_OBJECTS:tessera_raster> $<TARGET_OBJECTS:tessera_output>
-  $<TARGET_OBJECTS:tessera_texture>
+  $<TARGET_OBJECTS:tessera_texture> $<TARGET_OBJECTS:tessera_blit>
   $<TARGET_OBJECTS:tessera_device>)
 add_library(tessera::tessera ALIAS tessera)
 target_include_directories(tessera PUBLIC

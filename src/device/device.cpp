@@ -1,5 +1,7 @@
 // Device API: creation, resources, pass and draw recording with the
 // validation that turns bad input into clear errors (device_impl.hpp).
+// Work on texels outside a pass (read, write, mips, resolve, accumulation)
+// is the blitter's (src/blit/blitter.hpp): these check handles and state.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -7,21 +9,20 @@
 #include <string>
 #include <thread>
 
+#include "blit/blitter.hpp"
+#include "core/errors.hpp"
 #include "core/simd_targets.hpp"
 #include "device/device_impl.hpp"
 #include "output/blend.hpp"
 #include "texture/sampler.hpp"
-#include "tessera/math.hpp"
 
 namespace tessera {
 
 using detail::DeviceImpl;
+using detail::invalid;
+using detail::size_text;
 
 namespace {
-
-Error invalid(ErrorCode code, std::string message) { return Error{code, std::move(message)}; }
-
-std::string size_text(uint32_t w, uint32_t h) { return std::to_string(w) + "x" + std::to_string(h); }
 
 // The tile layout a colour format is held in (tile_buffer.hpp converts).
 detail::ColorLayout color_layout_of(Format f) {
@@ -44,78 +45,6 @@ detail::TargetEncoding encoding_of(Format f, bool dither) {
   }
 }
 
-// A colour texel as a shader would read it (linear; channels the format
-// lacks as 0 and alpha 1), and a colour stored as a draw without blending
-// or dither stores it.
-void texel_to_float(Format f, const uint8_t* p, float c[4]) {
-  c[0] = c[1] = c[2] = 0.0f;
-  c[3] = 1.0f;
-  switch (f) {
-    case Format::kR8_UNORM: c[0] = detail::unorm8_to_float(p[0]); break;
-    case Format::kRGBA8_UNORM:
-      for (int k = 0; k < 4; ++k) c[k] = detail::unorm8_to_float(p[k]);
-      break;
-    case Format::kBGRA8_UNORM:
-      for (int k = 0; k < 4; ++k) c[k] = detail::unorm8_to_float(p[k == 3 ? 3 : 2 - k]);
-      break;
-    case Format::kRGBA8_SRGB:
-      for (int k = 0; k < 3; ++k) c[k] = detail::srgb8_to_linear(p[k]);
-      c[3] = detail::unorm8_to_float(p[3]);
-      break;
-    case Format::kRGB565_UNORM: {
-      const uint32_t v = uint32_t(p[0]) | uint32_t(p[1]) << 8;
-      c[0] = float(v >> 11) / 31.0f;
-      c[1] = float((v >> 5) & 63) / 63.0f;
-      c[2] = float(v & 31) / 31.0f;
-      break;
-    }
-    case Format::kRG8_UNORM:
-      c[0] = detail::unorm8_to_float(p[0]);
-      c[1] = detail::unorm8_to_float(p[1]);
-      break;
-    case Format::kRGBA16_FLOAT:
-      for (int k = 0; k < 4; ++k) c[k] = half_to_float(uint16_t(p[2 * k] | p[2 * k + 1] << 8));
-      break;
-    default: std::memcpy(c, p, 16); break;  // RGBA32F
-  }
-}
-void float_to_texel(Format f, const float c[4], uint8_t* p) {
-  switch (f) {
-    case Format::kR8_UNORM: p[0] = detail::float_to_unorm8(c[0]); break;
-    case Format::kRGBA8_UNORM:
-      for (int k = 0; k < 4; ++k) p[k] = detail::float_to_unorm8(c[k]);
-      break;
-    case Format::kBGRA8_UNORM:
-      for (int k = 0; k < 4; ++k) p[k == 3 ? 3 : 2 - k] = detail::float_to_unorm8(c[k]);
-      break;
-    case Format::kRGBA8_SRGB:
-      for (int k = 0; k < 3; ++k) p[k] = detail::linear_to_srgb8(c[k]);
-      p[3] = detail::float_to_unorm8(c[3]);
-      break;
-    case Format::kRGB565_UNORM: {
-      const uint32_t v = uint32_t(detail::quantize_unorm_bits(c[0], 5, 0.5f) >> 3) << 11 |
-                         uint32_t(detail::quantize_unorm_bits(c[1], 6, 0.5f) >> 2) << 5 |
-                         uint32_t(detail::quantize_unorm_bits(c[2], 5, 0.5f) >> 3);
-      p[0] = uint8_t(v), p[1] = uint8_t(v >> 8);
-      break;
-    }
-    case Format::kRG8_UNORM:
-      p[0] = detail::float_to_unorm8(c[0]);
-      p[1] = detail::float_to_unorm8(c[1]);
-      break;
-    case Format::kRGBA16_FLOAT:
-      for (int k = 0; k < 4; ++k) {
-        const uint16_t h = float_to_half(c[k]);
-        p[2 * k] = uint8_t(h), p[2 * k + 1] = uint8_t(h >> 8);
-      }
-      break;
-    default: std::memcpy(p, c, 16); break;  // RGBA32F
-  }
-}
-
-}  // namespace
-
-namespace {
 // Tags handles with the device that made them; only identity, never state
 // that changes what a device computes.
 uint32_t next_device_tag() {
@@ -720,242 +649,37 @@ Status Device::end_pass() {
   return s;
 }
 
-namespace {
-
-// Pixels [first, first + count) of a texture's planes to read_texture's
-// layout and back (depth with stencil interleaved, as types.hpp gives it).
-void read_pixels(const detail::TextureResource& t, size_t first, size_t count, std::byte* out) {
-  const uint8_t* plane = t.plane.data();
-  if (t.desc.format == Format::kD24_UNORM_S8_UINT) {
-    for (size_t i = 0; i < count; ++i) {
-      uint32_t d;
-      std::memcpy(&d, plane + 4 * (first + i), 4);
-      const uint32_t v = (d << 8) | t.stencil[first + i];
-      std::memcpy(out + 4 * i, &v, 4);
-    }
-  } else if (t.desc.format == Format::kD32_FLOAT_S8_UINT) {
-    // Float depth, then the stencil in the low byte of a uint32 (OpenGL's
-    // FLOAT_32_UNSIGNED_INT_24_8_REV): a whole number of bytes per pixel.
-    for (size_t i = 0; i < count; ++i) {
-      const uint32_t v = t.stencil[first + i];
-      std::memcpy(out + 8 * i, plane + 4 * (first + i), 4);
-      std::memcpy(out + 8 * i + 4, &v, 4);
-    }
-  } else {
-    const size_t bpp = bytes_per_pixel(t.desc.format);
-    std::memcpy(out, plane + first * bpp, count * bpp);
-  }
-}
-
-// Fails, writing nothing, where a float depth is outside [0, 1]: depth
-// tests read stored values as they are.
-Status check_depth_values(Format f, const std::byte* data, size_t count, const char* what) {
-  if (f != Format::kD32_FLOAT && f != Format::kD32_FLOAT_S8_UINT) return {};
-  const uint32_t stride = bytes_per_pixel(f);
-  for (size_t i = 0; i < count; ++i) {
-    float v;
-    std::memcpy(&v, data + stride * i, 4);
-    if (!(v >= 0.0f && v <= 1.0f))
-      return invalid(ErrorCode::kInvalidArgument, std::string(what) + ": " + to_string(f) + " depth " +
-                                                      std::to_string(v) + " at pixel " + std::to_string(i) +
-                                                      " is outside [0, 1]");
-  }
-  return {};
-}
-
-void write_pixels(detail::TextureResource& t, size_t first, size_t count, const std::byte* data) {
-  uint8_t* plane = t.plane.data();
-  if (t.desc.format == Format::kD24_UNORM_S8_UINT) {
-    for (size_t i = 0; i < count; ++i) {
-      uint32_t v;
-      std::memcpy(&v, data + 4 * i, 4);
-      const uint32_t depth = v >> 8;
-      std::memcpy(plane + 4 * (first + i), &depth, 4);
-      t.stencil[first + i] = uint8_t(v & 0xFF);
-    }
-  } else if (t.desc.format == Format::kD32_FLOAT_S8_UINT) {
-    for (size_t i = 0; i < count; ++i) {
-      std::memcpy(plane + 4 * (first + i), data + 8 * i, 4);
-      t.stencil[first + i] = uint8_t(data[8 * i + 4]);  // the low byte of the little-endian uint32
-    }
-  } else {
-    // Every bit pattern is a value of the other formats.
-    const size_t bpp = bytes_per_pixel(t.desc.format);
-    std::memcpy(plane + first * bpp, data, count * bpp);
-  }
-}
-
-// The rectangle a region names, checked against its level and layer.
-Status resolve_region(const detail::TextureResource& t, const TextureRegion& r, const char* what, uint32_t* w,
-                      uint32_t* h) {
-  if (t.desc.samples != 1)
-    return invalid(ErrorCode::kInvalidArgument, std::string(what) + ": regions of multisampled textures are not "
-                                                                    "addressable; use the whole-texture call");
-  if (r.level >= t.desc.mip_levels || r.layer >= t.desc.layers)
-    return invalid(ErrorCode::kInvalidArgument, std::string(what) + ": level " + std::to_string(r.level) +
-                                                    " layer " + std::to_string(r.layer) + " of a texture with " +
-                                                    std::to_string(t.desc.mip_levels) + " levels and " +
-                                                    std::to_string(t.desc.layers) + " layers");
-  const uint32_t lw = t.level_width(r.level), lh = t.level_height(r.level);
-  if (r.x >= lw || r.y >= lh)
-    return invalid(ErrorCode::kInvalidSize, std::string(what) + ": origin " + std::to_string(r.x) + "," +
-                                                std::to_string(r.y) + " is outside level " + std::to_string(r.level) +
-                                                " (" + size_text(lw, lh) + ")");
-  *w = r.width == 0 ? lw - r.x : r.width;
-  *h = r.height == 0 ? lh - r.y : r.height;
-  if (*w > lw - r.x || *h > lh - r.y)
-    return invalid(ErrorCode::kInvalidSize, std::string(what) + ": a " + size_text(*w, *h) + " region at " +
-                                                std::to_string(r.x) + "," + std::to_string(r.y) +
-                                                " reaches past level " + std::to_string(r.level) + " (" +
-                                                size_text(lw, lh) + ")");
-  return {};
-}
-
-}  // namespace
-
 Status Device::read_texture(Texture texture, std::span<std::byte> out) const {
   const auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_texture: stale or unknown texture");
-  const size_t pixels = size_t(t->desc.width) * t->desc.height * t->desc.samples;
-  const size_t need = pixels * bytes_per_pixel(t->desc.format);
-  if (out.size() != need)
-    return invalid(ErrorCode::kInvalidSize, "read_texture: needs " + std::to_string(need) + " bytes, got " +
-                                                std::to_string(out.size()));
-  read_pixels(*t, 0, pixels, out.data());
-  return {};
+  return detail::read_texels(*t, out);
 }
 
 Status Device::read_texture(Texture texture, const TextureRegion& region, std::span<std::byte> out) const {
   const auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_texture: stale or unknown texture");
-  uint32_t w = 0, h = 0;
-  if (Status s = resolve_region(*t, region, "read_texture", &w, &h); !s) return s;
-  const size_t bpp = bytes_per_pixel(t->desc.format);
-  const size_t need = size_t(w) * h * bpp;
-  if (out.size() != need)
-    return invalid(ErrorCode::kInvalidSize, "read_texture: a " + size_text(w, h) + " region needs " +
-                                                std::to_string(need) + " bytes, got " + std::to_string(out.size()));
-  const size_t base = t->pixel_offset(region.level, region.layer);
-  const size_t lw = t->level_width(region.level);
-  for (uint32_t y = 0; y < h; ++y)
-    read_pixels(*t, base + (region.y + y) * lw + region.x, w, out.data() + y * w * bpp);
-  return {};
+  return detail::read_texels(*t, region, out);
 }
 
 Status Device::write_texture(Texture texture, std::span<const std::byte> data) {
   if (impl_->pass) return invalid(ErrorCode::kInvalidState, "write_texture: a pass is open");
   auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "write_texture: stale or unknown texture");
-  const size_t pixels = size_t(t->desc.width) * t->desc.height * t->desc.samples;
-  const size_t need = pixels * bytes_per_pixel(t->desc.format);
-  if (data.size() != need)
-    return invalid(ErrorCode::kInvalidSize, "write_texture: needs " + std::to_string(need) + " bytes, got " +
-                                                std::to_string(data.size()));
-  if (Status s = check_depth_values(t->desc.format, data.data(), pixels, "write_texture"); !s) return s;
-  write_pixels(*t, 0, pixels, data.data());
-  return {};
+  return detail::write_texels(*t, data);
 }
 
 Status Device::write_texture(Texture texture, const TextureRegion& region, std::span<const std::byte> data) {
   if (impl_->pass) return invalid(ErrorCode::kInvalidState, "write_texture: a pass is open");
   auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "write_texture: stale or unknown texture");
-  uint32_t w = 0, h = 0;
-  if (Status s = resolve_region(*t, region, "write_texture", &w, &h); !s) return s;
-  const size_t bpp = bytes_per_pixel(t->desc.format);
-  const size_t need = size_t(w) * h * bpp;
-  if (data.size() != need)
-    return invalid(ErrorCode::kInvalidSize, "write_texture: a " + size_text(w, h) + " region needs " +
-                                                std::to_string(need) + " bytes, got " + std::to_string(data.size()));
-  if (Status s = check_depth_values(t->desc.format, data.data(), size_t(w) * h, "write_texture"); !s) return s;
-  const size_t base = t->pixel_offset(region.level, region.layer);
-  const size_t lw = t->level_width(region.level);
-  for (uint32_t y = 0; y < h; ++y)
-    write_pixels(*t, base + (region.y + y) * lw + region.x, w, data.data() + y * w * bpp);
-  return {};
+  return detail::write_texels(*t, region, data);
 }
-
-namespace {
-
-// One axis of a mip step: the source texels of destination texel x and
-// their weights. Halving exactly: 2x and 2x + 1, a half each; from an odd
-// size s = 2n + 1: 2x, 2x + 1, 2x + 2 weighted by how much of each the
-// destination texel's footprint [x s / n, (x + 1) s / n) covers, (n - x) /
-// s, n / s and (x + 1) / s; from size 1: the texel itself.
-struct Taps {
-  int count = 0;
-  uint32_t index[3] = {};
-  float weight[3] = {};
-};
-Taps mip_taps(uint32_t src, uint32_t dst, uint32_t x) {
-  Taps t;
-  if (src == 1) {
-    t.count = 1, t.index[0] = 0, t.weight[0] = 1.0f;
-  } else if (src == 2 * dst) {
-    t.count = 2, t.index[0] = 2 * x, t.index[1] = 2 * x + 1, t.weight[0] = t.weight[1] = 0.5f;
-  } else {
-    const float s = float(src);
-    t.count = 3;
-    t.index[0] = 2 * x, t.index[1] = 2 * x + 1, t.index[2] = 2 * x + 2;
-    t.weight[0] = float(dst - x) / s, t.weight[1] = float(dst) / s, t.weight[2] = float(x + 1) / s;
-  }
-  return t;
-}
-
-}  // namespace
 
 Status Device::generate_mipmaps(Texture texture) {
   if (impl_->pass) return invalid(ErrorCode::kInvalidState, "generate_mipmaps: a pass is open");
   auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "generate_mipmaps: stale or unknown texture");
-  const Format f = t->desc.format;
-  if (!is_color_format(f))
-    return invalid(ErrorCode::kUnsupported, std::string("generate_mipmaps: ") + to_string(f) +
-                                                " is not a colour format (supply depth levels with write_texture)");
-  const uint32_t bpp = bytes_per_pixel(f);
-  // 8-bit UNORM channels, every byte one: a box of whole texels is summed
-  // in integers and rounded half up, as SCENES.md's crate chain is.
-  const bool byte_channels = f == Format::kR8_UNORM || f == Format::kRG8_UNORM || f == Format::kRGBA8_UNORM ||
-                             f == Format::kBGRA8_UNORM;
-  for (uint32_t layer = 0; layer < t->desc.layers; ++layer) {
-    for (uint32_t l = 1; l < t->desc.mip_levels; ++l) {
-      const uint32_t sw = t->level_width(l - 1), sh = t->level_height(l - 1);
-      const uint32_t dw = t->level_width(l), dh = t->level_height(l);
-      const uint8_t* src = t->plane.data() + t->pixel_offset(l - 1, layer) * bpp;
-      uint8_t* dst = t->plane.data() + t->pixel_offset(l, layer) * bpp;
-      for (uint32_t y = 0; y < dh; ++y) {
-        const Taps ty = mip_taps(sh, dh, y);
-        for (uint32_t x = 0; x < dw; ++x) {
-          const Taps tx = mip_taps(sw, dw, x);
-          uint8_t* out = dst + (size_t(y) * dw + x) * bpp;
-          if (byte_channels && tx.count < 3 && ty.count < 3) {
-            const uint32_t n = uint32_t(tx.count * ty.count);
-            for (uint32_t c = 0; c < bpp; ++c) {
-              uint32_t sum = 0;
-              for (int j = 0; j < ty.count; ++j)
-                for (int i = 0; i < tx.count; ++i) sum += src[(size_t(ty.index[j]) * sw + tx.index[i]) * bpp + c];
-              out[c] = uint8_t((sum + n / 2) / n);
-            }
-            continue;
-          }
-          // Otherwise in float, linear for sRGB (texel_to_float decodes),
-          // rows then columns in a fixed order, and stored as a draw stores.
-          float acc[4] = {0, 0, 0, 0};
-          for (int j = 0; j < ty.count; ++j) {
-            float row[4] = {0, 0, 0, 0};
-            for (int i = 0; i < tx.count; ++i) {
-              float c[4];
-              texel_to_float(f, src + (size_t(ty.index[j]) * sw + tx.index[i]) * bpp, c);
-              for (int k = 0; k < 4; ++k) row[k] += c[k] * tx.weight[i];
-            }
-            for (int k = 0; k < 4; ++k) acc[k] += row[k] * ty.weight[j];
-          }
-          float_to_texel(f, acc, out);
-        }
-      }
-    }
-  }
-  return {};
+  return detail::generate_mipmaps(*t);
 }
 
 Status Device::accumulate(AccumOp op, Texture accum, Texture color, float value) {
@@ -966,49 +690,7 @@ Status Device::accumulate(AccumOp op, Texture accum, Texture color, float value)
   auto* a = impl_->textures.get(accum);
   auto* c = impl_->textures.get(color);
   if (a == nullptr || c == nullptr) return invalid(ErrorCode::kInvalidHandle, "accumulate: stale or unknown texture");
-  if (a->desc.samples != 1 || c->desc.samples != 1)
-    return invalid(ErrorCode::kInvalidArgument, "accumulate: multisampled textures must be resolved first");
-  if (a->desc.format != Format::kRGBA32_FLOAT)
-    return invalid(ErrorCode::kInvalidArgument, std::string("accumulate: the accumulation texture is ") +
-                                                    to_string(a->desc.format) + "; it must be RGBA32_FLOAT");
-  if (!is_color_format(c->desc.format))
-    return invalid(ErrorCode::kInvalidArgument,
-                   std::string("accumulate: ") + to_string(c->desc.format) + " is not a colour format");
-  if (a->desc.width != c->desc.width || a->desc.height != c->desc.height)
-    return invalid(ErrorCode::kInvalidSize, "accumulate: the textures differ in size (" +
-                                                size_text(a->desc.width, a->desc.height) + " and " +
-                                                size_text(c->desc.width, c->desc.height) + ")");
-  const size_t pixels = size_t(a->desc.width) * a->desc.height;
-  float* acc = reinterpret_cast<float*>(a->plane.data());
-  uint8_t* bytes = c->plane.data();
-  const Format f = c->desc.format;
-  const uint32_t bpp = bytes_per_pixel(f);
-  for (size_t i = 0; i < pixels; ++i) {
-    float* A = acc + 4 * i;
-    float C[4];
-    texel_to_float(f, bytes + bpp * i, C);
-    switch (op) {
-      case AccumOp::kAccumulate:
-        for (int k = 0; k < 4; ++k) A[k] += value * C[k];
-        break;
-      case AccumOp::kLoad:
-        for (int k = 0; k < 4; ++k) A[k] = value * C[k];
-        break;
-      case AccumOp::kAdd:
-        for (int k = 0; k < 4; ++k) A[k] += value;
-        break;
-      case AccumOp::kMultiply:
-        for (int k = 0; k < 4; ++k) A[k] *= value;
-        break;
-      case AccumOp::kReturn: {
-        float r[4];
-        for (int k = 0; k < 4; ++k) r[k] = value * A[k];
-        float_to_texel(f, r, bytes + bpp * i);
-        break;
-      }
-    }
-  }
-  return {};
+  return detail::accumulate(op, *a, *c, value);
 }
 
 Status Device::resolve(Texture src, Texture dst) {
@@ -1016,84 +698,7 @@ Status Device::resolve(Texture src, Texture dst) {
   const auto* a = impl_->textures.get(src);
   auto* b = impl_->textures.get(dst);
   if (a == nullptr || b == nullptr) return invalid(ErrorCode::kInvalidHandle, "resolve: stale or unknown texture");
-  if (a->desc.format != b->desc.format || a->desc.width != b->desc.width || a->desc.height != b->desc.height)
-    return invalid(ErrorCode::kInvalidArgument, std::string("resolve: the textures differ (") +
-                                                    to_string(a->desc.format) + " " +
-                                                    size_text(a->desc.width, a->desc.height) + " and " +
-                                                    to_string(b->desc.format) + " " +
-                                                    size_text(b->desc.width, b->desc.height) + ")");
-  if (b->desc.samples != 1)
-    return invalid(ErrorCode::kInvalidArgument, "resolve: the destination must have one sample per pixel");
-  const Format f = a->desc.format;
-  if (!is_color_format(f))
-    return invalid(ErrorCode::kUnsupported, std::string("resolve: ") + to_string(f) +
-                                                " textures cannot be resolved (colour formats only)");
-  const uint32_t n = a->desc.samples;
-  const size_t pixels = size_t(a->desc.width) * a->desc.height;
-  const size_t bytes = pixels * bytes_per_pixel(f);
-  const uint8_t* in = a->plane.data();
-  uint8_t* out = b->plane.data();
-  auto u16 = [](const uint8_t* p) { return uint16_t(p[0] | p[1] << 8); };
-  if (f == Format::kRGBA32_FLOAT || f == Format::kRGBA16_FLOAT) {
-    // Floats: the sum in sample order times 1 / samples (RGBA16F: of the
-    // halves widened, rounded back to the nearest half).
-    const bool half = f == Format::kRGBA16_FLOAT;
-    const float scale = 1.0f / float(n);
-    for (size_t i = 0; i < pixels * 4; ++i) {
-      float sum = 0.0f;
-      for (uint32_t s = 0; s < n; ++s) {
-        float v;
-        if (half) {
-          v = half_to_float(u16(in + (s * pixels * 4 + i) * 2));
-        } else {
-          std::memcpy(&v, in + (s * pixels * 4 + i) * 4, 4);
-        }
-        sum += v;
-      }
-      const float mean = sum * scale;
-      if (half) {
-        const uint16_t h = float_to_half(mean);
-        out[2 * i] = uint8_t(h), out[2 * i + 1] = uint8_t(h >> 8);
-      } else {
-        std::memcpy(out + 4 * i, &mean, 4);
-      }
-    }
-  } else if (f == Format::kRGBA8_SRGB) {
-    // sRGB: colour averaged in linear (sum in sample order times 1 /
-    // samples) and encoded again; alpha as UNORM.
-    const float scale = 1.0f / float(n);
-    for (size_t i = 0; i < bytes; ++i) {
-      if (i % 4 == 3) {
-        uint32_t sum = 0;
-        for (uint32_t s = 0; s < n; ++s) sum += in[s * bytes + i];
-        out[i] = uint8_t((sum + n / 2) / n);
-        continue;
-      }
-      float sum = 0.0f;
-      for (uint32_t s = 0; s < n; ++s) sum += detail::srgb8_to_linear(in[s * bytes + i]);
-      out[i] = detail::linear_to_srgb8(sum * scale);
-    }
-  } else if (f == Format::kRGB565_UNORM) {
-    // Each 5- or 6-bit field: the rounded mean of the samples' values.
-    for (size_t i = 0; i < pixels; ++i) {
-      uint32_t r = 0, g = 0, bl = 0;
-      for (uint32_t s = 0; s < n; ++s) {
-        const uint16_t v = u16(in + (s * pixels + i) * 2);
-        r += v >> 11, g += (v >> 5) & 63, bl += v & 31;
-      }
-      const uint16_t v = uint16_t(((r + n / 2) / n) << 11 | ((g + n / 2) / n) << 5 | ((bl + n / 2) / n));
-      out[2 * i] = uint8_t(v), out[2 * i + 1] = uint8_t(v >> 8);
-    }
-  } else {
-    // UNORM bytes (R8, RG8, RGBA8, BGRA8): the mean of the stored values,
-    // rounded half up.
-    for (size_t i = 0; i < bytes; ++i) {
-      uint32_t sum = 0;
-      for (uint32_t s = 0; s < n; ++s) sum += in[s * bytes + i];
-      out[i] = uint8_t((sum + n / 2) / n);
-    }
-  }
-  return {};
+  return detail::resolve(*a, *b);
 }
 
 Result<TextureDesc> Device::texture_desc(Texture texture) const {
@@ -1105,40 +710,7 @@ Result<TextureDesc> Device::texture_desc(Texture texture) const {
 Result<Image> Device::read_image(Texture texture) const {
   const auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "read_image: stale or unknown texture");
-  if (t->desc.samples != 1)
-    return invalid(ErrorCode::kInvalidArgument, "read_image: the texture is multisampled; resolve it first");
-  const Format f = t->desc.format;
-  if (!is_color_format(f) || is_float_format(f))
-    return invalid(ErrorCode::kInvalidArgument, std::string("read_image: texture has format ") + to_string(f) +
-                                                    "; images are 8-bit colour (use read_texture, or "
-                                                    "image16_from_texels for float formats)");
-  Image img;
-  img.width = t->desc.width;
-  img.height = t->desc.height;
-  img.channels = f == Format::kR8_UNORM ? 1 : 4;
-  if (f == Format::kR8_UNORM || f == Format::kRGBA8_UNORM || f == Format::kRGBA8_SRGB) {
-    // sRGB bytes are what a PNG holds.
-    img.pixels.assign(t->plane.begin(), t->plane.begin() + ptrdiff_t(size_t(img.width) * img.height * img.channels));
-    return img;
-  }
-  // BGRA8 reordered; RGB565 and RG8 expanded to 8 bits (blue 0, alpha 255).
-  const size_t pixels = size_t(img.width) * img.height;
-  const uint32_t bpp = bytes_per_pixel(f);
-  img.pixels.resize(pixels * 4);
-  for (size_t i = 0; i < pixels; ++i) {
-    const uint8_t* p = t->plane.data() + bpp * i;
-    uint8_t* q = img.pixels.data() + 4 * i;
-    if (f == Format::kBGRA8_UNORM) {
-      q[0] = p[2], q[1] = p[1], q[2] = p[0], q[3] = p[3];
-    } else if (f == Format::kRG8_UNORM) {
-      q[0] = p[0], q[1] = p[1], q[2] = 0, q[3] = 255;
-    } else {
-      const uint32_t v = uint32_t(p[0]) | uint32_t(p[1]) << 8, r = v >> 11, g = (v >> 5) & 63, b = v & 31;
-      q[0] = uint8_t((r << 3) | (r >> 2)), q[1] = uint8_t((g << 2) | (g >> 4)), q[2] = uint8_t((b << 3) | (b >> 2));
-      q[3] = 255;
-    }
-  }
-  return img;
+  return detail::read_image(*t);
 }
 
 }  // namespace tessera
