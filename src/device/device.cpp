@@ -1,7 +1,8 @@
-// Device API: creation, resources, pass and draw recording with the
-// validation that turns bad input into clear errors (device_impl.hpp).
-// Work on texels outside a pass (read, write, mips, resolve, accumulation)
-// is the blitter's (src/blit/blitter.hpp): these check handles and state.
+// Device API: creation of resources, passes and draw recording, and their
+// submission (device_impl.hpp), turning bad input into clear errors. It
+// coordinates: a draw is checked and resolved by draw_validation.hpp's
+// steps, and work on texels outside a pass (read, write, mips, resolve,
+// accumulation) is the blitter's (src/blit/blitter.hpp).
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "core/errors.hpp"
 #include "core/simd_targets.hpp"
 #include "device/device_impl.hpp"
+#include "device/draw_validation.hpp"
 #include "output/blend.hpp"
 #include "texture/sampler.hpp"
 
@@ -29,20 +31,6 @@ detail::ColorLayout color_layout_of(Format f) {
   if (f == Format::kR8_UNORM) return detail::ColorLayout::kR8;
   if (is_float_format(f)) return detail::ColorLayout::kRGBA32F;
   return detail::ColorLayout::kRGBA8;
-}
-const char* layout_text(detail::ColorLayout l) {
-  return l == detail::ColorLayout::kR8 ? "R8" : l == detail::ColorLayout::kRGBA32F ? "float RGBA" : "8-bit RGBA";
-}
-
-// What blend_color must apply on each write to a target of format f.
-detail::TargetEncoding encoding_of(Format f, bool dither) {
-  switch (f) {
-    case Format::kRGBA8_SRGB: return detail::TargetEncoding::kSRGB;
-    case Format::kRGB565_UNORM: return dither ? detail::TargetEncoding::kRGB565Dither : detail::TargetEncoding::kRGB565;
-    case Format::kRG8_UNORM: return detail::TargetEncoding::kRG8;
-    case Format::kRGBA16_FLOAT: return detail::TargetEncoding::kRGBA16F;
-    default: return detail::TargetEncoding::kNone;
-  }
 }
 
 // Tags handles with the device that made them; only identity, never state
@@ -351,8 +339,8 @@ Status Device::begin_pass(const PassDesc& desc) {
     if (i > 0 && layout != pass.color_layout)
       return invalid(ErrorCode::kUnsupported,
                      "colour attachment " + std::to_string(i) + " is " + to_string(t->desc.format) + " (" +
-                         layout_text(layout) + " tiles) but attachment 0 is " +
-                         to_string(pass.color[0]->desc.format) + " (" + layout_text(pass.color_layout) +
+                         detail::layout_text(layout) + " tiles) but attachment 0 is " +
+                         to_string(pass.color[0]->desc.format) + " (" + detail::layout_text(pass.color_layout) +
                          " tiles); the colour attachments of a pass must share a tile layout: R8 alone, "
                          "RGBA8/BGRA8/RGBA8_SRGB/RGB565/RG8, or RGBA32_FLOAT/RGBA16_FLOAT");
     pass.color_layout = layout;
@@ -438,206 +426,14 @@ Status Device::draw(Pipeline pipeline, const DrawDesc& desc) {
   detail::PassState& pass = *impl_->pass;
   const auto* pipe = impl_->pipelines.get(pipeline);
   if (pipe == nullptr) return invalid(ErrorCode::kInvalidHandle, "draw: stale or unknown pipeline");
-  const auto& info = pipe->program.info();
-  if (desc.uniforms.size() != info.uniform_size)
-    return invalid(ErrorCode::kInvalidArgument, std::string("draw: shader ") + info.name + " takes " +
-                                                    std::to_string(info.uniform_size) +
-                                                    " bytes of uniforms, got " +
-                                                    std::to_string(desc.uniforms.size()));
-  if (detail::uses_dual_source(pipe->desc.blend[0]) && pass.desc.color_count > 1)
-    return invalid(ErrorCode::kInvalidArgument, "draw: the pipeline blends with SRC1 factors (dual-source), "
-                                                "which allows one colour target; the pass has " +
-                                                    std::to_string(pass.desc.color_count));
-  if (pipe->desc.stencil.enable && (pass.depth == nullptr || !has_stencil(pass.depth->desc.format)))
-    return invalid(ErrorCode::kInvalidArgument,
-                   std::string("draw: the pipeline tests stencil but the pass has no stencil buffer (") +
-                       (pass.depth == nullptr ? "no depth attachment" : to_string(pass.depth->desc.format)) +
-                       "; use a D24_UNORM_S8_UINT or D32_FLOAT_S8_UINT depth attachment)");
+  if (Status s = detail::check_draw(*pipe, pass, desc); !s) return s;
   if (desc.count == 0 || desc.instance_count == 0) return {};
-
   detail::DrawRecord rec;
   rec.pipe = pipe;
-  detail::BoundBuffer bound[kMaxVertexBindings];
-  size_t offsets[kMaxVertexBindings] = {};
-  for (uint32_t b = 0; b < kMaxVertexBindings; ++b) {
-    if (!desc.vertex_buffers[b].buffer.valid()) continue;
-    const auto* buf = impl_->buffers.get(desc.vertex_buffers[b].buffer);
-    if (buf == nullptr)
-      return invalid(ErrorCode::kInvalidHandle, "draw: vertex buffer " + std::to_string(b) + " is stale or unknown");
-    bound[b] = detail::BoundBuffer{buf->data.data(), buf->data.size()};
-    offsets[b] = desc.vertex_buffers[b].offset;
-  }
-  std::string err = detail::resolve_attributes(pipe->desc, info.attribute_count, bound, offsets, &rec.fetch);
-  if (!err.empty()) return invalid(ErrorCode::kInvalidSize, "draw: " + err);
-  if (uint64_t(desc.first_instance) + desc.instance_count > rec.fetch.instance_limit)
-    return invalid(ErrorCode::kInvalidSize, "draw: instance attributes hold " +
-                                                std::to_string(rec.fetch.instance_limit) +
-                                                " instances, the draw needs " +
-                                                std::to_string(uint64_t(desc.first_instance) + desc.instance_count));
-
-  detail::IndexSource idx;
-  idx.count = desc.count;
-  idx.base_vertex = desc.base_vertex;
-  if (desc.index_type != IndexType::kNone) {
-    const auto* ib = impl_->buffers.get(desc.index_buffer);
-    if (ib == nullptr) return invalid(ErrorCode::kInvalidHandle, "draw: index buffer is stale or unknown");
-    const size_t isize = desc.index_type == IndexType::kUint16 ? 2 : 4;
-    // Compared as room after the offset, so no sum can wrap.
-    const uint64_t need = (uint64_t(desc.first) + desc.count) * isize;
-    if (desc.index_offset > ib->data.size() || need > ib->data.size() - desc.index_offset)
-      return invalid(ErrorCode::kInvalidSize, "draw: indices " + std::to_string(desc.first) + ".." +
-                                                  std::to_string(uint64_t(desc.first) + desc.count) +
-                                                  " reach past the end of the index buffer");
-    idx.data = reinterpret_cast<const uint8_t*>(ib->data.data()) + desc.index_offset + size_t(desc.first) * isize;
-    idx.type = desc.index_type;
-  } else {
-    idx.first_vertex = desc.first;
-    if (uint64_t(desc.first) + desc.count > 0xFFFFFFFFull)
-      return invalid(ErrorCode::kInvalidSize, "draw: vertex range past 2^32");
-  }
-  rec.indices = idx;
-  rec.assembly = std::make_unique<detail::Assembly>(pipe->desc.topology, idx, pipe->desc.primitive_restart);
-  rec.instance_count = desc.instance_count;
-  rec.first_instance = desc.first_instance;
-
-  // Uniforms are copied, 16-byte aligned, into the pass's arena.
-  rec.uniform_offset = (pass.uniforms.size() + 15) & ~size_t(15);
-  pass.uniforms.resize(rec.uniform_offset + std::max<size_t>(desc.uniforms.size(), 16));
-  if (!desc.uniforms.empty())
-    std::memcpy(pass.uniforms.data() + rec.uniform_offset, desc.uniforms.data(), desc.uniforms.size());
-
-  // Textures and samplers, resolved now; the pass reads what the textures
-  // hold when it runs (no upload may happen while it is open).
-  rec.binding_offset = pass.textures.size();
-  pass.textures.resize(rec.binding_offset + kMaxTextureBindings);
-  pass.samplers.resize(rec.binding_offset + kMaxTextureBindings);
-  for (uint32_t i = 0; i < kMaxTextureBindings; ++i) {
-    detail::TextureBinding& tb = pass.textures[rec.binding_offset + i];
-    tb.sample = detail::empty_sample_fn(impl_->target);
-    if (desc.textures[i].valid()) {
-      const std::string which = "draw: texture " + std::to_string(i);
-      auto* t = impl_->textures.get(desc.textures[i]);
-      if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, which + " is stale or unknown");
-      if (t->desc.samples != 1)
-        return invalid(ErrorCode::kInvalidArgument, which + " is multisampled; resolve it into a texture to sample");
-      for (uint32_t a = 0; a < pass.desc.color_count; ++a)
-        if (pass.color[a] == t)
-          return invalid(ErrorCode::kInvalidArgument, which + " is colour attachment " + std::to_string(a) +
-                                                          " of the open pass; sample it in a later pass");
-      if (pass.depth == t)
-        return invalid(ErrorCode::kInvalidArgument, which + " is the depth attachment of the open pass");
-      if (t->plane.size() > detail::kMaxSampledBytes)
-        return invalid(ErrorCode::kUnsupported, which + " holds " + std::to_string(t->plane.size() >> 20) +
-                                                    " MiB; sampled textures are limited to 2 GiB");
-      tb.sample = detail::sample_fn_for(impl_->target, t->desc.format);
-      tb.format = t->desc.format;
-      tb.type = t->desc.type;
-      tb.levels = t->desc.mip_levels;
-      tb.layers = t->desc.layers;
-      for (uint32_t l = 0; l < tb.levels; ++l) {
-        tb.level[l] = detail::TextureLevelView{t->plane.data() + t->level_offset[l] * t->bpp(), t->level_width(l),
-                                               t->level_height(l), size_t(t->level_width(l)) * t->bpp(),
-                                               t->layer_pixels * t->bpp()};
-      }
-      detail::fill_level_tables(tb);
-    }
-    detail::SamplerBinding& sb = pass.samplers[rec.binding_offset + i];
-    sb = {};
-    if (desc.samplers[i].valid()) {
-      const auto* s = impl_->samplers.get(desc.samplers[i]);
-      if (s == nullptr)
-        return invalid(ErrorCode::kInvalidHandle, "draw: sampler " + std::to_string(i) + " is stale or unknown");
-      sb.desc = s->desc;
-      sb.valid = true;
-      sb.direct = detail::direct_modes(s->desc);
-    }
-  }
-
-  // Kernel and fragment state for this pass's formats.
-  const DepthState& ds = pipe->desc.depth;
-  auto& fs = rec.fragment_state;
-  fs.color_count = std::min(pass.desc.color_count, info.color_outputs);
-  fs.depth_test = pass.depth != nullptr && ds.test;
-  fs.depth_write = fs.depth_test && ds.write;
-  const uint8_t c = uint8_t(ds.compare);  // Vulkan's order: the bits are less, equal, greater
-  fs.depth_less = c & 1;
-  fs.depth_equal = c & 2;
-  fs.depth_greater = c & 4;
-  for (uint32_t t = 0; t < kMaxColorTargets; ++t) fs.blend[t] = pipe->desc.blend[t];
-  for (int i = 0; i < 4; ++i) fs.blend_constant[i] = pipe->desc.blend_constant[i];
-  // Logic ops apply to UNORM targets only, as in Vulkan (blend_color
-  // passes sRGB targets through). With them on, blending is off for every
-  // target: float targets take the shader's colour unmodified.
-  fs.logic_op_enable = pipe->desc.logic_op_enable && pass.color_layout != detail::ColorLayout::kRGBA32F;
-  if (pipe->desc.logic_op_enable)
-    for (BlendState& b : fs.blend) b.enable = false;
-  bool encodes = false;
-  for (uint32_t t = 0; t < pass.desc.color_count; ++t) {
-    fs.encoding[t] = encoding_of(pass.color[t]->desc.format, pipe->desc.dither);
-    encodes = encodes || (t < fs.color_count && fs.encoding[t] != detail::TargetEncoding::kNone);
-  }
-  fs.logic_op = pipe->desc.logic_op;
-  for (uint32_t t = 0; t < kMaxColorTargets; ++t)
-    fs.blend_fast[t] = detail::blend_fast_form(fs.blend[t], pass.color_layout == detail::ColorLayout::kRGBA8 &&
-                                                                fs.encoding[t] == detail::TargetEncoding::kNone &&
-                                                                !fs.logic_op_enable);
-  fs.alpha_test = pipe->desc.alpha_test;
-  rec.depth_bias = pass.depth != nullptr && ds.bias.enable &&
-                   (ds.bias.constant != 0.0f || ds.bias.slope != 0.0f);
-  rec.depth_unorm_bits = pass.depth == nullptr || pass.depth_layout == detail::DepthLayout::kD32F ? 0
-                         : pass.depth->desc.format == Format::kD16_UNORM                  ? 16
-                                                                                          : 24;
-  fs.depth_unorm_max = rec.depth_unorm_bits == 16 ? 65535.0f : 16777215.0f;
-  fs.chroma_key = pipe->desc.chroma_key;
-  fs.stencil = pipe->desc.stencil;
-  fs.fog = pipe->desc.fog;
-  fs.sample_shading = pipe->desc.sample_shading;
-  fs.alpha_to_coverage = pipe->desc.alpha_to_coverage;
-  if (ds.clamp) {
-    fs.depth_clamp = true;
-    fs.z_min = std::min(pass.depth_range[0], pass.depth_range[1]);
-    fs.z_max = std::max(pass.depth_range[0], pass.depth_range[1]);
-  }
-  // The kernel that reads the fixed-function state only for draws that use it.
-  bool fixed_function = fs.depth_clamp || fs.logic_op_enable || fs.alpha_test.enable || fs.chroma_key.enable ||
-                        fs.stencil.enable || fs.fog.mode != FogMode::kOff || encodes || fs.alpha_to_coverage ||
-                        pass.samples > 1;
-  for (const BlendState& b : fs.blend) fixed_function = fixed_function || b.enable || b.write_mask != kWriteAll;
-  rec.fragment = (fixed_function ? pipe->kernels->fragment_ff
-                                 : pipe->kernels->fragment)[size_t(pass.color_layout)][size_t(pass.depth_layout)];
-  if (rec.fragment == nullptr)
-    return invalid(ErrorCode::kUnsupported,
-                   std::string("draw: shader ") + info.name + " has no fragment kernel for " +
-                       layout_text(pass.color_layout) + " tiles with " +
-                       (pass.depth_layout == detail::DepthLayout::kNone   ? "no depth buffer"
-                        : pass.depth_layout == detail::DepthLayout::kD32F ? "D32F depth"
-                                                                          : "D24S8 depth") +
-                       " (its ShaderFeatures::color_tiles and depth_tiles leave them out)");
-  if (fs.depth_test) {
-    if (ds.compare == Compare::kLess || ds.compare == Compare::kLessEqual) rec.hiz_test = detail::HizView::Test::kLess;
-    if (ds.compare == Compare::kGreater || ds.compare == Compare::kGreaterEqual)
-      rec.hiz_test = detail::HizView::Test::kGreater;
-    // A shader that writes depth decides after shading: no early rejection.
-    if (info.writes_depth) rec.hiz_test = detail::HizView::Test::kNone;
-    // Nor may a block skip the stencil ops of fragments that fail.
-    const StencilState& ss = pipe->desc.stencil;
-    if (ss.enable && (ss.front.fail_op != StencilOp::kKeep || ss.front.depth_fail_op != StencilOp::kKeep ||
-                      ss.back.fail_op != StencilOp::kKeep || ss.back.depth_fail_op != StencilOp::kKeep))
-      rec.hiz_test = detail::HizView::Test::kNone;
-    // Clamped depth is not the vertices' range: no hierarchical rejection.
-    if (ds.clamp) rec.hiz_test = detail::HizView::Test::kNone;
-    // Hierarchical bounds are kept for single-sample tiles only.
-    if (pass.samples > 1) rec.hiz_test = detail::HizView::Test::kNone;
-  }
-  rec.setup.viewport = pass.viewport;
-  rec.setup.scissor = pass.scissor;
-  rec.setup.cull = pipe->desc.cull;
-  rec.setup.front_face = pipe->desc.front_face;
-  rec.setup.varying_count = info.varying_count;
-  rec.setup.interp = info.interp;
-  rec.setup.affine = pipe->desc.affine;
-  rec.setup.sample_lo = detail::sample_offset_min(pass.samples);
-  rec.setup.sample_hi = detail::sample_offset_max(pass.samples);
+  if (Status s = detail::resolve_vertex_input(*impl_, desc, rec); !s) return s;
+  if (Status s = detail::bind_draw_resources(*impl_, pass, desc, rec); !s) return s;
+  if (Status s = detail::choose_fragment_kernel(pass, rec); !s) return s;
+  detail::fill_setup_and_hiz(pass, rec);
   pass.draws.push_back(std::move(rec));
   return {};
 }

@@ -95,6 +95,11 @@ struct PipelineResource {
   PipelineDesc desc;
 };
 
+// A colour tile layout's name, for messages.
+inline const char* layout_text(ColorLayout l) {
+  return l == ColorLayout::kR8 ? "R8" : l == ColorLayout::kRGBA32F ? "float RGBA" : "8-bit RGBA";
+}
+
 // A recorded draw, resolved at draw() time.
 struct DrawRecord {
   const PipelineResource* pipe = nullptr;
