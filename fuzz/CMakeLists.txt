@@ -37,7 +37,7 @@ add_link_options(${sanitize})
 add_library(tessera_fuzz_scene STATIC
   ${TESSERA_ROOT}/src/core/errors.cpp ${TESSERA_ROOT}/src/core/math.cpp
   ${TESSERA_ROOT}/src/present/png.cpp ${TESSERA_ROOT}/src/present/jpeg.cpp
-  ${TESSERA_ROOT}/src/present/image_load.cpp ${TESSERA_ROOT}/src/present/input_file.cpp
+  ${TESSERA_ROOT}/src/present/image_load.cpp ${TESSERA_ROOT}/src/present/whole_file.cpp
   ${TESSERA_ROOT}/src/present/image16.cpp
   ${TESSERA_ROOT}/src/scene/gltf_loader.cpp ${TESSERA_ROOT}/src/scene/obj_loader.cpp
   ${TESSERA_ROOT}/src/scene/tangents.cpp ${TESSERA_ROOT}/src/scene/animation.cpp)

@@ -38,7 +38,7 @@ target_link_libraries(tessera PUBLIC PkgConfig::HWY Threads::Threads
 # OpenEXR environment maps through Debian's tinyexr (present/hdr_image.cpp).
 find_package(tinyexr REQUIRED)
 add_library(tessera_present STATIC present/png.cpp present/image16.cpp present/image_texture.cpp present/jpeg.cpp
-  present/image_load.cpp present/input_file.cpp present/hdr_image.cpp
+  present/image_load.cpp present/whole_file.cpp present/hdr_image.cpp
   present/bitmap_font.cpp present/text.cpp)
 add_library(tessera::present ALIAS tessera_present)
 target_include_directories(tessera_present PUBLIC

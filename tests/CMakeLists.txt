@@ -31,6 +31,8 @@ tessera_test(image_test "unit;badinput" image_test.cpp)
 # Makes its JPEG inputs with libjpeg's compressor rather than keeping binaries.
 tessera_test(image_load_test "unit;badinput" image_load_test.cpp)
 target_link_libraries(image_load_test PRIVATE PkgConfig::JPEG)
+# The one reader of input files, FIFOs and files that change while read.
+tessera_test(whole_file_test "unit;badinput" whole_file_test.cpp)
 tessera_test(text_test unit text_test.cpp)
 tessera_test(reference_raster_test unit reference_raster_test.cpp)
 tessera_test(reference_sampler_test "unit;property" reference_sampler_test.cpp)
@@ -181,6 +183,16 @@ if(TARGET tessera_cli)
   set_tests_properties(cli_info_gltf PROPERTIES PASS_REGULAR_EXPRESSION "skin 0 '[^']*': 19 joints")
   add_test(NAME cli_render_missing_file COMMAND ${fails} "^tessera: .*no_such_model.glb" $<TARGET_FILE:tessera_cli> render
            ${CMAKE_CURRENT_BINARY_DIR}/no_such_model.glb)
+  # A named pipe as the scene: one line naming it and exit status 2, at
+  # once (timeout turns a wait on the pipe into status 124).
+  add_test(NAME cli_render_fifo COMMAND bash -c
+           "rm -f '${CMAKE_CURRENT_BINARY_DIR}/cli_pipe.obj' && mkfifo '${CMAKE_CURRENT_BINARY_DIR}/cli_pipe.obj' && \
+            timeout 10 '$<TARGET_FILE:tessera_cli>' render '${CMAKE_CURRENT_BINARY_DIR}/cli_pipe.obj' \
+              -o '${CMAKE_CURRENT_BINARY_DIR}/cli_pipe.png' 2>'${CMAKE_CURRENT_BINARY_DIR}/cli_pipe.err'; \
+            status=$?; cat '${CMAKE_CURRENT_BINARY_DIR}/cli_pipe.err'; \
+            [ $status -eq 2 ] && [ $(wc -l < '${CMAKE_CURRENT_BINARY_DIR}/cli_pipe.err') -eq 1 ] && \
+            grep -q \"^tessera: cannot read '.*cli_pipe.obj': not a regular file (a FIFO)$\" \
+              '${CMAKE_CURRENT_BINARY_DIR}/cli_pipe.err'")
   add_test(NAME cli_render_not_a_scene COMMAND ${fails} "^tessera: .*CMakeLists.txt" $<TARGET_FILE:tessera_cli> render
            ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
   add_test(NAME cli_info_missing_file COMMAND ${fails} "^tessera: .*missing.gltf" $<TARGET_FILE:tessera_cli> info
@@ -213,6 +225,7 @@ if(TARGET tessera_cli)
             bash '${CMAKE_CURRENT_SOURCE_DIR}/cli_expect_fail.sh' 'cli_cut.glb: .*(length|truncat|bytes)' \
             '$<TARGET_FILE:tessera_cli>' render '${CMAKE_CURRENT_BINARY_DIR}/cli_cut.glb'")
   set_tests_properties(cli_render_gltf cli_render_sequence cli_info_gltf cli_render_missing_file cli_render_truncated_glb
+                       cli_render_fifo
                        cli_render_not_a_scene cli_info_missing_file cli_render_bad_camera cli_render_bad_orbit
                        cli_render_bad_frames cli_render_shading_flat cli_render_shading_gouraud
                        cli_render_shading_phong cli_render_shading_pbr cli_render_bad_shading

@@ -12,6 +12,7 @@
 #include <random>
 #include <string>
 
+#include "support/fifo.hpp"
 #include "tessera/image.hpp"
 #include "tessera/math.hpp"
 #include "tessera/scene.hpp"
@@ -606,6 +607,51 @@ TEST(ObjBadInput, MtlThatIsADirectoryOrBinary) {
   tessera::Result<Model> b = load_obj(dir + "/b.obj");
   ASSERT_FALSE(b.ok());
   EXPECT_NE(b.error().message.find("bin.mtl"), std::string::npos) << b.error().message;
+}
+
+// A named pipe where a file is expected, as the OBJ, an MTL or a texture,
+// and a texture path that is a directory: each an error naming the path,
+// returned at once rather than waiting for a writer.
+TEST(ObjBadInput, FifoOrDirectoryWhereAFileIsExpected) {
+  const std::string dir = test_dir();
+  {
+    const tessera::test::Fifo obj(dir + "/pipe.obj");
+    const tessera::Result<Model> model =
+        tessera::test::returns_promptly(obj, [&] { return load_scene(obj.path()); });
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error().code, tessera::ErrorCode::kIo);
+    EXPECT_EQ(model.error().message, "cannot read '" + obj.path() + "': not a regular file (a FIFO)");
+  }
+  {
+    const tessera::test::Fifo mtl(dir + "/pipe.mtl");
+    write_file(dir + "/m.obj", std::string("mtllib pipe.mtl\n") + kTriangle + "f 1 2 3\n");
+    const tessera::Result<Model> model =
+        tessera::test::returns_promptly(mtl, [&] { return load_scene(dir + "/m.obj"); });
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error().code, tessera::ErrorCode::kIo);
+    const std::string& e = model.error().message;
+    EXPECT_NE(e.find(dir + "/m.obj: mtllib 'pipe.mtl' (line 1)"), std::string::npos) << e;
+    EXPECT_NE(e.find(mtl.path() + "': not a regular file (a FIFO)"), std::string::npos) << e;
+  }
+  write_file(dir + "/t.obj", std::string("mtllib t.mtl\n") + kTriangle + "usemtl wood\nf 1 2 3\n");
+  {
+    const tessera::test::Fifo texture(dir + "/pipe.png");
+    write_file(dir + "/t.mtl", "newmtl wood\nmap_Kd pipe.png\n");
+    const tessera::Result<Model> model =
+        tessera::test::returns_promptly(texture, [&] { return load_scene(dir + "/t.obj"); });
+    ASSERT_FALSE(model.ok());
+    const std::string& e = model.error().message;
+    EXPECT_NE(e.find("'wood'"), std::string::npos) << e;
+    EXPECT_NE(e.find(texture.path() + "': not a regular file (a FIFO)"), std::string::npos) << e;
+  }
+  fs::create_directories(dir + "/textures/oak.png");
+  write_file(dir + "/t.mtl", "newmtl wood\nmap_Kd textures/oak.png\n");
+  const tessera::Result<Model> model = load_scene(dir + "/t.obj");
+  ASSERT_FALSE(model.ok());
+  EXPECT_EQ(model.error().code, tessera::ErrorCode::kIo);
+  const std::string& e = model.error().message;
+  EXPECT_NE(e.find("map_Kd 'textures/oak.png'"), std::string::npos) << e;
+  EXPECT_NE(e.find(dir + "/textures/oak.png': Is a directory"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "gltf_builder.hpp"
+#include "support/fifo.hpp"
 #include "support/png_bytes.hpp"
 #include "tessera/scene.hpp"
 
@@ -584,6 +585,31 @@ TEST_F(SceneBadInput, DirectoryInsteadOfAFile) {
   const std::string path = (dir_ / "folder.gltf").string();
   expect_error(load_gltf(path), {path, "Is a directory"}, ErrorCode::kIo);
   expect_error(load_scene(path), {path, "Is a directory"}, ErrorCode::kIo);
+}
+
+// A named pipe as the .glb, as a .gltf's .bin or as its image: refused at
+// once, naming the file, never waited on.
+TEST_F(SceneBadInput, FifoWhereAFileIsExpected) {
+  {
+    const test::Fifo glb((dir_ / "pipe.glb").string());
+    expect_error(test::returns_promptly(glb, [&] { return load_scene(glb.path()); }),
+                 {"cannot read '" + glb.path() + "': not a regular file (a FIFO)"}, ErrorCode::kIo);
+  }
+  fs::copy_file(kAssets / "Box/glTF/Box.gltf", dir_ / "Box.gltf");
+  const std::string path = (dir_ / "Box.gltf").string();
+  {
+    const test::Fifo bin((dir_ / "Box0.bin").string());
+    expect_error(test::returns_promptly(bin, [&] { return load_gltf(path); }),
+                 {path, "buffer 0 refers to 'Box0.bin', which cannot be read: not a regular file (a FIFO)"},
+                 ErrorCode::kIo);
+  }
+  for (const char* f : {"BoxTextured.gltf", "BoxTextured0.bin"})
+    fs::copy_file(kAssets / "BoxTextured/glTF" / f, dir_ / f);
+  const std::string textured = (dir_ / "BoxTextured.gltf").string();
+  const test::Fifo image((dir_ / "CesiumLogoFlat.png").string());
+  expect_error(test::returns_promptly(image, [&] { return load_gltf(textured); }),
+               {textured, "image 0 refers to 'CesiumLogoFlat.png', which cannot be read: not a regular file (a FIFO)"},
+               ErrorCode::kIo);
 }
 
 TEST_F(SceneBadInput, MissingFile) {

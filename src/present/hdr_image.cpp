@@ -8,7 +8,6 @@
 #include <tinyexr.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
@@ -17,18 +16,16 @@
 #include <string>
 #include <string_view>
 
-#include "present/input_file.hpp"
+#include "present/whole_file.hpp"
 #include "tessera/environment.hpp"
 
 namespace tessera {
 namespace {
 
 // 2^27 pixels (16384 x 8192, the largest equirectangular image within
-// kMaxTextureSize) is 2 GiB as RGBA floats. A file is read whole, so it is
-// capped too: an uncompressed float RGBA EXR of 2^27 pixels is 2 GiB plus
-// its offsets.
+// kMaxTextureSize) is 2 GiB as RGBA floats. The file is read whole, within
+// detail::kMaxImageFileBytes.
 constexpr uint64_t kMaxPixels = uint64_t(1) << 27;
-constexpr uint64_t kMaxFileBytes = uint64_t(3) << 30;
 // Real headers are a few hundred bytes; this bounds the search for the end
 // of a garbage one.
 constexpr size_t kMaxHeaderBytes = 64 * 1024;
@@ -353,27 +350,9 @@ Result<ImageF> decode_hdr_image(std::span<const std::byte> bytes, const std::str
 }
 
 Result<ImageF> load_hdr_image(const std::string& path) {
-  Result<detail::FilePtr> opened = detail::open_for_reading(path);
-  if (!opened) return opened.error();
-  std::FILE* file = opened->get();
-  std::vector<std::byte> bytes;
-  std::byte chunk[1 << 16];
-  for (;;) {
-    const size_t got = std::fread(chunk, 1, sizeof chunk, file);
-    if (got > 0) {
-      if (bytes.size() + got > kMaxFileBytes) {
-        return make_error(ErrorCode::kInvalidSize,
-                          "'" + path + "' is over " + std::to_string(kMaxFileBytes >> 30) + " GiB");
-      }
-      bytes.insert(bytes.end(), chunk, chunk + got);
-    }
-    if (got < sizeof chunk) break;
-  }
-  if (std::ferror(file)) {
-    const int err = errno;
-    return make_error(ErrorCode::kIo, "cannot read '" + path + "': " + std::strerror(err));
-  }
-  return decode_hdr_image(bytes, path);
+  Result<std::vector<uint8_t>> bytes = detail::read_file_bytes(path, detail::kMaxImageFileBytes);
+  if (!bytes) return bytes.error();
+  return decode_hdr_image(std::as_bytes(std::span(*bytes)), path);
 }
 
 }  // namespace tessera

@@ -1,15 +1,16 @@
 // load_image and decode_image: read a PNG or a JPEG, told apart by their
-// first bytes rather than by the file name, through load_png or load_jpeg
-// (or their in-memory twins). For applications that take an image file from
+// first bytes rather than by the file name, with the decoders load_png and
+// load_jpeg use (load_image reads the file once, through whole_file.hpp).
+// For applications that take an image file from
 // the user, and for the scene loaders' embedded images; the pipeline never
 // calls this.
-#include <cerrno>
-#include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "present/image_decode.hpp"
-#include "present/input_file.hpp"
+#include "present/whole_file.hpp"
 #include "tessera/image.hpp"
 
 namespace tessera {
@@ -25,26 +26,21 @@ bool starts_with(const uint8_t* bytes, size_t size, const uint8_t (&signature)[N
   return size >= N && std::memcmp(bytes, signature, N) == 0;
 }
 
+// load_image has no side limit of its own: the decoders' 16384, as
+// load_png and load_jpeg have.
+constexpr uint32_t kMaxSide = std::numeric_limits<uint32_t>::max();
+
 }  // namespace
 
 Result<Image> load_image(const std::string& path) {
-  uint8_t head[sizeof kPngSignature] = {};
-  size_t got = 0;
-  {
-    Result<detail::FilePtr> opened = detail::open_for_reading(path);
-    if (!opened) return opened.error();
-    std::FILE* file = opened->get();
-    got = std::fread(head, 1, sizeof head, file);
-    if (std::ferror(file)) {
-      const int err = errno;
-      return make_error(ErrorCode::kIo, "cannot read '" + path + "': " + std::strerror(err));
-    }
-  }
-  if (got == 0) {
+  Result<std::vector<uint8_t>> bytes = detail::read_file_bytes(path, detail::kMaxImageFileBytes);
+  if (!bytes) return bytes.error();
+  const std::vector<uint8_t>& data = *bytes;
+  if (data.empty()) {
     return make_error(ErrorCode::kMalformed, "'" + path + "' is empty: not a PNG or JPEG file");
   }
-  if (starts_with(head, got, kPngSignature)) return load_png(path);
-  if (starts_with(head, got, kJpegSignature)) return load_jpeg(path);
+  if (starts_with(data.data(), data.size(), kPngSignature)) return detail::decode_png(data, path, kMaxSide);
+  if (starts_with(data.data(), data.size(), kJpegSignature)) return detail::decode_jpeg(data, path, kMaxSide);
   return make_error(ErrorCode::kMalformed,
                     "'" + path + "' is not a PNG or JPEG file (it starts with neither signature)");
 }

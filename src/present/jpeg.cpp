@@ -11,15 +11,15 @@
 #include <jpeglib.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <csetjmp>
 #include <cstring>
 #include <new>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "present/image_decode.hpp"
-#include "present/input_file.hpp"
+#include "present/whole_file.hpp"
 #include "tessera/image.hpp"
 
 namespace tessera {
@@ -120,25 +120,10 @@ void cmyk_to_rgba(uint8_t* pixels, size_t count, bool inverted) {
   }
 }
 
-// Where a JPEG is read from: an open file, or bytes in memory.
-struct JpegSource {
-  std::FILE* file = nullptr;  // when null, `bytes`
-  std::span<const uint8_t> bytes;
-
-  void attach(j_decompress_ptr cinfo) const {
-    if (file) {
-      jpeg_stdio_src(cinfo, file);
-    } else {
-      jpeg_mem_src(cinfo, bytes.data(), static_cast<unsigned long>(bytes.size()));
-    }
-  }
-  bool read_failed() const { return file && std::ferror(file); }
-};
-
-// Decodes `source`, called `name` in messages; an image over `max_side`
+// Decodes `bytes`, called `name` in messages; an image over `max_side`
 // in either direction is refused once its header is read, before its
 // pixels are allocated.
-Result<Image> decode(const JpegSource& source, const std::string& name, uint32_t max_side) {
+Result<Image> decode(std::span<const uint8_t> bytes, const std::string& name, uint32_t max_side) {
   const uint32_t limit = std::min(max_side, kMaxDimension);
   jpeg_decompress_struct cinfo{};
   ErrorManager mgr;
@@ -156,13 +141,7 @@ Result<Image> decode(const JpegSource& source, const std::string& name, uint32_t
                       "cannot create a JPEG decoder: " + std::string(mgr.message));
   }
 
-  // The stdio source reports a read error as the end of the file, so the
-  // file's error flag is what tells an I/O failure from a truncated file.
   auto decode_error = [&](const char* stage) {
-    if (source.read_failed()) {
-      const int err = errno;
-      return make_error(ErrorCode::kIo, "cannot read '" + name + "': " + std::strerror(err));
-    }
     switch (mgr.msg_code) {
       case JERR_IMAGE_TOO_BIG:
         return make_error(ErrorCode::kInvalidSize,
@@ -186,7 +165,7 @@ Result<Image> decode(const JpegSource& source, const std::string& name, uint32_t
   if (!guarded(mgr, [&] {
         cinfo.mem->max_memory_to_use = kMaxWorkingBytes;
         cinfo.progress = &progress;
-        source.attach(&cinfo);
+        jpeg_mem_src(&cinfo, bytes.data(), static_cast<unsigned long>(bytes.size()));
         jpeg_read_header(&cinfo, TRUE);
       })) {
     return decode_error("header");
@@ -255,7 +234,7 @@ Result<Image> decode(const JpegSource& source, const std::string& name, uint32_t
       })) {
     return decode_error("image data");
   }
-  // Only a suspending data source returns no rows, and the stdio one never
+  // Only a suspending data source returns no rows, and the memory one never
   // suspends; refusing it anyway keeps a future source from looping here.
   if (stalled) {
     return make_error(ErrorCode::kMalformed, "'" + name + "' is not a valid JPEG: the decoder returned no rows");
@@ -267,15 +246,15 @@ Result<Image> decode(const JpegSource& source, const std::string& name, uint32_t
 }  // namespace
 
 Result<Image> load_jpeg(const std::string& path) {
-  Result<detail::FilePtr> opened = detail::open_for_reading(path);
-  if (!opened) return opened.error();
-  return decode(JpegSource{.file = opened->get()}, path, kMaxDimension);
+  Result<std::vector<uint8_t>> bytes = detail::read_file_bytes(path, detail::kMaxImageFileBytes);
+  if (!bytes) return bytes.error();
+  return decode(*bytes, path, kMaxDimension);
 }
 
 namespace detail {
 
 Result<Image> decode_jpeg(std::span<const uint8_t> bytes, const std::string& name, uint32_t max_side) {
-  return decode(JpegSource{.bytes = bytes}, name, max_side);
+  return decode(bytes, name, max_side);
 }
 
 }  // namespace detail

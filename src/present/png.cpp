@@ -18,6 +18,7 @@
 #include <string>
 
 #include "present/image_decode.hpp"
+#include "present/whole_file.hpp"
 #include "tessera/image.hpp"
 
 namespace tessera {
@@ -145,10 +146,10 @@ uint32_t crc32(const uint8_t* data, size_t size) {
 // libspng checks IHDR's CRC only when it reads the next chunk, so a
 // corrupted width could otherwise be reported as an oversized image. IHDR
 // is always bytes 8..32: its length, type and 13 bytes of data, then CRC.
-bool ihdr_crc_matches(const uint8_t (&head)[33]) {
+bool ihdr_crc_matches(std::span<const uint8_t, 33> head) {
   const uint32_t stored = uint32_t(head[29]) << 24 | uint32_t(head[30]) << 16 |
                           uint32_t(head[31]) << 8 | uint32_t(head[32]);
-  return crc32(head + 12, 17) == stored;
+  return crc32(head.data() + 12, 17) == stored;
 }
 
 // Writes `image` to `path` through a temporary beside it.
@@ -177,39 +178,22 @@ Status save_encoded(const Encoded& image, const std::string& path) {
   return {};
 }
 
-// Where a PNG is read from: an open file, or bytes in memory.
-struct PngSource {
-  std::FILE* file = nullptr;  // when null, `bytes`
-  std::span<const uint8_t> bytes;
-
-  int attach(spng_ctx* ctx) const {
-    return file ? spng_set_png_file(ctx, file) : spng_set_png_buffer(ctx, bytes.data(), bytes.size());
-  }
-  bool read_failed() const { return file && std::ferror(file); }
-  // The first 33 bytes (signature and IHDR), or false when there are fewer.
-  bool head(uint8_t (&out)[33]) const {
-    if (file) return std::fseek(file, 0, SEEK_SET) == 0 && std::fread(out, 1, sizeof out, file) == sizeof out;
-    if (bytes.size() < sizeof out) return false;
-    std::memcpy(out, bytes.data(), sizeof out);
-    return true;
-  }
-};
-
-// Decodes the PNG `source`, called `name` in messages, as `fmt`
+// Decodes the PNG `bytes`, called `name` in messages, as `fmt`
 // (SPNG_FMT_RGBA8 or SPNG_FMT_RGBA16, host-endian) into `pixels`, whose
 // samples are T; an image over `max_side` in either direction is refused
 // before anything is allocated for it.
 template <class T>
-Status decode(const PngSource& source, const std::string& name, spng_format fmt, uint32_t max_side,
+Status decode(std::span<const uint8_t> bytes, const std::string& name, spng_format fmt, uint32_t max_side,
               uint32_t* width, uint32_t* height, std::vector<T>* pixels) {
   CtxPtr ctx(spng_ctx_new(0));
   if (!ctx) return make_error(ErrorCode::kOutOfMemory, "cannot create a PNG decoder");
 
-  // A read error of the file itself is an I/O failure; anything else libspng
-  // rejects (short file, bad signature, bad CRC, bad zlib stream) means the
-  // contents are not a valid PNG.
+  // A read error is an I/O failure (libspng reads from memory here, so
+  // none is expected); anything else libspng rejects (short file, bad
+  // signature, bad CRC, bad zlib stream) means the contents are not a
+  // valid PNG.
   auto decode_error = [&](const char* stage, int err) {
-    if (err == SPNG_IO_ERROR || source.read_failed()) {
+    if (err == SPNG_IO_ERROR) {
       return make_error(ErrorCode::kIo, "cannot read '" + name + "': " + spng_strerror(err));
     }
     if (err == SPNG_EMEM) {
@@ -221,7 +205,7 @@ Status decode(const PngSource& source, const std::string& name, spng_format fmt,
                       "'" + name + "' is not a valid PNG (" + stage + "): " + why);
   };
 
-  int err = source.attach(ctx.get());
+  int err = spng_set_png_buffer(ctx.get(), bytes.data(), bytes.size());
   if (!err) err = spng_set_chunk_limits(ctx.get(), kMaxChunkBytes, kMaxChunkCacheBytes);
   if (err) return decode_error("setup", err);
 
@@ -231,8 +215,7 @@ Status decode(const PngSource& source, const std::string& name, spng_format fmt,
 
   const uint32_t limit = std::min(max_side, kMaxDimension);
   if (ihdr.width > limit || ihdr.height > limit) {
-    uint8_t head[33];
-    if (!source.head(head) || !ihdr_crc_matches(head)) {
+    if (bytes.size() < 33 || !ihdr_crc_matches(bytes.first<33>())) {
       return make_error(ErrorCode::kMalformed, "'" + name + "' is not a valid PNG (header): " +
                                                    "invalid chunk checksum");
     }
@@ -275,10 +258,9 @@ Status decode(const PngSource& source, const std::string& name, spng_format fmt,
 template <class T>
 Status decode_file(const std::string& path, spng_format fmt, uint32_t* width, uint32_t* height,
                    std::vector<T>* pixels) {
-  std::FILE* raw = std::fopen(path.c_str(), "rb");
-  if (!raw) return io_error("cannot open", path, errno);
-  FilePtr file(raw);
-  return decode(PngSource{.file = file.get()}, path, fmt, kMaxDimension, width, height, pixels);
+  Result<std::vector<uint8_t>> bytes = detail::read_file_bytes(path, detail::kMaxImageFileBytes);
+  if (!bytes) return bytes.error();
+  return decode(std::span<const uint8_t>(*bytes), path, fmt, kMaxDimension, width, height, pixels);
 }
 
 }  // namespace
@@ -318,7 +300,7 @@ namespace detail {
 Result<Image> decode_png(std::span<const uint8_t> bytes, const std::string& name, uint32_t max_side) {
   Image image;
   image.channels = 4;
-  if (Status s = decode(PngSource{.bytes = bytes}, name, SPNG_FMT_RGBA8, max_side, &image.width, &image.height,
+  if (Status s = decode(bytes, name, SPNG_FMT_RGBA8, max_side, &image.width, &image.height,
                         &image.pixels);
       !s) {
     return s.error();

@@ -5,14 +5,10 @@
 // materials and textures, decoded images, nodes, skins, animations, cameras
 // and KHR_lights_punctual. Called by load_scene and the fuzz target; nothing
 // half-loaded escapes: any problem is an Error naming the file and the part.
-#include <fcntl.h>
-#include <sys/stat.h>
 #include <tiny_gltf.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -21,11 +17,13 @@
 #include <limits>
 #include <memory>
 #include <new>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "present/whole_file.hpp"
 #include "tessera/scene.hpp"
 
 namespace tessera::scene {
@@ -140,60 +138,6 @@ std::string directory_of(const std::string& path) {
 // ---------------------------------------------------------------------------
 // Files: the .gltf or .glb itself, and the buffers and images it names.
 
-// Reads a whole regular file of at most max_bytes; false with `why` set
-// otherwise. Opened non-blocking, so that a FIFO named by a file is refused
-// rather than waited on.
-bool read_file(const std::string& path, uint64_t max_bytes, std::vector<uint8_t>* out, std::string* why) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) {
-    *why = std::strerror(errno);
-    return false;
-  }
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat info {};
-  if (::fstat(fd, &info) != 0) {
-    *why = std::strerror(errno);
-    return false;
-  }
-  if (S_ISDIR(info.st_mode)) {
-    *why = std::strerror(EISDIR);
-    return false;
-  }
-  if (!S_ISREG(info.st_mode)) {
-    *why = "not a regular file";
-    return false;
-  }
-  const uint64_t size = uint64_t(info.st_size);
-  if (size > max_bytes) {
-    *why = "it is " + std::to_string(size) + " bytes, above the limit of " + std::to_string(max_bytes);
-    return false;
-  }
-  try {
-    out->resize(size_t(size));
-  } catch (const std::bad_alloc&) {
-    *why = "cannot allocate " + std::to_string(size) + " bytes for it";
-    return false;
-  }
-  size_t done = 0;
-  while (done < out->size()) {
-    const ssize_t got = ::read(fd, out->data() + done, out->size() - done);
-    if (got < 0 && errno == EINTR) continue;
-    if (got < 0) {
-      *why = std::strerror(errno);
-      return false;
-    }
-    if (got == 0) {
-      *why = "it changed while being read";
-      return false;
-    }
-    done += size_t(got);
-  }
-  return true;
-}
-
 // What tinygltf's file-system callbacks see: files are looked up only in
 // the directory of the .gltf (tinygltf would also try the current
 // directory), the size limit holds for every file, and every failure is
@@ -223,16 +167,14 @@ struct FileAccess {
   }
 };
 
+// A file exists for tinygltf when the reader can open it: a FIFO, a
+// directory or a file over the limit is a failure with the reader's reason.
 bool fs_file_exists(const std::string& path, void* user) {
   auto* access = static_cast<FileAccess*>(user);
   if (!access->in_base_dir(path)) return false;
-  struct stat info {};
-  if (::stat(path.c_str(), &info) != 0) {
-    access->failures.push_back({path, std::strerror(errno)});
-    return false;
-  }
-  if (!S_ISREG(info.st_mode)) {
-    access->failures.push_back({path, S_ISDIR(info.st_mode) ? std::strerror(EISDIR) : "not a regular file"});
+  detail::InputFile file;
+  if (std::optional<detail::ReadFailure> failure = file.open(path, access->max_file_bytes)) {
+    access->failures.push_back({path, failure->reason});
     return false;
   }
   return true;
@@ -243,10 +185,9 @@ std::string fs_expand(const std::string& path, void*) { return path; }
 
 bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
   auto* access = static_cast<FileAccess*>(user);
-  std::string why;
-  if (!read_file(path, access->max_file_bytes, out, &why)) {
-    access->failures.push_back({path, why});
-    if (err) *err += why;
+  if (std::optional<detail::ReadFailure> failure = detail::read_whole_file(path, access->max_file_bytes, *out)) {
+    access->failures.push_back({path, failure->reason});
+    if (err) *err += failure->reason;
     return false;
   }
   return true;
@@ -1904,10 +1845,8 @@ Result<Model> load_gltf_from_memory(std::span<const std::byte> bytes, const std:
 
 Result<Model> load_gltf(const std::string& path, const LoadLimits& limits) {
   std::vector<uint8_t> bytes;
-  std::string why;
-  if (!read_file(path, limits.max_file_bytes, &bytes, &why)) {
-    const bool too_big = why.compare(0, 6, "it is ") == 0;
-    return make_error(too_big ? ErrorCode::kInvalidSize : ErrorCode::kIo, "cannot read '" + path + "': " + why);
+  if (std::optional<detail::ReadFailure> failure = detail::read_whole_file(path, limits.max_file_bytes, bytes)) {
+    return detail::read_error(path, *failure);
   }
   return load_gltf_from_memory(std::as_bytes(std::span(bytes)), path, limits);
 }

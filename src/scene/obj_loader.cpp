@@ -31,7 +31,6 @@
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -49,6 +48,7 @@
 #include <utility>
 #include <vector>
 
+#include "present/whole_file.hpp"
 #include "tessera/image.hpp"
 #include "tessera/scene.hpp"
 
@@ -429,30 +429,11 @@ bool is_regular_file(const std::string& path) {
   return ::stat(path.c_str(), &info) == 0 && S_ISREG(info.st_mode);
 }
 
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-
-// A whole text file, refused before it is read when it is not a regular
-// file (a directory, /dev/zero) or is larger than max_bytes.
+// A whole OBJ or MTL file, through the one reader of input files.
 Result<std::string> read_file(const std::string& path, uint64_t max_bytes) {
-  auto io_error = [&](const char* what, int err) {
-    return make_error(ErrorCode::kIo, std::string(what) + " '" + path + "': " + std::strerror(err));
-  };
-  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
-  if (!file) return io_error("cannot open", errno);
-  struct stat info {};
-  if (::fstat(::fileno(file.get()), &info) != 0) return io_error("cannot open", errno);
-  if (S_ISDIR(info.st_mode)) return io_error("cannot read", EISDIR);
-  if (!S_ISREG(info.st_mode)) return make_error(ErrorCode::kIo, "cannot read '" + path + "': not a regular file");
-  const uint64_t size = uint64_t(info.st_size);
-  if (size > max_bytes) {
-    return make_error(ErrorCode::kInvalidSize, "'" + path + "' is " + std::to_string(size) + " bytes, over the " +
-                                                   std::to_string(max_bytes) + " LoadLimits::max_file_bytes allows");
-  }
-  std::string text(size_t(size), '\0');
-  if (size > 0 && std::fread(text.data(), 1, text.size(), file.get()) != text.size()) {
-    return io_error("cannot read", std::ferror(file.get()) ? errno : EIO);
+  std::string text;
+  if (std::optional<detail::ReadFailure> failure = detail::read_whole_file(path, max_bytes, text)) {
+    return detail::read_error(path, *failure);
   }
   return text;
 }
