@@ -39,7 +39,9 @@ add_library(tessera_fuzz_scene STATIC
   ${TESSERA_ROOT}/src/present/png.cpp ${TESSERA_ROOT}/src/present/jpeg.cpp
   ${TESSERA_ROOT}/src/present/image_load.cpp ${TESSERA_ROOT}/src/present/whole_file.cpp
   ${TESSERA_ROOT}/src/present/image16.cpp
-  ${TESSERA_ROOT}/src/scene/gltf_loader.cpp ${TESSERA_ROOT}/src/scene/obj_loader.cpp
+  ${TESSERA_ROOT}/src/scene/gltf_loader.cpp ${TESSERA_ROOT}/src/scene/gltf_glb.cpp
+  ${TESSERA_ROOT}/src/scene/gltf_accessors.cpp ${TESSERA_ROOT}/src/scene/gltf_convert.cpp
+  ${TESSERA_ROOT}/src/scene/gltf_convert_mesh.cpp ${TESSERA_ROOT}/src/scene/obj_loader.cpp
   ${TESSERA_ROOT}/src/scene/tangents.cpp ${TESSERA_ROOT}/src/scene/animation.cpp)
 # Coverage for libFuzzer in the library too, without its main().
 target_compile_options(tessera_fuzz_scene PRIVATE -fsanitize=fuzzer-no-link)

@@ -69,7 +69,8 @@ endif()
 # the loaders' tests need not).
 find_package(TinyGLTF REQUIRED)
 find_package(tinyobjloader REQUIRED)
-add_library(tessera_scene STATIC scene/gltf_loader.cpp scene/tangents.cpp scene/obj_loader.cpp
+add_library(tessera_scene STATIC scene/gltf_loader.cpp scene/gltf_glb.cpp scene/gltf_accessors.cpp
+  scene/gltf_convert.cpp scene/gltf_convert_mesh.cpp scene/tangents.cpp scene/obj_loader.cpp
   scene/animation.cpp scene/load_scene.cpp scene/environment.cpp)
 add_library(tessera::scene ALIAS tessera_scene)
 target_include_directories(tessera_scene PUBLIC
