@@ -2,9 +2,9 @@
 # of its own, which scripts/fuzz.sh configures with clang++-14. It compiles
 # only what the loaders need, straight from ../src with the main build's
 # image flags (cmake/TesseraFlags.cmake), so it fuzzes the same code, under
-# libFuzzer's coverage, AddressSanitizer and UBSan; tinygltf and
-# tinyobjloader are Debian's libraries, as in the main build. The pipeline
-# and the Device are left out: loading never draws.
+# libFuzzer's coverage, AddressSanitizer and UBSan; tinygltf is Debian's
+# library, as in the main build. The pipeline and the Device are left out:
+# loading never draws.
 cmake_minimum_required(VERSION 3.22)
 project(tessera_fuzz LANGUAGES CXX)
 
@@ -26,7 +26,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)
 pkg_check_modules(JPEG REQUIRED IMPORTED_TARGET libjpeg)
 find_package(TinyGLTF REQUIRED)
-find_package(tinyobjloader REQUIRED)
 
 # Assertions stay on (no NDEBUG): a failed one is a finding. -O1 keeps
 # stacks readable and runs several times faster than -O0.
@@ -42,12 +41,13 @@ add_library(tessera_fuzz_scene STATIC
   ${TESSERA_ROOT}/src/scene/gltf_loader.cpp ${TESSERA_ROOT}/src/scene/gltf_glb.cpp
   ${TESSERA_ROOT}/src/scene/gltf_accessors.cpp ${TESSERA_ROOT}/src/scene/gltf_convert.cpp
   ${TESSERA_ROOT}/src/scene/gltf_convert_mesh.cpp ${TESSERA_ROOT}/src/scene/obj_loader.cpp
+  ${TESSERA_ROOT}/src/scene/obj_parser.cpp ${TESSERA_ROOT}/src/scene/mtl_parser.cpp
   ${TESSERA_ROOT}/src/scene/tangents.cpp ${TESSERA_ROOT}/src/scene/animation.cpp)
 # Coverage for libFuzzer in the library too, without its main().
 target_compile_options(tessera_fuzz_scene PRIVATE -fsanitize=fuzzer-no-link)
 target_include_directories(tessera_fuzz_scene PUBLIC ${TESSERA_ROOT}/include PRIVATE ${TESSERA_ROOT}/src)
 target_link_libraries(tessera_fuzz_scene PUBLIC tessera_image_flags Threads::Threads
-  PRIVATE TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader PkgConfig::SPNG PkgConfig::JPEG tessera_warnings)
+  PRIVATE TinyGLTF::TinyGLTF PkgConfig::SPNG PkgConfig::JPEG tessera_warnings)
 
 foreach(target gltf_fuzz obj_fuzz)
   add_executable(${target} ${target}.cpp)

@@ -12,7 +12,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libhwy-dev libspng-dev libjpeg62-turbo-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libtinygltf-dev libtinyobjloader-dev libtinyexr-dev clang-14 libclang-rt-14-dev
+  libtinygltf-dev libtinyexr-dev clang-14 libclang-rt-14-dev
   libsdl2-dev
   libxtst-dev xvfb xauth
   "$@"

@@ -63,21 +63,22 @@ if(TESSERA_BUILD_VIEWER)
 endif()
 
 # Scenes from files (ARCHITECTURE.md's src/scene): glTF 2.0 through
-# Debian's tinygltf, OBJ through tinyobjloader, animation and posing. On top
+# Debian's tinygltf, OBJ and MTL through the loader's own parsers, animation
+# and posing. On top
 # of the pipeline and the present library; the renderer of a loaded scene
 # and its shader are tessera_scene_render (it compiles shader kernels, so
 # the loaders' tests need not).
 find_package(TinyGLTF REQUIRED)
-find_package(tinyobjloader REQUIRED)
 add_library(tessera_scene STATIC scene/gltf_loader.cpp scene/gltf_glb.cpp scene/gltf_accessors.cpp
   scene/gltf_convert.cpp scene/gltf_convert_mesh.cpp scene/tangents.cpp scene/obj_loader.cpp
+  scene/obj_parser.cpp scene/mtl_parser.cpp
   scene/animation.cpp scene/load_scene.cpp scene/environment.cpp)
 add_library(tessera::scene ALIAS tessera_scene)
 target_include_directories(tessera_scene PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tessera_scene PUBLIC tessera tessera_present
-  PRIVATE TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader tessera_image_flags tessera_warnings)
+  PRIVATE TinyGLTF::TinyGLTF tessera_image_flags tessera_warnings)
 
 add_library(tessera_scene_render STATIC scene/scene_render.cpp scene/builtin_scene.cpp scene/pbr_shader.cpp scene/phong_shader.cpp
   scene/sky_shader.cpp

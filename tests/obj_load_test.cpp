@@ -1,4 +1,5 @@
-// The OBJ + MTL loader (src/scene/obj_loader.cpp): the cube in
+// The OBJ + MTL loader (src/scene/obj_loader.cpp, obj_parser.cpp,
+// mtl_parser.cpp): the cube in
 // tests/assets/obj (groups, two materials, a texture), vertex
 // de-duplication, the UV flip, triangulated polygons, vertex colours, lines
 // and the MTL mapping, from files this test writes; and broken files, each
@@ -262,7 +263,7 @@ TEST(ObjLoad, VertexColoursWhenEveryVertexHasThem) {
 
 TEST(ObjLoad, NumbersAreReadExactly) {
   // 0.1 and 1.5e-05 are not exact in binary; the nearest float is expected,
-  // and a '+' sign is read as tinyobjloader reads it.
+  // and a '+' sign (which exporters write) is read.
   const Model model = load_ok("v 0.1 1.5e-05 +3.25\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "exact.obj");
   const Primitive& p = only_primitive(model);
   EXPECT_EQ(p.positions[0].x, 0.1f);
@@ -284,7 +285,8 @@ TEST(ObjLoad, NormalsAreNormalisedAndDroppedWhenPartial) {
 }
 
 TEST(ObjLoad, LinesBecomeLineListsWithoutCopies) {
-  // tinyobjloader would copy the group's lines again at each usemtl.
+  // Each line once, however many usemtl lines the group has (a loader
+  // that copies a group's lines at each usemtl would give more).
   const Model model = load_ok(
       "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
       "g wire\nl 1 2 3\nusemtl a\nf 1 2 3\nusemtl b\nf 1 3 4\nl 4 1\n"
@@ -414,6 +416,64 @@ TEST(ObjLoad, MtlMapsOntoTheMaterial) {
   EXPECT_TRUE(mesh.primitives[2].tangents.empty());
 }
 
+// The MTL statements as this loader's parser reads them: Tr when no d,
+// d over Tr (with a warning), options before a file name whose -s gives
+// two numbers only, and a usemtl before any mtllib naming no material.
+TEST(ObjLoad, MtlStatementsAndWhereUsemtlCounts) {
+  const std::string dir = test_dir();
+  write_png(dir + "/wood grain.png", 2, 2, 10);
+  write_file(dir + "/m.mtl",
+             "newmtl glass\nTr 0.25\n"
+             "newmtl both\nd 0.5\nTr 0.9\n"
+             "newmtl wood\nmap_Kd -s 2 3 -clamp on wood grain.png\n");
+  write_file(dir + "/m.obj",
+             "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n"
+             "usemtl wood\nf 1/1 2/1 3/1\n"
+             "mtllib m.mtl\ng later\nf 1/1 3/1 2/1\n"
+             "f 1 2\n");
+  tessera::Result<Model> loaded = load_obj(dir + "/m.obj");
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  const Model& model = *loaded;
+  ASSERT_EQ(model.materials.size(), 3u);
+  EXPECT_EQ(model.materials[0].base_color_factor.w, 0.75f);
+  EXPECT_EQ(model.materials[1].base_color_factor.w, 0.5f);
+  const tessera::scene::Material& wood = model.materials[2];
+  ASSERT_TRUE(wood.base_color.valid());
+  EXPECT_EQ(model.images[size_t(model.textures[size_t(wood.base_color.texture)].image)].name, "wood grain.png");
+  EXPECT_EQ(wood.base_color.uv_scale.x, 2.0f);
+  EXPECT_EQ(wood.base_color.uv_scale.y, 3.0f);
+  EXPECT_EQ(model.textures[size_t(wood.base_color.texture)].sampler.address_u, tessera::AddressMode::kClampToEdge);
+  // The usemtl came before the mtllib: the faces of both groups have the
+  // default material.
+  ASSERT_EQ(model.meshes.size(), 2u);
+  EXPECT_EQ(model.nodes[1].name, "later");
+  for (const tessera::scene::Mesh& mesh : model.meshes) {
+    ASSERT_EQ(mesh.primitives.size(), 1u);
+    EXPECT_EQ(mesh.primitives[0].material, -1);
+  }
+  auto warned = [&](const std::string& part) {
+    for (const std::string& w : model.warnings) {
+      if (w.find(part) != std::string::npos) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(warned("m.mtl: line 5: material 'both' gives both d and Tr; d is used"));
+  EXPECT_TRUE(warned("line 5: usemtl 'wood' names a material before any mtllib"));
+  EXPECT_TRUE(warned("line 10: a face with fewer than three corners, skipped"));
+}
+
+// A number in an MTL that is not one is an error naming the OBJ, the MTL,
+// the line and the word (not a silent 0).
+TEST(ObjBadInput, MtlNumberThatIsNotOne) {
+  const std::string dir = test_dir();
+  write_file(dir + "/bad.mtl", "newmtl a\nKd 0.5 0.5 0.5\nnewmtl b\nKd 0.5 half 0.5\n");
+  write_file(dir + "/bad.obj", "mtllib bad.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  tessera::Result<Model> model = load_obj(dir + "/bad.obj");
+  ASSERT_FALSE(model.ok());
+  EXPECT_EQ(model.error().code, tessera::ErrorCode::kMalformed);
+  EXPECT_EQ(model.error().message, dir + "/bad.obj: mtllib 'bad.mtl' (line 1): line 4: Kd: 'half' is not a number");
+}
+
 TEST(ObjLoad, TextureNamedByAnAbsoluteForeignPathIsFoundBesideTheMtl) {
   const std::string dir = test_dir();
   write_png(dir + "/wood.png", 2, 2, 7);
@@ -427,7 +487,7 @@ TEST(ObjLoad, TextureNamedByAnAbsoluteForeignPathIsFoundBesideTheMtl) {
 }
 
 TEST(ObjLoad, EveryMtllibIsRead) {
-  // tinyobjloader alone stops at the first file of an mtllib line it can read.
+  // Not only the first file of an mtllib line that can be read.
   const std::string dir = test_dir();
   write_file(dir + "/one.mtl", "newmtl first\nKd 1 0 0\n");
   write_file(dir + "/sub/two.mtl", "newmtl second\nKd 0 1 0\n");

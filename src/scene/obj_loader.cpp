@@ -1,24 +1,30 @@
 // Wavefront OBJ with its MTL libraries into a scene::Model (scene.hpp), for
-// load_scene and `tessera render FILE.obj`. tinyobjloader (Debian's, float
-// build) reads the faces, groups and materials; this file validates the text
-// before it does, re-reads the numbers exactly, de-duplicates vertices per
-// (v, vt, vn) triple into indexed primitives, maps MTL onto the glTF-style
-// Material and decodes the texture images.
+// load_scene and `tessera render FILE.obj`. The text is read by this
+// loader's own parsers (obj_parser.cpp, mtl_parser.cpp); this file resolves
+// the MTL files and textures, de-duplicates vertices per (v, vt, vn) triple
+// into indexed primitives, maps MTL onto the glTF-style Material and
+// decodes the texture images.
+//
+// Why not tinyobjloader, which this loader once ran before re-reading every
+// line itself: it cannot say which line a bad number or index is on, reads
+// "nan" or "1.#QNAN" as 0 and numbers through libm's pow (tying positions
+// to a libm version), skips out-of-range indices with a warning rather than
+// refusing them, copies a group's lines again at every usemtl (quadratic in
+// the file) and drops groups that hold only lines. Its triangulation is
+// kept (obj::triangulate), so that models triangulate as they did.
 //
 // Conventions a reader cannot see from the code:
-// - One node per tinyobjloader shape (a `g` or `o` group with faces), each
-//   with its own mesh of one triangle-list primitive per material. Faces
-//   with no material, or an unknown one, have material -1.
+// - One node per group with faces (each `g` or `o` line starts a group),
+//   each with its own mesh of one triangle-list primitive per material.
+//   Faces with no material, or an unknown one, have material -1.
 // - OBJ's texture v grows upwards; Tessera's v = 0 is the image's top row,
 //   so every vt is stored as (u, 1 - v) and the MTL's -o/-s options are
 //   turned into the matching TextureUse transform.
 // - Normals are normalised as read. A primitive without them (or with them
 //   on only some of its corners, with a warning) has none: the renderer
 //   derives flat ones.
-// - Lines (`l`) are read here, not by tinyobjloader, which copies a group's
-//   lines again at every `usemtl` (quadratic in the file) and drops groups
-//   that hold only lines: they become line-list nodes, one per group, after
-//   the face nodes. Points (`p`) are ignored with a warning.
+// - Lines (`l`) become line-list nodes, one per group, after the face
+//   nodes. Points (`p`) are ignored with a warning.
 // - MTL: Kd and d (or 1 - Tr) are the base colour and alpha (alpha < 1:
 //   blend; map_d: alpha from that mask, then cut out at 0.5); map_Kd the
 //   base colour texture; Ks/map_Ks specular; Ns is the Blinn-Phong
@@ -28,383 +34,32 @@
 //   its scale); norm/map_Kn the normal map; Ke/map_Ke emission; map_Ka the
 //   light map (on the one UV set OBJ has).
 #include <sys/stat.h>
-#include <tiny_obj_loader.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
-#include <cstring>
-#include <istream>
+#include <iterator>
 #include <map>
-#include <memory>
 #include <optional>
-#include <streambuf>
 #include <string>
 #include <string_view>
-#include <system_error>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 
 #include "present/whole_file.hpp"
+#include "scene/obj_parser.hpp"
 #include "tessera/image.hpp"
 #include "tessera/scene.hpp"
 
 namespace tessera::scene {
 namespace {
 
-// tinyobjloader's own limit on the corners of one face (mesh_t keeps them
-// in an unsigned char), and what keeps its ear clipping, quadratic to cubic
-// in the corner count, from hanging on a crafted face.
-constexpr size_t kMaxFaceCorners = 255;
+using obj::quoted;
 
 Error malformed(const std::string& path, const std::string& problem) {
   return make_error(ErrorCode::kMalformed, path + ": " + problem);
 }
-
-bool is_space(char c) { return c == ' ' || c == '\t'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
-
-// Splits text into lines as tinyobjloader's safeGetline does (\n, \r and
-// \r\n each end one), so that line numbers here and in its messages agree.
-class LineReader {
- public:
-  explicit LineReader(std::string_view text) : text_(text) {}
-
-  bool next(std::string_view& line) {
-    if (pos_ >= text_.size()) return false;
-    start_ = pos_;
-    size_t end = pos_;
-    while (end < text_.size() && text_[end] != '\n' && text_[end] != '\r') ++end;
-    line = text_.substr(pos_, end - pos_);
-    if (end < text_.size()) end += (text_[end] == '\r' && end + 1 < text_.size() && text_[end + 1] == '\n') ? 2 : 1;
-    pos_ = end;
-    ++number_;
-    return true;
-  }
-  uint64_t number() const { return number_; }
-  size_t start() const { return start_; }  // offset of the current line in the text
-
- private:
-  std::string_view text_;
-  size_t pos_ = 0, start_ = 0;
-  uint64_t number_ = 0;
-};
-
-// The whitespace-separated words of a line.
-std::vector<std::string_view> split_words(std::string_view s) {
-  std::vector<std::string_view> words;
-  size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && is_space(s[i])) ++i;
-    const size_t begin = i;
-    while (i < s.size() && !is_space(s[i])) ++i;
-    if (i > begin) words.push_back(s.substr(begin, i - begin));
-  }
-  return words;
-}
-
-// A line's keyword: the first word, when a space or tab follows it (as
-// tinyobjloader tests `token[0] == 'v' && IS_SPACE(token[1])`).
-bool starts_with_keyword(std::string_view line, std::string_view keyword) {
-  return line.size() > keyword.size() && line.substr(0, keyword.size()) == keyword && is_space(line[keyword.size()]);
-}
-
-// A whole word as a float, through std::from_chars (correctly rounded to
-// double, then to float), not tinyobjloader's parser: that one reaches for
-// libm's pow on exponents and on more than seven decimals, which would tie
-// vertex positions to a libm version, and it reads "nan" or "1.#QNAN" as 0.
-std::optional<std::string> parse_float(std::string_view word, float& out) {
-  std::string_view digits = word;
-  if (!digits.empty() && digits[0] == '+') digits.remove_prefix(1);  // tinyobjloader takes "+1"
-  if (digits.empty() || digits[0] == '+') return quoted(word) + " is not a number";
-  double value = 0;
-  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  if (ec == std::errc::result_out_of_range) return quoted(word) + " is out of range";
-  if (ec != std::errc() || end != digits.data() + digits.size()) return quoted(word) + " is not a number";
-  if (!std::isfinite(value)) return quoted(word) + " is not finite";
-  out = float(value);
-  if (!std::isfinite(out)) return quoted(word) + " is too large for a float";
-  return std::nullopt;
-}
-
-// The vertices, normals and texture coordinates as this file's own parser
-// read them, and everything else the scan found: what tinyobjloader leaves
-// out (lines, mtllib names as written) or gets wrong.
-struct ObjCorner {
-  int32_t v = -1, t = -1, n = -1;  // 0-based; -1: not given (v is always given)
-};
-
-struct ObjLine {
-  std::vector<ObjCorner> corners;
-  uint32_t group = 0;    // index into ObjScan::group_names
-  std::string material;  // the usemtl in force, "" for none
-};
-
-struct ObjScan {
-  std::vector<Vec3f> positions;
-  std::vector<Vec4f> colors;  // one per position when every `v` line has r g b, else empty
-  std::vector<Vec3f> normals;
-  std::vector<Vec2f> texcoords;                           // v already flipped
-  std::vector<std::pair<std::string, uint64_t>> mtllibs;  // file name, line
-  std::vector<std::string> group_names;
-  std::vector<ObjLine> lines;
-  uint64_t faces = 0;    // with three or more corners
-  uint64_t points = 0;   // `p` elements, ignored
-  std::string filtered;  // the text for tinyobjloader: `l`, `p`, `t` and `vw` lines commented out
-};
-
-// mtllib names may use Windows separators; tinyobjloader would read "\x"
-// as an escaped x. A backslash before a space keeps the space in the name
-// (its escape); every other backslash is a separator.
-std::vector<std::string> mtllib_names(std::string_view rest) {
-  std::vector<std::string> names;
-  std::string name;
-  for (size_t i = 0; i < rest.size(); ++i) {
-    const char c = rest[i];
-    if (c == '\\' && i + 1 < rest.size() && rest[i + 1] == ' ') {
-      name += ' ';
-      ++i;
-    } else if (c == '\\') {
-      name += '/';
-    } else if (is_space(c)) {
-      if (!name.empty()) names.push_back(std::move(name));
-      name.clear();
-    } else {
-      name += c;
-    }
-  }
-  if (!name.empty()) names.push_back(std::move(name));
-  return names;
-}
-
-class ObjScanner {
- public:
-  ObjScanner(std::string_view text, const std::string& path) : text_(text), path_(path) {}
-
-  Result<ObjScan> run() {
-    scan_.filtered.assign(text_.data(), text_.size());
-    scan_.group_names.push_back("");
-    LineReader reader(text_);
-    std::string_view raw;
-    while (reader.next(raw)) {
-      line_ = reader.number();
-      size_t lead = 0;
-      while (lead < raw.size() && is_space(raw[lead])) ++lead;
-      std::string_view line = raw.substr(lead);
-      if (line.empty() || line[0] == '#') continue;
-      std::optional<std::string> problem;
-      const bool element = starts_with_keyword(line, "v") || starts_with_keyword(line, "vn") ||
-                           starts_with_keyword(line, "vt") || starts_with_keyword(line, "f") ||
-                           starts_with_keyword(line, "l");
-      if (const size_t hash = line.find('#'); element && hash != std::string_view::npos) {
-        // "v 1 2 3 # corner" is common; tinyobjloader would read the
-        // comment as a colour or an index, so it sees spaces instead.
-        std::fill_n(scan_.filtered.begin() + ptrdiff_t(reader.start() + lead + hash), line.size() - hash, ' ');
-        line = line.substr(0, hash);
-      }
-      if (starts_with_keyword(line, "v")) {
-        problem = vertex(line.substr(2));
-      } else if (starts_with_keyword(line, "vn")) {
-        problem = normal(line.substr(3));
-      } else if (starts_with_keyword(line, "vt")) {
-        problem = texcoord(line.substr(3));
-      } else if (starts_with_keyword(line, "f")) {
-        problem = face(line.substr(2));
-      } else if (starts_with_keyword(line, "l")) {
-        problem = polyline(line.substr(2));
-        comment_out(reader.start() + lead);
-      } else if (starts_with_keyword(line, "p")) {
-        ++scan_.points;
-        comment_out(reader.start() + lead);
-      } else if (starts_with_keyword(line, "t") || starts_with_keyword(line, "vw")) {
-        // Subdivision tags and skin weights: unused here, and tinyobjloader
-        // copies every tag read so far into each shape it closes.
-        comment_out(reader.start() + lead);
-      } else if (starts_with_keyword(line, "mtllib")) {
-        const std::vector<std::string> names = mtllib_names(line.substr(7));
-        if (names.empty()) warnings_.push_back("line " + std::to_string(line_) + ": mtllib names no file");
-        for (const std::string& name : names) scan_.mtllibs.emplace_back(name, line_);
-      } else if (starts_with_keyword(line, "usemtl")) {
-        const std::vector<std::string_view> words = split_words(line.substr(7));
-        material_ = words.empty() ? std::string() : std::string(words[0]);
-      } else if (starts_with_keyword(line, "g")) {
-        std::string name;
-        for (std::string_view word : split_words(line.substr(2))) name += (name.empty() ? "" : " ") + std::string(word);
-        start_group(std::move(name));
-      } else if (starts_with_keyword(line, "o")) {
-        start_group(std::string(trim(line.substr(2))));
-      }
-      if (problem) return malformed(path_, "line " + std::to_string(line_) + ": " + *problem);
-    }
-    if (!all_colors_) scan_.colors.clear();
-    return std::move(scan_);
-  }
-
-  std::vector<std::string>& warnings() { return warnings_; }
-
- private:
-  void comment_out(size_t offset) { scan_.filtered[offset] = '#'; }
-
-  void start_group(std::string name) {
-    scan_.group_names.push_back(std::move(name));
-    group_ = uint32_t(scan_.group_names.size() - 1);
-  }
-
-  // The words as floats; `what` and `number` (1-based) name the element.
-  static std::optional<std::string> parse_all(const std::vector<std::string_view>& words, float* out, const char* what,
-                                              size_t number) {
-    for (size_t i = 0; i < words.size(); ++i) {
-      if (std::optional<std::string> problem = parse_float(words[i], out[i])) {
-        return std::string(what) + " " + std::to_string(number) + ": " + *problem;
-      }
-    }
-    return std::nullopt;
-  }
-
-  // v x y z [w] or v x y z r g b (tinyobjloader's vertex colours).
-  std::optional<std::string> vertex(std::string_view rest) {
-    const std::vector<std::string_view> words = split_words(rest);
-    if (words.size() < 3 || words.size() > 7) {
-      return "vertex " + std::to_string(scan_.positions.size() + 1) + " has " + std::to_string(words.size()) +
-             " numbers; it needs x y z, with w or r g b after them";
-    }
-    float values[7] = {};
-    if (auto problem = parse_all(words, values, "vertex", scan_.positions.size() + 1)) return problem;
-    scan_.positions.push_back({values[0], values[1], values[2]});
-    if (words.size() >= 6) {
-      scan_.colors.push_back({values[3], values[4], values[5], 1.0f});
-    } else {
-      all_colors_ = false;
-    }
-    return std::nullopt;
-  }
-
-  std::optional<std::string> normal(std::string_view rest) {
-    const std::vector<std::string_view> words = split_words(rest);
-    if (words.size() != 3) {
-      return "normal " + std::to_string(scan_.normals.size() + 1) + " has " + std::to_string(words.size()) +
-             " numbers, not 3";
-    }
-    float n[3];
-    if (auto problem = parse_all(words, n, "normal", scan_.normals.size() + 1)) return problem;
-    const float length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-    if (length > 0 && std::isfinite(length)) {
-      scan_.normals.push_back({n[0] / length, n[1] / length, n[2] / length});
-    } else {
-      scan_.normals.push_back({n[0], n[1], n[2]});
-    }
-    return std::nullopt;
-  }
-
-  std::optional<std::string> texcoord(std::string_view rest) {
-    const std::vector<std::string_view> words = split_words(rest);
-    if (words.empty() || words.size() > 3) {
-      return "texture coordinate " + std::to_string(scan_.texcoords.size() + 1) + " has " +
-             std::to_string(words.size()) + " numbers; it needs u [v [w]]";
-    }
-    float uvw[3] = {};
-    if (auto problem = parse_all(words, uvw, "texture coordinate", scan_.texcoords.size() + 1)) return problem;
-    scan_.texcoords.push_back({uvw[0], 1.0f - uvw[1]});
-    return std::nullopt;
-  }
-
-  // One OBJ number of a corner (v, vt or vn) resolved to 0-based: positive
-  // counts from 1, negative back from the last one defined so far, 0 is
-  // invalid. Only elements defined before the line may be named, which is
-  // also all tinyobjloader's triangulation can see.
-  std::optional<std::string> resolve(std::string_view word, std::string_view part, size_t defined, const char* what,
-                                     const char* plural, int32_t& out) {
-    int64_t value = 0;
-    const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), value);
-    if (part.empty() || ec != std::errc() || end != part.data() + part.size()) {
-      return "corner " + quoted(word) + ": " + quoted(part) + " is not a " + what + " index";
-    }
-    const int64_t resolved = value > 0 ? value - 1 : int64_t(defined) + value;
-    if (value != 0 && resolved >= 0 && uint64_t(resolved) < defined && value <= INT32_MAX && value >= -INT32_MAX) {
-      out = int32_t(resolved);
-      return std::nullopt;
-    }
-    const std::string named = "corner " + quoted(word) + " names " + what + " " + std::to_string(value);
-    if (value == 0) return named + " (OBJ counts from 1)";
-    return named + ", but " + std::to_string(defined) + " " + (defined == 1 ? what : plural) +
-           (defined == 1 ? " is" : " are") + " defined before it";
-  }
-
-  // i, i/j, i//k or i/j/k, each checked against what is defined so far.
-  std::optional<std::string> corner(std::string_view word, ObjCorner& c) {
-    std::string_view parts[3];
-    size_t count = 0, begin = 0;
-    for (size_t i = 0; i <= word.size(); ++i) {
-      if (i == word.size() || word[i] == '/') {
-        if (count == 3) return "corner " + quoted(word) + " has more than three numbers";
-        parts[count++] = word.substr(begin, i - begin);
-        begin = i + 1;
-      }
-    }
-    if (auto p = resolve(word, parts[0], scan_.positions.size(), "vertex", "vertices", c.v)) return p;
-    const bool t_given = count >= 2 && !(count == 3 && parts[1].empty());
-    if (t_given) {
-      if (auto p = resolve(word, parts[1], scan_.texcoords.size(), "texture coordinate", "texture coordinates", c.t)) {
-        return p;
-      }
-    }
-    if (count == 3) {
-      if (auto p = resolve(word, parts[2], scan_.normals.size(), "normal", "normals", c.n)) return p;
-    }
-    return std::nullopt;
-  }
-
-  std::optional<std::string> corners(std::string_view rest, std::vector<ObjCorner>& out, size_t max_corners) {
-    const std::vector<std::string_view> words = split_words(rest);
-    if (words.size() > max_corners) {
-      return std::to_string(words.size()) + " corners; at most " + std::to_string(max_corners) + " are read";
-    }
-    out.resize(words.size());
-    for (size_t i = 0; i < words.size(); ++i) {
-      if (std::optional<std::string> problem = corner(words[i], out[i])) return problem;
-    }
-    return std::nullopt;
-  }
-
-  std::optional<std::string> face(std::string_view rest) {
-    std::vector<ObjCorner> cs;
-    if (std::optional<std::string> problem = corners(rest, cs, kMaxFaceCorners)) return "face: " + *problem;
-    if (cs.size() >= 3) ++scan_.faces;  // fewer: tinyobjloader skips it with a warning
-    return std::nullopt;
-  }
-
-  std::optional<std::string> polyline(std::string_view rest) {
-    ObjLine line;
-    if (std::optional<std::string> problem = corners(rest, line.corners, SIZE_MAX)) return "line: " + *problem;
-    if (line.corners.size() < 2) {
-      warnings_.push_back("line " + std::to_string(line_) + ": a line element with fewer than two corners, skipped");
-      return std::nullopt;
-    }
-    line.group = group_;
-    line.material = material_;
-    scan_.lines.push_back(std::move(line));
-    return std::nullopt;
-  }
-
-  std::string_view text_;
-  const std::string& path_;
-  ObjScan scan_;
-  std::vector<std::string> warnings_;
-  uint64_t line_ = 0;
-  bool all_colors_ = true;
-  uint32_t group_ = 0;
-  std::string material_;
-};
 
 // ---- Files and paths
 
@@ -438,74 +93,21 @@ Result<std::string> read_file(const std::string& path, uint64_t max_bytes) {
   return text;
 }
 
-// OBJ and MTL are text: a NUL byte means a binary file (and would end
-// tinyobjloader's C-string parsing of the line early).
-std::optional<std::string> binary_problem(std::string_view text) {
-  const size_t nul = text.find('\0');
-  if (nul == std::string_view::npos) return std::nullopt;
-  return "byte " + std::to_string(nul) + " is NUL: not a text file";
-}
-
-// A stream over text already in memory, without the copy std::stringbuf makes.
-class ViewBuf : public std::streambuf {
- public:
-  explicit ViewBuf(std::string& text) { setg(text.data(), text.data(), text.data() + text.size()); }
-};
-
 // ---- MTL
-
-// What LoadMtl does not say: which statements a material gave, where
-// tinyobjloader only fills in defaults (Kd 0, Ke 0, Ns 1, Pr 0, Pm 0).
-struct MtlGiven {
-  std::string name;
-  bool kd = false, ke = false, ns = false, pr = false, pm = false;
-};
-
-// Walks the MTL as LoadMtl does (same line ends, trimming and keywords),
-// producing one entry per material in the order LoadMtl appends them.
-std::vector<MtlGiven> scan_mtl(std::string_view text) {
-  std::vector<MtlGiven> out;
-  MtlGiven current;
-  LineReader reader(text);
-  std::string_view raw;
-  while (reader.next(raw)) {
-    while (!raw.empty() && is_space(raw.back())) raw.remove_suffix(1);
-    while (!raw.empty() && is_space(raw.front())) raw.remove_prefix(1);
-    if (raw.empty() || raw[0] == '#') continue;
-    if (starts_with_keyword(raw, "newmtl")) {
-      if (!current.name.empty()) out.push_back(current);
-      current = MtlGiven{};
-      current.name = std::string(raw.substr(7));
-    } else if (starts_with_keyword(raw, "Kd")) {
-      current.kd = true;
-    } else if (starts_with_keyword(raw, "Ke")) {
-      current.ke = true;
-    } else if (starts_with_keyword(raw, "Ns")) {
-      current.ns = true;
-    } else if (starts_with_keyword(raw, "Pr")) {
-      current.pr = true;
-    } else if (starts_with_keyword(raw, "Pm")) {
-      current.pm = true;
-    }
-  }
-  out.push_back(current);
-  return out;
-}
 
 struct MtlSource {
   std::string file;  // as resolved
   std::string dir;   // textures are relative to it
-  MtlGiven given;
 };
 
-// Every MTL the OBJ names, loaded up front (see PreloadedMaterials).
+// Every MTL the OBJ names, read up front: a usemtl refers to any of them.
 struct Materials {
-  std::vector<tinyobj::material_t> list;
-  std::map<std::string, int> by_name;  // first definition wins, as in tinyobjloader
+  std::vector<obj::MtlMaterial> list;
+  std::map<std::string, int> by_name;  // the first definition of a name wins
   std::vector<MtlSource> sources;      // one per entry of list
 };
 
-Status load_mtls(const std::string& path, const ObjScan& scan, const LoadLimits& limits, Materials& out,
+Status load_mtls(const std::string& path, const obj::ObjScan& scan, const LoadLimits& limits, Materials& out,
                  std::vector<std::string>& warnings) {
   const std::string obj_dir = directory_of(path);
   std::vector<std::string> done;
@@ -516,49 +118,21 @@ Status load_mtls(const std::string& path, const ObjScan& scan, const LoadLimits&
     const std::string where = "mtllib " + quoted(name) + " (line " + std::to_string(line) + ")";
     Result<std::string> text = read_file(file, limits.max_file_bytes);
     if (!text) return make_error(text.error().code, path + ": " + where + ": " + text.error().message);
-    if (std::optional<std::string> problem = binary_problem(*text)) return malformed(path, where + ": " + *problem);
+    if (std::optional<std::string> problem = obj::binary_problem(*text))
+      return malformed(path, where + ": " + *problem);
     const size_t first = out.list.size();
-    std::string mtl_warnings;
-    std::string mtl_errors;
-    ViewBuf buf(*text);
-    std::istream stream(&buf);
-    tinyobj::LoadMtl(&out.by_name, &out.list, &stream, &mtl_warnings, &mtl_errors);
-    if (!mtl_errors.empty()) return malformed(path, where + ": " + std::string(trim(mtl_errors)));
-    const std::vector<MtlGiven> given = scan_mtl(*text);
-    if (given.size() != out.list.size() - first) {
-      return malformed(path, where + ": the MTL scan found " + std::to_string(given.size()) +
-                                 " materials where tinyobjloader found " + std::to_string(out.list.size() - first));
+    std::vector<std::string> mtl_warnings;
+    if (std::optional<std::string> problem = obj::parse_mtl(*text, out.list, mtl_warnings)) {
+      return malformed(path, where + ": " + *problem);
     }
-    for (size_t i = 0; i < given.size(); ++i) out.sources.push_back({file, directory_of(file), given[i]});
-    LineReader lines(mtl_warnings);
-    std::string_view w;
-    while (lines.next(w)) {
-      if (!trim(w).empty()) warnings.push_back(name + ": " + std::string(trim(w)));
+    for (size_t i = first; i < out.list.size(); ++i) {
+      out.by_name.emplace(out.list[i].name, int(i));
+      out.sources.push_back({file, directory_of(file)});
     }
+    for (const std::string& w : mtl_warnings) warnings.push_back(name + ": " + w);
   }
   return {};
 }
-
-// Hands tinyobjloader the materials load_mtls read, at its first mtllib
-// line: it then resolves usemtl names against all of them, and a missing
-// MTL has already been an error naming the file.
-class PreloadedMaterials final : public tinyobj::MaterialReader {
- public:
-  explicit PreloadedMaterials(const Materials& materials) : materials_(materials) {}
-  bool operator()(const std::string&, std::vector<tinyobj::material_t>* list, std::map<std::string, int>* by_name,
-                  std::string*, std::string*) override {
-    if (!given_) {
-      *list = materials_.list;
-      *by_name = materials_.by_name;
-      given_ = true;
-    }
-    return true;
-  }
-
- private:
-  const Materials& materials_;
-  bool given_ = false;
-};
 
 // Decodes each image once and makes one TextureData per (image, wrap).
 class TextureCache {
@@ -625,7 +199,7 @@ class MaterialMapper {
   MaterialMapper(const std::string& path, Model& model, TextureCache& cache, std::vector<std::string>& warnings)
       : path_(path), model_(model), cache_(cache), warnings_(warnings) {}
 
-  Status map(const tinyobj::material_t& m, const MtlSource& source) {
+  Status map(const obj::MtlMaterial& m, const MtlSource& source) {
     where_ = "material " + quoted(m.name) + " (" + source.file + ")";
     source_ = &source;
     Material out;
@@ -643,26 +217,25 @@ class MaterialMapper {
         if (!std::isfinite(number.v[i])) return malformed(path_, where_ + ": " + number.name + " is not finite");
       }
     }
-    // Kd absent: white, so that a map_Kd shows as it is (tinyobjloader
-    // would give black, or 0.6 under a map_Kd).
+    // Kd absent: white, so that a map_Kd shows as it is (MTL's default is
+    // black).
     const float alpha = std::clamp(m.dissolve, 0.0f, 1.0f);
-    out.base_color_factor =
-        source.given.kd ? Vec4f{m.diffuse[0], m.diffuse[1], m.diffuse[2], alpha} : Vec4f{1, 1, 1, alpha};
+    out.base_color_factor = m.kd ? Vec4f{m.diffuse[0], m.diffuse[1], m.diffuse[2], alpha} : Vec4f{1, 1, 1, alpha};
     out.alpha_mode = alpha < 1.0f ? AlphaMode::kBlend : AlphaMode::kOpaque;
     out.specular_factor = {m.specular[0], m.specular[1], m.specular[2]};
-    // No Ns: fully rough, glTF's default, rather than tinyobjloader's Ns 1.
+    // No Ns: fully rough, glTF's default, rather than MTL's Ns 1.
     const float ns = std::max(m.shininess, 0.0f);
     // Ns as GGX roughness: the r whose alpha = r^2 is the Beckmann slope
     // of that exponent (Walter et al. 2007: alpha^2 = 2 / (Ns + 2)), so
     // the Phong shaders' phong_shininess(r) gives Ns back.
-    out.roughness_factor = source.given.pr   ? std::clamp(m.roughness, 0.0f, 1.0f)
-                           : source.given.ns ? std::sqrt(std::sqrt(2.0f / (ns + 2.0f)))
-                                             : 1.0f;
-    out.shininess = source.given.ns ? std::max(ns, 1.0f) : 0.0f;
-    out.metallic_factor = source.given.pm ? std::clamp(m.metallic, 0.0f, 1.0f) : 0.0f;
+    out.roughness_factor = m.pr   ? std::clamp(m.roughness, 0.0f, 1.0f)
+                           : m.ns ? std::sqrt(std::sqrt(2.0f / (ns + 2.0f)))
+                                  : 1.0f;
+    out.shininess = m.ns ? std::max(ns, 1.0f) : 0.0f;
+    out.metallic_factor = m.pm ? std::clamp(m.metallic, 0.0f, 1.0f) : 0.0f;
     // Ke above 1 keeps its hue in the factor and its size in the strength.
     Vec3f ke{m.emission[0], m.emission[1], m.emission[2]};
-    if (!source.given.ke && !m.emissive_texname.empty()) ke = {1, 1, 1};
+    if (!m.ke && !m.emissive_map.name.empty()) ke = {1, 1, 1};
     const float ke_max = std::max({ke.x, ke.y, ke.z});
     if (ke_max > 1.0f) {
       out.emissive_factor = {ke.x / ke_max, ke.y / ke_max, ke.z / ke_max};
@@ -671,49 +244,37 @@ class MaterialMapper {
       out.emissive_factor = ke;
     }
 
-    Result<TextureUse> base = texture("map_Kd", m.diffuse_texname, m.diffuse_texopt);
+    Result<TextureUse> base = texture("map_Kd", m.diffuse_map);
     if (!base) return base.error();
     out.base_color = *base;
-    if (!m.alpha_texname.empty()) {
+    if (!m.alpha_map.name.empty()) {
       if (Status s = apply_alpha_map(m, out); !s) return s;
     }
     struct Map {
       const char* keyword;
-      const std::string& name;
-      const tinyobj::texture_option_t& options;
+      const obj::MtlTexture& map;
       TextureUse& use;
     };
-    const Map maps[] = {{"map_Ks", m.specular_texname, m.specular_texopt, out.specular},
-                        {"map_bump", m.bump_texname, m.bump_texopt, out.bump},
-                        {"norm", m.normal_texname, m.normal_texopt, out.normal},
-                        {"map_Ke", m.emissive_texname, m.emissive_texopt, out.emissive},
-                        {"map_Ka", m.ambient_texname, m.ambient_texopt, out.light_map}};
+    const Map maps[] = {{"map_Ks", m.specular_map, out.specular},
+                        {"map_bump", m.bump_map, out.bump},
+                        {"norm", m.normal_map, out.normal},
+                        {"map_Ke", m.emissive_map, out.emissive},
+                        {"map_Ka", m.ambient_map, out.light_map}};
     for (const Map& map : maps) {
-      Result<TextureUse> use = texture(map.keyword, map.name, map.options);
+      Result<TextureUse> use = texture(map.keyword, map.map);
       if (!use) return use.error();
       map.use = *use;
     }
-    out.bump.scale = m.bump_texopt.bump_multiplier;
+    out.bump.scale = m.bump_map.bump_multiplier;
     if (!std::isfinite(out.bump.scale)) return malformed(path_, where_ + ": bump -bm is not finite");
-    if (!out.normal.valid()) {
-      if (auto kn = m.unknown_parameter.find("map_Kn"); kn != m.unknown_parameter.end()) {
-        std::string name;
-        tinyobj::texture_option_t options{};
-        options.scale[0] = options.scale[1] = options.scale[2] = 1.0f;
-        if (tinyobj::ParseTextureNameAndOption(&name, &options, kn->second.c_str())) {
-          Result<TextureUse> use = texture("map_Kn", name, options);
-          if (!use) return use.error();
-          out.normal = *use;
-        }
-      }
+    if (!out.normal.valid() && !m.kn_map.name.empty()) {
+      Result<TextureUse> use = texture("map_Kn", m.kn_map);
+      if (!use) return use.error();
+      out.normal = *use;
     }
     std::string ignored;
-    const std::pair<const char*, const std::string*> unused[] = {
-        {"map_Ns", &m.specular_highlight_texname}, {"disp", &m.displacement_texname},
-        {"refl", &m.reflection_texname}, {"map_Pr", &m.roughness_texname},          {"map_Pm", &m.metallic_texname},
-        {"map_Ps", &m.sheen_texname}};
-    for (const auto& [keyword, name] : unused) {
-      if (!name->empty()) ignored += (ignored.empty() ? "" : ", ") + std::string(keyword);
+    for (size_t i = 0; i < std::size(obj::kIgnoredMaps); ++i) {
+      if (m.ignored[i]) ignored += (ignored.empty() ? "" : ", ") + std::string(obj::kIgnoredMaps[i]);
     }
     if (!ignored.empty()) warnings_.push_back(path_ + ": " + where_ + ": " + ignored + " ignored");
     model_.materials.push_back(std::move(out));
@@ -742,9 +303,9 @@ class MaterialMapper {
   // A texture of `image` with the MTL's options: -clamp as the wrap mode,
   // -o and -s as the transform. OBJ's transform is uv' = o + s * uv with v
   // up; with t = 1 - v (v down, as stored), 1 - v' = (1 - o.v - s.v) + s.v * t.
-  Result<TextureUse> use_of(int32_t image, const char* keyword, const tinyobj::texture_option_t& options) {
+  Result<TextureUse> use_of(int32_t image, const char* keyword, const obj::MtlTexture& options) {
     const float* s = options.scale;
-    const float* o = options.origin_offset;
+    const float* o = options.offset;
     if (!finite3(s) || !finite3(o)) return malformed(path_, where_ + ": " + keyword + " -s or -o is not finite");
     TextureUse use;
     use.texture = cache_.texture(image, options.clamp);
@@ -767,11 +328,11 @@ class MaterialMapper {
     return image;
   }
 
-  Result<TextureUse> texture(const char* keyword, const std::string& name, const tinyobj::texture_option_t& options) {
-    if (name.empty()) return TextureUse{};
-    Result<int32_t> image = image_of(keyword, name);
+  Result<TextureUse> texture(const char* keyword, const obj::MtlTexture& map) {
+    if (map.name.empty()) return TextureUse{};
+    Result<int32_t> image = image_of(keyword, map.name);
     if (!image) return image.error();
-    return use_of(*image, keyword, options);
+    return use_of(*image, keyword, map);
   }
 
   // map_d: the material's alpha comes from a mask. When the mask is the
@@ -780,10 +341,10 @@ class MaterialMapper {
   // mask's alpha when it has one, else its red channel), the mask sampled
   // nearest when the sizes differ. Masks are for cut-outs (leaves, chains),
   // so the material is alpha-tested at 0.5 unless d already blends it.
-  Status apply_alpha_map(const tinyobj::material_t& m, Material& out) {
+  Status apply_alpha_map(const obj::MtlMaterial& m, Material& out) {
     if (out.alpha_mode == AlphaMode::kOpaque) out.alpha_mode = AlphaMode::kMask;
     const int32_t base = out.base_color.valid() ? model_.textures[size_t(out.base_color.texture)].image : -1;
-    Result<int32_t> mask = image_of("map_d", m.alpha_texname);
+    Result<int32_t> mask = image_of("map_d", m.alpha_map.name);
     if (!mask) return mask.error();
     if (*mask == base) return {};
     const TextureCache::Combined key{base, *mask};
@@ -792,7 +353,7 @@ class MaterialMapper {
       const Image& alpha = model_.images[size_t(*mask)].image;
       const bool rgba = alpha.channels == 4 && (base < 0 || model_.images[size_t(base)].image.channels == 4);
       if (!rgba || alpha.width == 0 || alpha.height == 0) {
-        warnings_.push_back(path_ + ": " + where_ + ": map_d " + quoted(m.alpha_texname) + " ignored (not RGBA)");
+        warnings_.push_back(path_ + ": " + where_ + ": map_d " + quoted(m.alpha_map.name) + " ignored (not RGBA)");
         return {};
       }
       ImageData data;
@@ -823,7 +384,7 @@ class MaterialMapper {
       out.base_color.texture = cache_.texture(*combined, clamp);
       return {};
     }
-    Result<TextureUse> use = use_of(*combined, "map_d", m.alpha_texopt);
+    Result<TextureUse> use = use_of(*combined, "map_d", m.alpha_map);
     if (!use) return use.error();
     out.base_color = *use;
     return {};
@@ -863,7 +424,7 @@ class PrimitiveBuilder {
   int32_t material() const { return primitive_.material; }
 
   // The caller puts the primitive's name before the message of an error.
-  Status add(const CornerKey& key, const ObjScan& scan, const LoadLimits& limits) {
+  Status add(const CornerKey& key, const obj::ObjScan& scan, const LoadLimits& limits) {
     if (key.v < 0 || size_t(key.v) >= scan.positions.size() || key.t < -1 ||
         (key.t >= 0 && size_t(key.t) >= scan.texcoords.size()) || key.n < -1 ||
         (key.n >= 0 && size_t(key.n) >= scan.normals.size())) {
@@ -971,34 +532,48 @@ void finish_primitives(Model& model, PrimitiveBuilders& builders, const std::str
   }
 }
 
-Status add_face_nodes(Model& model, const std::vector<tinyobj::shape_t>& shapes, const ObjScan& scan,
+// The material of each usemtl line: an MTL material named so, once an
+// mtllib has come before it, else the default material (-1) with a warning.
+std::vector<int32_t> usemtl_materials(const obj::ObjScan& scan, const Materials& materials, const Model& model,
+                                      const std::string& path, std::vector<std::string>& warnings) {
+  std::vector<int32_t> ids;
+  for (const obj::ObjUseMtl& use : scan.usemtls) {
+    int32_t id = -1;
+    if (auto it = materials.by_name.find(use.name); it != materials.by_name.end() && use.after_mtllib) {
+      id = size_t(it->second) < model.materials.size() ? int32_t(it->second) : -1;
+    }
+    if (id < 0) {
+      warnings.push_back(path + ": line " + std::to_string(use.line) + ": usemtl " + quoted(use.name) + " names " +
+                         (use.after_mtllib ? "no material of the MTL files" : "a material before any mtllib") +
+                         "; its faces get the default material");
+    }
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+// One node per group with faces (every `g` and `o` line starts a group),
+// each face triangulated, one primitive per material in the order first
+// used.
+Status add_face_nodes(Model& model, const obj::ObjScan& scan, const std::vector<int32_t>& usemtl_ids,
                       const std::string& path, const LoadLimits& limits) {
-  for (const tinyobj::shape_t& shape : shapes) {
-    const std::string name(trim(shape.name));
-    const tinyobj::mesh_t& m = shape.mesh;
-    if (m.material_ids.size() != m.num_face_vertices.size()) {
-      return malformed(path, "shape " + quoted(name) + ": tinyobjloader gave " + std::to_string(m.material_ids.size()) +
-                                 " material ids for " + std::to_string(m.num_face_vertices.size()) + " faces");
-    }
+  std::vector<obj::ObjCorner> triangles;
+  for (size_t first = 0; first < scan.faces.size();) {
+    const uint32_t group = scan.faces[first].group;
+    const std::string name(obj::trim(scan.group_names[group]));
     PrimitiveBuilders builders(Topology::kTriangleList);
-    size_t cursor = 0;
-    for (size_t f = 0; f < m.num_face_vertices.size(); ++f) {
-      const size_t n = m.num_face_vertices[f];
-      if (n != 3 || cursor + n > m.indices.size()) {
-        return malformed(path, "shape " + quoted(name) + ": tinyobjloader gave face " + std::to_string(f) + " with " +
-                                   std::to_string(n) + " corners, of " +
-                                   std::to_string(m.indices.size() - std::min(cursor, m.indices.size())) + " left");
-      }
-      int32_t material = m.material_ids[f];
-      if (material < 0 || size_t(material) >= model.materials.size()) material = -1;
+    size_t f = first;
+    for (; f < scan.faces.size() && scan.faces[f].group == group; ++f) {
+      const obj::ObjElement& face = scan.faces[f];
+      const int32_t material = face.usemtl >= 0 ? usemtl_ids[size_t(face.usemtl)] : -1;
+      triangles.clear();
+      obj::triangulate(face.corners, scan.positions, triangles);
       PrimitiveBuilder& b = builders[material];
-      for (size_t k = 0; k < n; ++k) {
-        const tinyobj::index_t& i = m.indices[cursor + k];
-        const CornerKey key{i.vertex_index, i.texcoord_index, i.normal_index};
-        if (Status s = b.add(key, scan, limits); !s) return named(s, path, name, model, material);
+      for (const obj::ObjCorner& c : triangles) {
+        if (Status s = b.add({c.v, c.t, c.n}, scan, limits); !s) return named(s, path, name, model, material);
       }
-      cursor += n;
     }
+    first = f;
     Mesh mesh;
     finish_primitives(model, builders, path, name, mesh);
     if (!mesh.primitives.empty()) add_node(model, name, std::move(mesh));
@@ -1008,19 +583,20 @@ Status add_face_nodes(Model& model, const std::vector<tinyobj::shape_t>& shapes,
 
 // The `l` elements, one line-list node per group that has any, each
 // polyline as its segments.
-Status add_line_nodes(Model& model, const ObjScan& scan, const Materials& materials, const std::string& path,
+Status add_line_nodes(Model& model, const obj::ObjScan& scan, const Materials& materials, const std::string& path,
                       const LoadLimits& limits) {
-  std::map<uint32_t, std::vector<const ObjLine*>> by_group;
-  for (const ObjLine& line : scan.lines) by_group[line.group].push_back(&line);
+  std::map<uint32_t, std::vector<const obj::ObjElement*>> by_group;
+  for (const obj::ObjElement& line : scan.lines) by_group[line.group].push_back(&line);
   for (const auto& [group, lines] : by_group) {
     const std::string& name = scan.group_names[group];
     PrimitiveBuilders builders(Topology::kLineList);
-    for (const ObjLine* line : lines) {
+    for (const obj::ObjElement* line : lines) {
       int32_t material = -1;
-      if (auto it = materials.by_name.find(line->material); it != materials.by_name.end()) material = it->second;
+      const std::string& usemtl = line->usemtl >= 0 ? scan.usemtls[size_t(line->usemtl)].name : std::string();
+      if (auto it = materials.by_name.find(usemtl); it != materials.by_name.end()) material = it->second;
       PrimitiveBuilder& b = builders[material];
       for (size_t k = 0; k + 1 < line->corners.size(); ++k) {
-        for (const ObjCorner& c : {line->corners[k], line->corners[k + 1]}) {
+        for (const obj::ObjCorner& c : {line->corners[k], line->corners[k + 1]}) {
           if (Status s = b.add({c.v, c.t, c.n}, scan, limits); !s) return named(s, path, name, model, material);
         }
       }
@@ -1032,15 +608,6 @@ Status add_line_nodes(Model& model, const ObjScan& scan, const Materials& materi
   return {};
 }
 
-void add_warnings(Model& model, const std::string& path, std::string_view text) {
-  LineReader lines(text);
-  std::string_view w;
-  while (lines.next(w)) {
-    w = trim(w);
-    if (!w.empty() && w != ".") model.warnings.push_back(path + ": " + std::string(w));
-  }
-}
-
 }  // namespace
 
 Result<Model> load_obj_from_memory(std::string_view obj, const std::string& path, const LoadLimits& limits) {
@@ -1049,12 +616,11 @@ Result<Model> load_obj_from_memory(std::string_view obj, const std::string& path
                                                    std::to_string(limits.max_file_bytes) +
                                                    " LoadLimits::max_file_bytes allows");
   }
-  if (std::optional<std::string> problem = binary_problem(obj)) return malformed(path, *problem);
-  ObjScanner scanner(obj, path);
-  Result<ObjScan> scanned = scanner.run();
+  if (std::optional<std::string> problem = obj::binary_problem(obj)) return malformed(path, *problem);
+  Result<obj::ObjScan> scanned = obj::scan_obj(obj, path);
   if (!scanned) return scanned.error();
-  ObjScan& scan = *scanned;
-  if (scan.faces == 0 && scan.lines.empty()) {
+  obj::ObjScan& scan = *scanned;
+  if (scan.faces.empty() && scan.lines.empty()) {
     return malformed(path, obj.empty() ? std::string("no faces: the file is empty")
                                        : "no faces (and no lines) to draw: " + std::to_string(scan.positions.size()) +
                                              " vertices, no `f` element with three corners");
@@ -1063,7 +629,7 @@ Result<Model> load_obj_from_memory(std::string_view obj, const std::string& path
   Model model;
   model.path = path;
   model.format = "OBJ";
-  for (const std::string& w : scanner.warnings()) model.warnings.push_back(path + ": " + w);
+  for (const std::string& w : scan.warnings) model.warnings.push_back(path + ": " + w);
   if (scan.points > 0) {
     model.warnings.push_back(path + ": " + std::to_string(scan.points) + " point elements (`p`) ignored");
   }
@@ -1073,46 +639,18 @@ Result<Model> load_obj_from_memory(std::string_view obj, const std::string& path
   if (Status s = load_mtls(path, scan, limits, materials, mtl_warnings); !s) return s.error();
   for (const std::string& w : mtl_warnings) model.warnings.push_back(path + ": " + w);
 
-  tinyobj::attrib_t attrib;
-  std::vector<tinyobj::shape_t> shapes;
-  std::vector<tinyobj::material_t> tiny_materials;
-  std::string warn, err;
-  {
-    ViewBuf buf(scan.filtered);
-    std::istream stream(&buf);
-    PreloadedMaterials reader(materials);
-    const bool ok = tinyobj::LoadObj(&attrib, &shapes, &tiny_materials, &warn, &err, &stream, &reader,
-                                     /*triangulate=*/true, /*default_vcols_fallback=*/false);
-    if (!ok || !err.empty()) {
-      return malformed(path, err.empty() ? std::string("tinyobjloader failed") : std::string(trim(err)));
-    }
-  }
-  // The scan checked every index, so tinyobjloader has nothing to skip; if
-  // it did, the file and this loader disagree and the model would be wrong.
-  if (warn.find("invalid vertex index") != std::string::npos || warn.find("out of bounds") != std::string::npos) {
-    return malformed(path, std::string(trim(warn)));
-  }
-  if (attrib.vertices.size() != 3 * scan.positions.size() || attrib.normals.size() != 3 * scan.normals.size() ||
-      attrib.texcoords.size() != 2 * scan.texcoords.size()) {
-    return malformed(path, "tinyobjloader read " + std::to_string(attrib.vertices.size() / 3) + " vertices, " +
-                               std::to_string(attrib.normals.size() / 3) + " normals and " +
-                               std::to_string(attrib.texcoords.size() / 2) + " texture coordinates, the scan " +
-                               std::to_string(scan.positions.size()) + ", " + std::to_string(scan.normals.size()) +
-                               " and " + std::to_string(scan.texcoords.size()));
-  }
-  add_warnings(model, path, warn);
-
   TextureCache cache(model, limits);
   MaterialMapper mapper(path, model, cache, model.warnings);
   for (size_t i = 0; i < materials.list.size(); ++i) {
     if (Status s = mapper.map(materials.list[i], materials.sources[i]); !s) return s.error();
   }
+  const std::vector<int32_t> usemtl_ids = usemtl_materials(scan, materials, model, path, model.warnings);
 
-  if (Status s = add_face_nodes(model, shapes, scan, path, limits); !s) return s.error();
+  if (Status s = add_face_nodes(model, scan, usemtl_ids, path, limits); !s) return s.error();
   if (Status s = add_line_nodes(model, scan, materials, path, limits); !s) return s.error();
   if (model.nodes.empty()) {
-    return malformed(
-        path, "no faces: tinyobjloader made no triangles of the file's " + std::to_string(scan.faces) + " faces");
+    return malformed(path, "no faces: the file's " + std::to_string(scan.faces.size()) +
+                               " faces make no triangles (every polygon is degenerate)");
   }
   SceneRoots scene;
   for (uint32_t i = 0; i < model.nodes.size(); ++i) scene.nodes.push_back(i);
