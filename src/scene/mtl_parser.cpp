@@ -5,6 +5,7 @@
 // numbers missing from Kd/Ks/Ke are 0, a texture statement is options
 // then a file name that may hold spaces, and a number that is not one is
 // an error with its line rather than a silent 0.
+#include <algorithm>
 #include <cstddef>
 #include <iterator>
 #include <optional>
@@ -121,16 +122,11 @@ class MtlParser {
   }
 
  private:
-  // `keyword` then a number for `value` (Ns, d, Tr, Pr, Pm).
-  static std::optional<std::string> one_number(std::string_view keyword, std::string_view rest, float& value) {
-    const std::vector<std::string_view> words = split_words(rest);
-    if (std::optional<std::string> problem = numbers(words, &value, 1)) return std::string(keyword) + ": " + *problem;
-    return std::nullopt;
-  }
-
-  static std::optional<std::string> three_numbers(std::string_view keyword, std::string_view rest, float* value) {
-    value[0] = value[1] = value[2] = 0.0f;
-    if (std::optional<std::string> problem = numbers(split_words(rest), value, 3)) {
+  // `keyword` then `count` numbers into `value`: those left out are 0.
+  static std::optional<std::string> read_numbers(std::string_view keyword, std::string_view rest, float* value,
+                                                 size_t count) {
+    std::fill_n(value, count, 0.0f);
+    if (std::optional<std::string> problem = numbers(split_words(rest), value, count)) {
       return std::string(keyword) + ": " + *problem;
     }
     return std::nullopt;
@@ -146,32 +142,25 @@ class MtlParser {
       m.name = std::string(rest_of("newmtl"));
       return std::nullopt;
     }
-    if (starts_with_keyword(line, "Kd")) {
-      m.kd = true;
-      return three_numbers("Kd", rest_of("Kd"), m.diffuse);
-    }
-    if (starts_with_keyword(line, "Ks")) return three_numbers("Ks", rest_of("Ks"), m.specular);
-    if (starts_with_keyword(line, "Ke")) {
-      m.ke = true;
-      return three_numbers("Ke", rest_of("Ke"), m.emission);
-    }
-    if (starts_with_keyword(line, "Ns")) {
-      m.ns = true;
-      return one_number("Ns", rest_of("Ns"), m.shininess);
-    }
-    if (starts_with_keyword(line, "Pr")) {
-      m.pr = true;
-      return one_number("Pr", rest_of("Pr"), m.roughness);
-    }
-    if (starts_with_keyword(line, "Pm")) {
-      m.pm = true;
-      return one_number("Pm", rest_of("Pm"), m.metallic);
+    struct Numbers {
+      const char* keyword;
+      float* values;
+      size_t count;
+      bool* given;  // null: not recorded
+    };
+    const Numbers statements[] = {{"Kd", m.diffuse, 3, &m.kd},    {"Ks", m.specular, 3, nullptr},
+                                  {"Ke", m.emission, 3, &m.ke},   {"Ns", &m.shininess, 1, &m.ns},
+                                  {"Pr", &m.roughness, 1, &m.pr}, {"Pm", &m.metallic, 1, &m.pm}};
+    for (const Numbers& n : statements) {
+      if (!starts_with_keyword(line, n.keyword)) continue;
+      if (n.given) *n.given = true;
+      return read_numbers(n.keyword, rest_of(n.keyword), n.values, n.count);
     }
     // d is opacity, Tr (some exporters) transparency; d wins when both.
     if (starts_with_keyword(line, "d")) {
       if (has_tr_) both_d_and_tr();
       has_d_ = true;
-      return one_number("d", rest_of("d"), m.dissolve);
+      return read_numbers("d", rest_of("d"), &m.dissolve, 1);
     }
     if (starts_with_keyword(line, "Tr")) {
       has_tr_ = true;
@@ -180,7 +169,7 @@ class MtlParser {
         return std::nullopt;
       }
       float tr = 0.0f;
-      if (std::optional<std::string> problem = one_number("Tr", rest_of("Tr"), tr)) return problem;
+      if (std::optional<std::string> problem = read_numbers("Tr", rest_of("Tr"), &tr, 1)) return problem;
       m.dissolve = 1.0f - tr;
       return std::nullopt;
     }

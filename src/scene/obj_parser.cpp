@@ -152,9 +152,9 @@ class ObjScanner {
       } else if (starts_with_keyword(line, "vt")) {
         problem = texcoord(line.substr(3));
       } else if (starts_with_keyword(line, "f")) {
-        problem = face(line.substr(2));
+        problem = add_element(line.substr(2), "face", 3, kMaxFaceCorners, scan_.faces);
       } else if (starts_with_keyword(line, "l")) {
-        problem = polyline(line.substr(2));
+        problem = add_element(line.substr(2), "line", 2, SIZE_MAX, scan_.lines);
       } else if (starts_with_keyword(line, "p")) {
         ++scan_.points;
       } else if (starts_with_keyword(line, "mtllib")) {
@@ -302,29 +302,22 @@ class ObjScanner {
     return std::nullopt;
   }
 
-  std::optional<std::string> face(std::string_view rest) {
-    ObjElement face;
-    if (std::optional<std::string> problem = corners(rest, face.corners, kMaxFaceCorners)) return "face: " + *problem;
-    if (face.corners.size() < 3) {
-      warn("a face with fewer than three corners, skipped");
+  // A face (`f`, three corners or more) or a line element (`l`, two or
+  // more) into `list`, with the group and usemtl in force; fewer corners
+  // are skipped with a warning.
+  std::optional<std::string> add_element(std::string_view rest, const char* what, size_t min_corners,
+                                         size_t max_corners, std::vector<ObjElement>& list) {
+    ObjElement e;
+    if (std::optional<std::string> problem = corners(rest, e.corners, max_corners)) {
+      return std::string(what) + ": " + *problem;
+    }
+    if (e.corners.size() < min_corners) {
+      warn("a " + std::string(what) + " with fewer than " + (min_corners == 3 ? "three" : "two") + " corners, skipped");
       return std::nullopt;
     }
-    face.group = group_;
-    face.usemtl = usemtl_;
-    scan_.faces.push_back(std::move(face));
-    return std::nullopt;
-  }
-
-  std::optional<std::string> polyline(std::string_view rest) {
-    ObjElement line;
-    if (std::optional<std::string> problem = corners(rest, line.corners, SIZE_MAX)) return "line: " + *problem;
-    if (line.corners.size() < 2) {
-      warn("a line element with fewer than two corners, skipped");
-      return std::nullopt;
-    }
-    line.group = group_;
-    line.usemtl = usemtl_;
-    scan_.lines.push_back(std::move(line));
+    e.group = group_;
+    e.usemtl = usemtl_;
+    list.push_back(std::move(e));
     return std::nullopt;
   }
 
