@@ -27,6 +27,17 @@ ReadFailure from_errno(int err) { return {ErrorCode::kIo, std::strerror(err)}; }
 
 ReadFailure changed() { return {ErrorCode::kIo, "it changed while being read"}; }
 
+// The failure of a stat or fstat call (its result and what it filled in),
+// or of a file that is not regular.
+std::optional<ReadFailure> refused(int stat_result, const struct stat& info) {
+  if (stat_result != 0) return from_errno(errno);
+  if (S_ISDIR(info.st_mode)) return from_errno(EISDIR);
+  if (!S_ISREG(info.st_mode)) {
+    return ReadFailure{ErrorCode::kIo, std::string("not a regular file (") + kind_of(info.st_mode) + ")"};
+  }
+  return std::nullopt;
+}
+
 template <class Bytes>
 std::optional<ReadFailure> open_and_read(const std::string& path, uint64_t max_bytes, Bytes& out) {
   out.clear();
@@ -45,16 +56,19 @@ InputFile::~InputFile() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+// A file that is not regular is refused from stat, before it is opened
+// (opening a device can have effects of its own); the open file is
+// checked again, in case the path changed in between, and opened
+// non-blocking so that a FIFO put there meanwhile cannot block it.
 std::optional<ReadFailure> InputFile::open(const std::string& path, uint64_t max_bytes) {
   if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
   size_ = 0;
+  struct stat info {};
+  if (std::optional<ReadFailure> failure = refused(::stat(path.c_str(), &info), info)) return failure;
   fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) return from_errno(errno);
-  struct stat info {};
-  if (::fstat(fd_, &info) != 0) return from_errno(errno);
-  if (S_ISDIR(info.st_mode)) return from_errno(EISDIR);
-  if (!S_ISREG(info.st_mode))
-    return ReadFailure{ErrorCode::kIo, std::string("not a regular file (") + kind_of(info.st_mode) + ")"};
+  if (std::optional<ReadFailure> failure = refused(::fstat(fd_, &info), info)) return failure;
   const uint64_t size = uint64_t(info.st_size);
   if (size > max_bytes) {
     return ReadFailure{ErrorCode::kInvalidSize,

@@ -41,9 +41,9 @@ class InputFile {
   InputFile& operator=(const InputFile&) = delete;
   ~InputFile();
 
-  // Opens `path` non-blocking and checks it with fstat before any read, so
-  // that a FIFO is refused rather than waited on; so is any other file that
-  // is not regular, and one over max_bytes.
+  // Opens `path` if it is a regular file of at most max_bytes: a FIFO, a
+  // directory or a device is refused before any read (and never waited
+  // on), with the reason.
   std::optional<ReadFailure> open(const std::string& path, uint64_t max_bytes);
   uint64_t size() const { return size_; }
 
