@@ -1,4 +1,5 @@
-// The OBJ + MTL loader (src/scene/obj_loader.cpp): the cube in
+// The OBJ + MTL loader (src/scene/obj_loader.cpp, obj_parser.cpp,
+// mtl_parser.cpp): the cube in
 // tests/assets/obj (groups, two materials, a texture), vertex
 // de-duplication, the UV flip, triangulated polygons, vertex colours, lines
 // and the MTL mapping, from files this test writes; and broken files, each
@@ -12,6 +13,7 @@
 #include <random>
 #include <string>
 
+#include "support/fifo.hpp"
 #include "tessera/image.hpp"
 #include "tessera/math.hpp"
 #include "tessera/scene.hpp"
@@ -261,7 +263,7 @@ TEST(ObjLoad, VertexColoursWhenEveryVertexHasThem) {
 
 TEST(ObjLoad, NumbersAreReadExactly) {
   // 0.1 and 1.5e-05 are not exact in binary; the nearest float is expected,
-  // and a '+' sign is read as tinyobjloader reads it.
+  // and a '+' sign (which exporters write) is read.
   const Model model = load_ok("v 0.1 1.5e-05 +3.25\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "exact.obj");
   const Primitive& p = only_primitive(model);
   EXPECT_EQ(p.positions[0].x, 0.1f);
@@ -283,7 +285,8 @@ TEST(ObjLoad, NormalsAreNormalisedAndDroppedWhenPartial) {
 }
 
 TEST(ObjLoad, LinesBecomeLineListsWithoutCopies) {
-  // tinyobjloader would copy the group's lines again at each usemtl.
+  // Each line once, however many usemtl lines the group has (a loader
+  // that copies a group's lines at each usemtl would give more).
   const Model model = load_ok(
       "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
       "g wire\nl 1 2 3\nusemtl a\nf 1 2 3\nusemtl b\nf 1 3 4\nl 4 1\n"
@@ -413,6 +416,64 @@ TEST(ObjLoad, MtlMapsOntoTheMaterial) {
   EXPECT_TRUE(mesh.primitives[2].tangents.empty());
 }
 
+// The MTL statements as this loader's parser reads them: Tr when no d,
+// d over Tr (with a warning), options before a file name whose -s gives
+// two numbers only, and a usemtl before any mtllib naming no material.
+TEST(ObjLoad, MtlStatementsAndWhereUsemtlCounts) {
+  const std::string dir = test_dir();
+  write_png(dir + "/wood grain.png", 2, 2, 10);
+  write_file(dir + "/m.mtl",
+             "newmtl glass\nTr 0.25\n"
+             "newmtl both\nd 0.5\nTr 0.9\n"
+             "newmtl wood\nmap_Kd -s 2 3 -clamp on wood grain.png\n");
+  write_file(dir + "/m.obj",
+             "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n"
+             "usemtl wood\nf 1/1 2/1 3/1\n"
+             "mtllib m.mtl\ng later\nf 1/1 3/1 2/1\n"
+             "f 1 2\n");
+  tessera::Result<Model> loaded = load_obj(dir + "/m.obj");
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  const Model& model = *loaded;
+  ASSERT_EQ(model.materials.size(), 3u);
+  EXPECT_EQ(model.materials[0].base_color_factor.w, 0.75f);
+  EXPECT_EQ(model.materials[1].base_color_factor.w, 0.5f);
+  const tessera::scene::Material& wood = model.materials[2];
+  ASSERT_TRUE(wood.base_color.valid());
+  EXPECT_EQ(model.images[size_t(model.textures[size_t(wood.base_color.texture)].image)].name, "wood grain.png");
+  EXPECT_EQ(wood.base_color.uv_scale.x, 2.0f);
+  EXPECT_EQ(wood.base_color.uv_scale.y, 3.0f);
+  EXPECT_EQ(model.textures[size_t(wood.base_color.texture)].sampler.address_u, tessera::AddressMode::kClampToEdge);
+  // The usemtl came before the mtllib: the faces of both groups have the
+  // default material.
+  ASSERT_EQ(model.meshes.size(), 2u);
+  EXPECT_EQ(model.nodes[1].name, "later");
+  for (const tessera::scene::Mesh& mesh : model.meshes) {
+    ASSERT_EQ(mesh.primitives.size(), 1u);
+    EXPECT_EQ(mesh.primitives[0].material, -1);
+  }
+  auto warned = [&](const std::string& part) {
+    for (const std::string& w : model.warnings) {
+      if (w.find(part) != std::string::npos) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(warned("m.mtl: line 5: material 'both' gives both d and Tr; d is used"));
+  EXPECT_TRUE(warned("line 5: usemtl 'wood' names a material before any mtllib"));
+  EXPECT_TRUE(warned("line 10: a face with fewer than three corners, skipped"));
+}
+
+// A number in an MTL that is not one is an error naming the OBJ, the MTL,
+// the line and the word (not a silent 0).
+TEST(ObjBadInput, MtlNumberThatIsNotOne) {
+  const std::string dir = test_dir();
+  write_file(dir + "/bad.mtl", "newmtl a\nKd 0.5 0.5 0.5\nnewmtl b\nKd 0.5 half 0.5\n");
+  write_file(dir + "/bad.obj", "mtllib bad.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  tessera::Result<Model> model = load_obj(dir + "/bad.obj");
+  ASSERT_FALSE(model.ok());
+  EXPECT_EQ(model.error().code, tessera::ErrorCode::kMalformed);
+  EXPECT_EQ(model.error().message, dir + "/bad.obj: mtllib 'bad.mtl' (line 1): line 4: Kd: 'half' is not a number");
+}
+
 TEST(ObjLoad, TextureNamedByAnAbsoluteForeignPathIsFoundBesideTheMtl) {
   const std::string dir = test_dir();
   write_png(dir + "/wood.png", 2, 2, 7);
@@ -426,7 +487,7 @@ TEST(ObjLoad, TextureNamedByAnAbsoluteForeignPathIsFoundBesideTheMtl) {
 }
 
 TEST(ObjLoad, EveryMtllibIsRead) {
-  // tinyobjloader alone stops at the first file of an mtllib line it can read.
+  // Not only the first file of an mtllib line that can be read.
   const std::string dir = test_dir();
   write_file(dir + "/one.mtl", "newmtl first\nKd 1 0 0\n");
   write_file(dir + "/sub/two.mtl", "newmtl second\nKd 0 1 0\n");
@@ -606,6 +667,51 @@ TEST(ObjBadInput, MtlThatIsADirectoryOrBinary) {
   tessera::Result<Model> b = load_obj(dir + "/b.obj");
   ASSERT_FALSE(b.ok());
   EXPECT_NE(b.error().message.find("bin.mtl"), std::string::npos) << b.error().message;
+}
+
+// A named pipe where a file is expected, as the OBJ, an MTL or a texture,
+// and a texture path that is a directory: each an error naming the path,
+// returned at once rather than waiting for a writer.
+TEST(ObjBadInput, FifoOrDirectoryWhereAFileIsExpected) {
+  const std::string dir = test_dir();
+  {
+    const tessera::test::Fifo obj(dir + "/pipe.obj");
+    const tessera::Result<Model> model =
+        tessera::test::returns_promptly(obj, [&] { return load_scene(obj.path()); });
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error().code, tessera::ErrorCode::kIo);
+    EXPECT_EQ(model.error().message, "cannot read '" + obj.path() + "': not a regular file (a FIFO)");
+  }
+  {
+    const tessera::test::Fifo mtl(dir + "/pipe.mtl");
+    write_file(dir + "/m.obj", std::string("mtllib pipe.mtl\n") + kTriangle + "f 1 2 3\n");
+    const tessera::Result<Model> model =
+        tessera::test::returns_promptly(mtl, [&] { return load_scene(dir + "/m.obj"); });
+    ASSERT_FALSE(model.ok());
+    EXPECT_EQ(model.error().code, tessera::ErrorCode::kIo);
+    const std::string& e = model.error().message;
+    EXPECT_NE(e.find(dir + "/m.obj: mtllib 'pipe.mtl' (line 1)"), std::string::npos) << e;
+    EXPECT_NE(e.find(mtl.path() + "': not a regular file (a FIFO)"), std::string::npos) << e;
+  }
+  write_file(dir + "/t.obj", std::string("mtllib t.mtl\n") + kTriangle + "usemtl wood\nf 1 2 3\n");
+  {
+    const tessera::test::Fifo texture(dir + "/pipe.png");
+    write_file(dir + "/t.mtl", "newmtl wood\nmap_Kd pipe.png\n");
+    const tessera::Result<Model> model =
+        tessera::test::returns_promptly(texture, [&] { return load_scene(dir + "/t.obj"); });
+    ASSERT_FALSE(model.ok());
+    const std::string& e = model.error().message;
+    EXPECT_NE(e.find("'wood'"), std::string::npos) << e;
+    EXPECT_NE(e.find(texture.path() + "': not a regular file (a FIFO)"), std::string::npos) << e;
+  }
+  fs::create_directories(dir + "/textures/oak.png");
+  write_file(dir + "/t.mtl", "newmtl wood\nmap_Kd textures/oak.png\n");
+  const tessera::Result<Model> model = load_scene(dir + "/t.obj");
+  ASSERT_FALSE(model.ok());
+  EXPECT_EQ(model.error().code, tessera::ErrorCode::kIo);
+  const std::string& e = model.error().message;
+  EXPECT_NE(e.find("map_Kd 'textures/oak.png'"), std::string::npos) << e;
+  EXPECT_NE(e.find(dir + "/textures/oak.png': Is a directory"), std::string::npos) << e;
 }
 
 }  // namespace
