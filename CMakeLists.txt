@@ -29,15 +29,18 @@ pkg_check_modules(JPEG REQUIRED IMPORTED_TARGET libjpeg)
 include(cmake/TesseraFlags.cmake)
 
 add_subdirectory(src)
+# The demonstration and benchmark scenes: libraries of their own, which the
+# command, the tests and the micro-benchmarks link.
+if(TESSERA_BUILD_APPS OR TESSERA_BUILD_TESTS OR TESSERA_BUILD_BENCH)
+  add_subdirectory(demos)
+  add_subdirectory(bench)
+endif()
 if(TESSERA_BUILD_APPS)
   add_subdirectory(apps)
 endif()
 if(TESSERA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
-endif()
-if(TESSERA_BUILD_BENCH)
-  add_subdirectory(bench)
 endif()
 
 include(cmake/TesseraInstall.cmake)

@@ -32,7 +32,7 @@
 
 // The benchmark scenes' shader (apps/tessera/bench_shaders.cpp): attributes
 // {Vec3 pos, Vec4 color}, uniforms the mvp, colour interpolated.
-static_assert(sizeof(tessera::app::BenchUniforms) == sizeof(tessera::Mat4f));
+static_assert(sizeof(tessera::bench::BenchUniforms) == sizeof(tessera::Mat4f));
 
 namespace {
 
@@ -110,7 +110,7 @@ struct VertexInput {
 
 void BM_VertexShade(benchmark::State& state, int64_t target) {
   VertexInput in;
-  const TargetKernels* kernels = app::VertexColor_program().kernels_for(target);
+  const TargetKernels* kernels = bench::VertexColor_program().kernels_for(target);
   if (!require(state, kernels != nullptr && kernels->vertex != nullptr, "no vertex kernel for this target")) return;
   for (auto _ : state) {
     for (uint32_t first = 0; first < VertexInput::kCount; first += kDeviceBatch) kernels->vertex(in.job(first));
@@ -480,7 +480,7 @@ void BM_Fragment(benchmark::State& state, float leg, DepthLayout depth, int64_t 
   if (!require(state, in.full_tile(), "the triangle does not cover the whole tile")) return;
   const bool exact = (in.setup.triangle(0).flags & kTriangleExactBarycentrics) != 0;
   if (!require(state, exact == (leg <= 128), "the triangle takes the other interpolation path")) return;
-  const TargetKernels* kernels = app::VertexColor_program().kernels_for(target);
+  const TargetKernels* kernels = bench::VertexColor_program().kernels_for(target);
   const FragmentKernel kernel =
       kernels == nullptr ? nullptr : kernels->fragment[size_t(ColorLayout::kRGBA8)][size_t(depth)];
   if (!require(state, kernel != nullptr, "no fragment kernel for this target")) return;
@@ -527,7 +527,7 @@ void BM_FragmentSmall(benchmark::State& state, RasterInput (*make)(), int64_t ta
     blocks.insert(blocks.end(), scratch.begin(), scratch.begin() + n);
   }
   if (!require(state, !calls.empty(), "no triangle covers a block")) return;
-  const TargetKernels* kernels = app::VertexColor_program().kernels_for(target);
+  const TargetKernels* kernels = bench::VertexColor_program().kernels_for(target);
   const FragmentKernel kernel =
       kernels == nullptr ? nullptr : kernels->fragment[size_t(ColorLayout::kRGBA8)][size_t(DepthLayout::kD32F)];
   if (!require(state, kernel != nullptr, "no fragment kernel for this target")) return;
@@ -653,7 +653,7 @@ void BM_Frame(benchmark::State& state, FrameScene (*make)(), int64_t target) {
   auto color = dev.create_texture({.width = FrameScene::kSize, .height = FrameScene::kSize});
   auto depth = dev.create_texture(
       {.width = FrameScene::kSize, .height = FrameScene::kSize, .format = Format::kD32_FLOAT});
-  auto pipe = dev.create_pipeline(app::VertexColor_program(), scene.pipeline);
+  auto pipe = dev.create_pipeline(bench::VertexColor_program(), scene.pipeline);
   if (!require(state, color.ok() && depth.ok() && pipe.ok(), "cannot create the frame's resources")) return;
   Buffer vb{}, ib{};
   if (!scene.vertices.empty()) {
@@ -666,7 +666,7 @@ void BM_Frame(benchmark::State& state, FrameScene (*make)(), int64_t target) {
     if (!require(state, b.ok(), "cannot create the index buffer")) return;
     ib = *b;
   }
-  const app::BenchUniforms mvp{};  // the scenes are in NDC
+  const bench::BenchUniforms mvp{};  // the scenes are in NDC
   PassDesc pass;
   pass.color[0] = {.texture = *color, .clear = true, .clear_color = {0, 0, 0, 1}};
   if (scene.depth) pass.depth = {.texture = *depth, .clear = true, .clear_depth = 1.0f};

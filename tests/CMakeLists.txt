@@ -3,7 +3,7 @@
 find_package(GTest REQUIRED)
 
 add_library(tessera_test_support STATIC
-  support/image_compare.cpp support/reference_raster.cpp support/test_shaders.cpp support/test_shaders_b.cpp
+  support/image_compare.cpp support/reference_raster.cpp support/test_shaders.cpp support/test_shaders_samples_targets.cpp
   support/render_helpers.cpp support/reference_sampler.cpp support/sampler_properties.cpp)
 target_include_directories(tessera_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/src)
@@ -64,11 +64,9 @@ target_link_libraries(tone_map_test PRIVATE tessera_post)
 # The glTF metallic-roughness BRDF and Blinn-Phong (brdf.hpp) against
 # double-precision references, white-furnace integrals and edge inputs.
 tessera_test(brdf_test unit brdf_test.cpp)
-# The determinism test renders the command's built-in scene too.
-if(TARGET determinism_test AND TARGET tessera_scenes)
-  target_link_libraries(determinism_test PRIVATE tessera_scenes)
-elseif(TARGET determinism_test)
-  set_tests_properties(determinism_test PROPERTIES DISABLED TRUE)
+# The determinism test renders the classic scene (demos/) too.
+if(TARGET determinism_test)
+  target_link_libraries(determinism_test PRIVATE tessera_demos)
 endif()
 # The landscape_* scenes at 320 x 180 against goldens and a supersampled
 # ground truth, with the benchmark's camera and shader and SCENES.md's crate
@@ -76,17 +74,15 @@ endif()
 # truth is too slow for the sanitizer job, which runs unit and badinput.
 # And textures through the device: draws with the same TexturedColor
 # shader, and mip chains checked against crate.hpp's.
-if(TARGET tessera_scenes)
-  tessera_test(texture_golden_test golden texture_golden_test.cpp)
-  tessera_test(texture_test "unit;badinput" texture_test.cpp)
-  foreach(t texture_golden_test texture_test)
-    if(NOT TARGET ${t})
-      continue()
-    endif()
-    target_link_libraries(${t} PRIVATE tessera_scenes)
-    target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/bench/reference)
-  endforeach()
-endif()
+tessera_test(texture_golden_test golden texture_golden_test.cpp)
+tessera_test(texture_test "unit;badinput" texture_test.cpp)
+foreach(t texture_golden_test texture_test)
+  if(NOT TARGET ${t})
+    continue()
+  endif()
+  target_link_libraries(${t} PRIVATE tessera_bench_scenes)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/bench/reference)
+endforeach()
 
 # Scenes from files (src/scene): the glTF and OBJ loaders on the sample
 # models copied into tests/assets (with their attribution), their errors on

@@ -1,12 +1,12 @@
 // Byte-identical images for every thread count (1, 2, 3, 8), tile size
 // (16 to 128), SIMD target this CPU runs, bin budget (forcing several
-// back-end flushes per pass) and repeated runs: the default scene and a
+// back-end flushes per pass) and repeated runs: the classic scene and a
 // seeded soup of overlapping, depth-tested, partly clipped triangles.
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "default_scene.hpp"
+#include "classic_scene.hpp"
 #include "support/render_helpers.hpp"
 #include "support/test_shaders.hpp"
 
@@ -33,45 +33,45 @@ std::vector<Config> configs() {
   return out;
 }
 
-Image default_scene(const Config& c, uint32_t w, uint32_t h, FrameStats* stats = nullptr) {
+Image classic_scene(const Config& c, uint32_t w, uint32_t h, FrameStats* stats = nullptr) {
   auto device = Device::create({.threads = c.threads, .tile_size = c.tile, .simd = c.simd, .bin_memory = c.bin_memory});
   EXPECT_TRUE(device.ok()) << device.error().message;
   if (!device) return {};
-  auto image = app::render_default_scene(*device, {.width = w, .height = h});
+  auto image = demos::render_classic_scene(*device, {.width = w, .height = h});
   EXPECT_TRUE(image.ok()) << image.error().message;
   if (stats) *stats = device->stats();
   return image ? *image : Image{};
 }
 
-TEST(Determinism, DefaultSceneSameBytesForEveryConfiguration) {
+TEST(Determinism, ClassicSceneSameBytesForEveryConfiguration) {
   const auto all = configs();
   ASSERT_FALSE(all.empty());
-  const Image ref = default_scene(all.front(), 480, 270);
+  const Image ref = classic_scene(all.front(), 480, 270);
   ASSERT_FALSE(ref.pixels.empty());
   for (const Config& c : all) {
     SCOPED_TRACE(c.name());
-    const Image img = default_scene(c, 480, 270);
+    const Image img = classic_scene(c, 480, 270);
     ASSERT_TRUE(img.pixels == ref.pixels) << "image differs from " << all.front().name();
   }
 }
 
 TEST(Determinism, SmallBinBudgetFlushesAndGivesTheSameBytes) {
   const Config base{2, 64, SimdTarget::kBest};
-  const Image ref = default_scene(base, 640, 360);
+  const Image ref = classic_scene(base, 640, 360);
   for (uint32_t threads : {1u, 3u}) {
     Config c{threads, 32, SimdTarget::kBest, 64u << 10};
     SCOPED_TRACE(c.name());
     FrameStats stats;
-    const Image img = default_scene(c, 640, 360, &stats);
+    const Image img = classic_scene(c, 640, 360, &stats);
     EXPECT_GT(stats.flushes, 1u) << "the budget should force several back-end runs";
     ASSERT_TRUE(img.pixels == ref.pixels);
   }
 }
 
 TEST(Determinism, FullHdOneAndTwoThreadsAndRepeatedRuns) {
-  const Image one = default_scene({1, 0, SimdTarget::kBest}, 1920, 1080);
-  const Image two = default_scene({2, 0, SimdTarget::kBest}, 1920, 1080);
-  const Image again = default_scene({2, 0, SimdTarget::kBest}, 1920, 1080);
+  const Image one = classic_scene({1, 0, SimdTarget::kBest}, 1920, 1080);
+  const Image two = classic_scene({2, 0, SimdTarget::kBest}, 1920, 1080);
+  const Image again = classic_scene({2, 0, SimdTarget::kBest}, 1920, 1080);
   ASSERT_FALSE(one.pixels.empty());
   EXPECT_TRUE(one.pixels == two.pixels);
   EXPECT_TRUE(two.pixels == again.pixels);

@@ -113,10 +113,10 @@ Image render_landscape(Device& device, const Filtering& f, uint32_t width, uint3
   if (!ib) return fail(ib.error());
   PipelineDesc pd;
   pd.depth = {.test = true, .write = true, .compare = Compare::kLess};
-  auto pipe = device.create_pipeline(app::TexturedColor_program(), pd);
+  auto pipe = device.create_pipeline(bench::TexturedColor_program(), pd);
   if (!pipe) return fail(pipe.error());
 
-  const app::BenchUniforms uniforms{.mvp = app::landscape_mvp()};
+  const bench::BenchUniforms uniforms{.mvp = bench::landscape_mvp()};
   PassDesc pass;
   pass.color[0] = {.texture = *color, .clear = true, .clear_color = {0, 0, 0, 1}};
   pass.depth = {.texture = *depth, .clear = true, .clear_depth = 1.0f};

@@ -179,7 +179,7 @@ struct Draw {
   Sampler sampler{};
 };
 
-DrawDesc draw_desc(Buffer vertices, uint32_t count, const app::BenchUniforms& u, Texture t, Sampler s) {
+DrawDesc draw_desc(Buffer vertices, uint32_t count, const bench::BenchUniforms& u, Texture t, Sampler s) {
   DrawDesc d;
   d.vertex_buffers[0] = {vertices, 0};
   d.count = count;
@@ -195,7 +195,7 @@ class TextureTest : public ::testing::Test {
     auto d = Device::create({.threads = 2});
     ASSERT_TRUE(d.ok()) << d.error().message;
     dev_.emplace(std::move(*d));
-    textured_ = must(dev().create_pipeline(app::TexturedColor_program(), {}));
+    textured_ = must(dev().create_pipeline(bench::TexturedColor_program(), {}));
     white_ = texture({.width = 1, .height = 1});
     const Bytes white(4, std::byte{255});
     ASSERT_TRUE(dev().write_texture(white_, white));
@@ -209,7 +209,7 @@ class TextureTest : public ::testing::Test {
   // One pass of the draws over a width x height attachment, positions in
   // its window pixels; the first error (vertex buffers freed either way).
   Status render(const PassDesc& pass, uint32_t width, uint32_t height, const std::vector<Draw>& draws) {
-    const app::BenchUniforms u{window_to_clip(width, height)};
+    const bench::BenchUniforms u{window_to_clip(width, height)};
     std::vector<Buffer> buffers;
     Status s;
     for (const Draw& d : draws) {
@@ -422,7 +422,7 @@ TEST_F(TextureTest, DrawRejectsBindingsItCannotSample) {
   const std::vector<TexVertex> middle = quad(2, 2, 6, 6, {0, 1, 0, 1});
   const Buffer full_vb = must(dev().create_buffer({std::as_bytes(std::span(full))}));
   const Buffer middle_vb = must(dev().create_buffer({std::as_bytes(std::span(middle))}));
-  const app::BenchUniforms u{window_to_clip(kSize, kSize)};
+  const bench::BenchUniforms u{window_to_clip(kSize, kSize)};
 
   PassDesc pass;
   pass.color[0] = {.texture = target, .clear_color = {0, 0, 1, 1}};
@@ -877,12 +877,12 @@ TEST_F(TextureTest, TexelsFetchedCountsTexturedDrawsOnly) {
   };
   std::vector<Vertex> v;
   for (const TexVertex& t : quad(0, 0, 8, 8)) v.push_back({t.x, t.y, t.z, t.r, t.g, t.b, t.a});
-  const Pipeline plain = must(dev().create_pipeline(app::VertexColor_program(), {}));
+  const Pipeline plain = must(dev().create_pipeline(bench::VertexColor_program(), {}));
   const Buffer vb = must(dev().create_buffer({std::as_bytes(std::span(v))}));
   const Texture target = texture({.width = 8, .height = 8});
   PassDesc pass;
   pass.color[0] = {.texture = target};
-  const app::BenchUniforms u{window_to_clip(8, 8)};
+  const bench::BenchUniforms u{window_to_clip(8, 8)};
   DrawDesc d;
   d.vertex_buffers[0] = {vb, 0};
   d.count = uint32_t(v.size());
@@ -924,7 +924,7 @@ TEST_F(TextureTest, ColourKeyedTexelsAreTransparentAndDropWithTheAlphaTest) {
   EXPECT_NEAR(half[3], 128, 1);
   // With the alpha test the keyed texels are dropped: the clear stays.
   textured_ = must(dev().create_pipeline(
-      app::TexturedColor_program(), {.alpha_test = {.enable = true, .compare = Compare::kGreater, .reference = 0.5f}}));
+      bench::TexturedColor_program(), {.alpha_test = {.enable = true, .compare = Compare::kGreater, .reference = 0.5f}}));
   out = render_rgba8(4, 1, {0, 1, 0, 1}, {{quad(0, 0, 4, 1), t, keyed}});
   EXPECT_EQ(texel_at(out, 4, 0, 0), (Rgba8{0, 255, 0, 255}));
   EXPECT_EQ(texel_at(out, 4, 1, 0), (Rgba8{200, 10, 10, 255}));
@@ -990,7 +990,7 @@ TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
   const float corners[4][2] = {{-1000, 10}, {1000, 10}, {1000, -2000}, {-1000, -2000}};
   for (int i : {0, 1, 2, 0, 2, 3})
     floor_quad.push_back({corners[i][0], 0, corners[i][1], 1, 1, 1, 1, corners[i][0] / 2, corners[i][1] / 2});
-  const app::BenchUniforms u{app::landscape_mvp()};
+  const bench::BenchUniforms u{bench::landscape_mvp()};
   const SamplerDesc samplers[] = {
       {.mag_filter = Filter::kLinear, .min_filter = Filter::kLinear, .mipmap_mode = MipmapMode::kLinear},
       {.mag_filter = Filter::kLinear,
@@ -1026,7 +1026,7 @@ TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
     const Texture depth = must(dev.create_texture({.width = kW, .height = kH, .format = Format::kD32_FLOAT}));
     const Buffer vb = must(dev.create_buffer({std::as_bytes(std::span(floor_quad))}));
     const Pipeline pipe = must(dev.create_pipeline(
-        app::TexturedColor_program(), {.depth = {.test = true, .write = true, .compare = Compare::kLess}}));
+        bench::TexturedColor_program(), {.depth = {.test = true, .write = true, .compare = Compare::kLess}}));
     if (!dev.write_texture(crate, bytes_of(chain[0].rgba)) || !dev.generate_mipmaps(crate)) {
       ADD_FAILURE() << "crate upload failed";
       return {};

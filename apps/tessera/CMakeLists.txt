@@ -1,22 +1,16 @@
-# The tessera command: render, view, bench and info.
-# The built-in scene and the benchmark scenes with their shaders; the
-# determinism test and the micro-benchmarks use them too.
-add_library(tessera_scenes STATIC default_scene.cpp default_shaders.cpp bench_scenes.cpp bench_shaders.cpp)
-# bench/reference/crate.hpp: SCENES.md's crate, shared with the OpenGL reference.
-target_include_directories(tessera_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-  PRIVATE ${PROJECT_SOURCE_DIR}/bench/reference)
-target_link_libraries(tessera_scenes PUBLIC tessera PRIVATE tessera_image_flags tessera_warnings)
+# The tessera command: render, view, bench and info; it draws the classic
+# scene of demos/ and the benchmark scenes of bench/scenes.
 
 # What the viewer's input does and its overlay, apart from any window, so
 # that the tests drive them with events of their own.
 add_library(tessera_viewer_controls STATIC viewer_controls.cpp viewer_overlay.cpp)
 target_include_directories(tessera_viewer_controls PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tessera_viewer_controls PUBLIC tessera_scene_render tessera_scenes tessera_present
+target_link_libraries(tessera_viewer_controls PUBLIC tessera_scene_render tessera_present
   PRIVATE tessera_warnings)
 
 add_executable(tessera_cli main.cpp scene_commands.cpp scene_setup.cpp)
 set_target_properties(tessera_cli PROPERTIES OUTPUT_NAME tessera)
-target_link_libraries(tessera_cli PRIVATE tessera_scenes tessera_scene_render tessera_scene tessera tessera_present tessera_warnings)
+target_link_libraries(tessera_cli PRIVATE tessera_demos tessera_bench_scenes tessera_scene_render tessera_scene tessera tessera_present tessera_warnings)
 if(TESSERA_BUILD_VIEWER)
   target_sources(tessera_cli PRIVATE view_command.cpp)
   target_link_libraries(tessera_cli PRIVATE tessera_viewer_controls tessera_window)

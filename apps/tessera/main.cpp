@@ -11,7 +11,8 @@
 
 #include "bench_scenes.hpp"
 #include "cli_util.hpp"
-#include "default_scene.hpp"
+#include "classic_scene.hpp"
+#include "filters.hpp"
 #include "tessera/device.hpp"
 #include "tessera/image.hpp"
 
@@ -92,17 +93,17 @@ using tessera::app::fail;
 using tessera::app::parse_simd;
 using tessera::app::parse_uint;
 
-const char* unit_name(tessera::app::RateUnit u) {
+const char* unit_name(tessera::bench::RateUnit u) {
   switch (u) {
-    case tessera::app::RateUnit::kMpixels: return "Mpixels/s";
-    case tessera::app::RateUnit::kMtriangles: return "Mtriangles/s";
-    case tessera::app::RateUnit::kFrames: return "frames/s";
+    case tessera::bench::RateUnit::kMpixels: return "Mpixels/s";
+    case tessera::bench::RateUnit::kMtriangles: return "Mtriangles/s";
+    case tessera::bench::RateUnit::kFrames: return "frames/s";
   }
   return "";
 }
 
 int cmd_bench(int argc, char** argv) {
-  using tessera::app::bench_scenes;
+  using tessera::bench::bench_scenes;
   std::vector<std::string> names;
   tessera::DeviceDesc dev_desc;
   uint32_t frames = 10;
@@ -196,7 +197,7 @@ int cmd_bench(int argc, char** argv) {
       }
       continue;
     }
-    auto scene = tessera::app::make_bench_scene(n);
+    auto scene = tessera::bench::make_bench_scene(n);
     if (tessera::Status s = scene->prepare(*device); !s) fail(n + ": " + s.error().message);
     for (int w = 0; w < 2; ++w)
       if (tessera::Status s = scene->frame(*device); !s) fail(n + ": " + s.error().message);
@@ -216,8 +217,8 @@ int cmd_bench(int argc, char** argv) {
     const double ms = times.size() % 2 ? times[times.size() / 2]
                                        : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
     double rate = 1000.0 / ms;  // frames/s
-    if (info.unit == tessera::app::RateUnit::kMpixels) rate = double(stats.pixels_written) / (ms * 1000.0);
-    if (info.unit == tessera::app::RateUnit::kMtriangles) rate = info.work_per_frame / (ms * 1000.0);
+    if (info.unit == tessera::bench::RateUnit::kMpixels) rate = double(stats.pixels_written) / (ms * 1000.0);
+    if (info.unit == tessera::bench::RateUnit::kMtriangles) rate = info.work_per_frame / (ms * 1000.0);
     if (csv) {
       std::printf("%s,%u,%.3f,%.2f,%s\n", info.name, device->thread_count(), ms, rate, unit_name(info.unit));
     } else {
@@ -275,7 +276,7 @@ int cmd_render(int argc, char** argv) {
     }
   if (!classic) return tessera::app::render_file("", argc, argv);
   std::string output = "tessera.png";
-  tessera::app::DefaultSceneOptions scene;
+  tessera::demos::ClassicSceneOptions scene;
   tessera::DeviceDesc dev_desc;
   bool stats = false;
   uint32_t frames = 1;
@@ -345,7 +346,7 @@ int cmd_render(int argc, char** argv) {
   }
   auto device = tessera::Device::create(dev_desc);
   if (!device) fail(device.error().message);
-  auto prepared = tessera::app::DefaultScene::create(*device, scene);
+  auto prepared = tessera::demos::ClassicScene::create(*device, scene);
   if (!prepared) fail(prepared.error().message);
   std::vector<double> times;
   for (uint32_t f = 0; f < frames; ++f) {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "cli_util.hpp"
-#include "default_scene.hpp"
+#include "filters.hpp"
 #include "tessera/detail/srgb_tables.hpp"
 
 namespace tessera::app {

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "cli_util.hpp"
-#include "default_scene.hpp"
+#include "filters.hpp"
 #include "scene_setup.hpp"
 #include "tessera/device.hpp"
 #include "tessera/image.hpp"

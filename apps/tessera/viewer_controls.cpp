@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "default_scene.hpp"
+#include "filters.hpp"
 #include "tessera/math.hpp"
 
 namespace tessera::app {

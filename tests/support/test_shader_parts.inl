@@ -1,6 +1,6 @@
 // Parts shared by the test shaders' two translation units
-// (test_shaders.cpp, test_shaders_b.cpp), included inside each SIMD
-// target's namespace, so once per target: no include guard.
+// (test_shaders.cpp, test_shaders_samples_targets.cpp), included inside
+// each SIMD target's namespace, so once per target: no include guard.
 
 template <class D>
 struct PosColor {

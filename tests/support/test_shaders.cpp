@@ -1,6 +1,8 @@
 // The test shaders (test_shaders.hpp), in two translation units so that
-// their kernels compile in parallel: this one and test_shaders_b.cpp, which
-// share the definitions in test_shader_parts.inl.
+// their kernels compile in parallel: this one, the probes of interpolation
+// and of the fragment stage's built-ins (derivatives, discard, depth and
+// sample-mask outputs), and test_shaders_samples_targets.cpp; both share
+// the definitions in test_shader_parts.inl.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "support/test_shaders.cpp"
 #include <hwy/foreach_target.h>

@@ -11,7 +11,7 @@
 #include "tessera/device.hpp"
 #include "tessera/math.hpp"
 
-namespace tessera::app {
+namespace tessera::bench {
 
 enum class RateUnit { kMpixels, kMtriangles, kFrames };
 
@@ -40,4 +40,4 @@ Mat4f landscape_mvp();
 // The scene named, or nullptr for an unknown or unavailable one.
 std::unique_ptr<BenchScene> make_bench_scene(const std::string& name);
 
-}  // namespace tessera::app
+}  // namespace tessera::bench

@@ -1,10 +1,10 @@
-// Shaders of the default scene (default_shaders.cpp) and their uniforms.
+// Shaders of the classic scene (classic_shaders.cpp) and their uniforms.
 #pragma once
 
 #include "tessera/math.hpp"
 #include "tessera/program.hpp"
 
-namespace tessera::app {
+namespace tessera::demos {
 
 struct LitUniforms {
   Mat4f view_proj;
@@ -18,4 +18,4 @@ struct LitUniforms {
 
 Program Lit_program();
 
-}  // namespace tessera::app
+}  // namespace tessera::demos

@@ -7,7 +7,7 @@
 #include "tessera/shader.hpp"
 
 HWY_BEFORE_NAMESPACE();
-namespace tessera::app::HWY_NAMESPACE {
+namespace tessera::bench::HWY_NAMESPACE {
 using namespace tessera::HWY_NAMESPACE;
 
 // The fragment kernels each shader compiles (ShaderFeatures::color_tiles,
@@ -98,9 +98,9 @@ struct Textured {
   }
 };
 
-}  // namespace tessera::app::HWY_NAMESPACE
+}  // namespace tessera::bench::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
-TESSERA_REGISTER_SHADER(tessera::app, VertexColor)
-TESSERA_REGISTER_SHADER(tessera::app, TexturedColor)
-TESSERA_REGISTER_SHADER(tessera::app, Textured)
+TESSERA_REGISTER_SHADER(tessera::bench, VertexColor)
+TESSERA_REGISTER_SHADER(tessera::bench, TexturedColor)
+TESSERA_REGISTER_SHADER(tessera::bench, Textured)

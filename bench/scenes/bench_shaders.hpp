@@ -6,7 +6,7 @@
 #include "tessera/math.hpp"
 #include "tessera/program.hpp"
 
-namespace tessera::app {
+namespace tessera::bench {
 
 struct BenchUniforms {
   Mat4f mvp;
@@ -20,4 +20,4 @@ Program TexturedColor_program();
 // Attributes {Vec3 pos, Vec2 uv}: texture 0 at uv through sampler 0.
 Program Textured_program();
 
-}  // namespace tessera::app
+}  // namespace tessera::bench

@@ -1,20 +1,19 @@
-// The built-in default scene of `tessera render`: procedural geometry (a
-// stone-tiled floor to the horizon, textured and mipmapped, a cube,
-// spheres and a torus, and a glass ball blended over them) lit per pixel,
-// seen in perspective with depth, in linear fog. Needs no files; tests
-// render it too.
+// The classic scene, a demonstration drawn straight through the Device
+// (`tessera render --classic`): procedural geometry (a stone-tiled floor
+// to the horizon, textured and mipmapped, a cube, spheres and a torus, and
+// a glass ball blended over them) lit per pixel, seen in perspective with
+// depth, in linear fog. Needs no files; the determinism test renders it.
 #pragma once
 
 #include <cstdint>
 #include <memory>
-#include <string>
 #include <vector>
 
 #include "tessera/device.hpp"
 
-namespace tessera::app {
+namespace tessera::demos {
 
-struct DefaultSceneOptions {
+struct ClassicSceneOptions {
   uint32_t width = 1920;
   uint32_t height = 1080;
   // 1, or 2, 4 or 8 for multisampled targets resolved into the image.
@@ -26,19 +25,14 @@ struct DefaultSceneOptions {
   bool affine = false;
 };
 
-// The floor texture filters `tessera render --filter` names: nearest,
-// bilinear, trilinear, aniso2, aniso4, aniso8 and aniso16. False for any
-// other name.
-bool sampler_for_filter(const std::string& name, SamplerDesc* out);
-
 // The scene's resources on a device: built once, then drawn any number of
 // times (each frame is the same image).
-class DefaultScene {
+class ClassicScene {
  public:
-  static Result<DefaultScene> create(Device& device, const DefaultSceneOptions& options);
-  DefaultScene(DefaultScene&&) noexcept;
-  DefaultScene& operator=(DefaultScene&&) noexcept;
-  ~DefaultScene();
+  static Result<ClassicScene> create(Device& device, const ClassicSceneOptions& options);
+  ClassicScene(ClassicScene&&) noexcept;
+  ClassicScene& operator=(ClassicScene&&) noexcept;
+  ~ClassicScene();
 
   // One frame: clear, every draw, the pass run to completion (and the
   // multisampled colour resolved).
@@ -49,11 +43,11 @@ class DefaultScene {
 
  private:
   struct State;
-  explicit DefaultScene(std::unique_ptr<State> state);
+  explicit ClassicScene(std::unique_ptr<State> state);
   std::unique_ptr<State> state_;
 };
 
 // Renders one frame into a new RGBA8 image.
-Result<Image> render_default_scene(Device& device, const DefaultSceneOptions& options);
+Result<Image> render_classic_scene(Device& device, const ClassicSceneOptions& options);
 
-}  // namespace tessera::app
+}  // namespace tessera::demos

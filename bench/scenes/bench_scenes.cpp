@@ -7,7 +7,7 @@
 #include "bench_shaders.hpp"
 #include "crate.hpp"
 
-namespace tessera::app {
+namespace tessera::bench {
 
 namespace {
 
@@ -350,4 +350,4 @@ std::unique_ptr<BenchScene> make_bench_scene(const std::string& name) {
   return nullptr;
 }
 
-}  // namespace tessera::app
+}  // namespace tessera::bench

@@ -1,14 +1,14 @@
 // Per-pixel Blinn-Phong with an optional procedural checker, for the
-// default scene. Compiled for every SIMD target through foreach_target.
+// classic scene. Compiled for every SIMD target through foreach_target.
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "default_shaders.cpp"
+#define HWY_TARGET_INCLUDE "classic_shaders.cpp"
 #include <hwy/foreach_target.h>
 
-#include "default_shaders.hpp"
+#include "classic_shaders.hpp"
 #include "tessera/shader.hpp"
 
 HWY_BEFORE_NAMESPACE();
-namespace tessera::app::HWY_NAMESPACE {
+namespace tessera::demos::HWY_NAMESPACE {
 using namespace tessera::HWY_NAMESPACE;
 
 struct Lit {
@@ -66,7 +66,7 @@ struct Lit {
   }
 };
 
-}  // namespace tessera::app::HWY_NAMESPACE
+}  // namespace tessera::demos::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
-TESSERA_REGISTER_SHADER(tessera::app, Lit)
+TESSERA_REGISTER_SHADER(tessera::demos, Lit)

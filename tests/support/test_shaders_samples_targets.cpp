@@ -1,7 +1,9 @@
-// The second half of the test shaders (test_shaders.hpp; see
-// test_shaders.cpp).
+// The test shaders (test_shaders.hpp; see test_shaders.cpp) of draws and
+// targets: instancing, position-only coverage, the maths built-ins, two
+// and eight colour outputs, and the multisampling probes (centroid, sample
+// positions, sample bits).
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "support/test_shaders_b.cpp"
+#define HWY_TARGET_INCLUDE "support/test_shaders_samples_targets.cpp"
 #include <hwy/foreach_target.h>
 
 #include "support/test_shaders.hpp"

@@ -1,16 +1,16 @@
-// The default scene: meshes generated here, one draw per object, rendered
+// The classic scene: meshes generated here, one draw per object, rendered
 // with the Lit shader into RGBA8 with a D32F depth buffer; opaque objects
 // first, then the transparent one, alpha-blended without depth writes.
-#include "default_scene.hpp"
+#include "classic_scene.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cstring>
 #include <vector>
 
-#include "default_shaders.hpp"
+#include "classic_shaders.hpp"
 
-namespace tessera::app {
+namespace tessera::demos {
 
 namespace {
 
@@ -147,7 +147,7 @@ struct Object {
 
 }  // namespace
 
-struct DefaultScene::State {
+struct ClassicScene::State {
   struct Draw {
     Buffer vb, ib;
     IndexType type;
@@ -182,16 +182,16 @@ struct DefaultScene::State {
   }
 };
 
-DefaultScene::DefaultScene(std::unique_ptr<State> state) : state_(std::move(state)) {}
-DefaultScene::DefaultScene(DefaultScene&&) noexcept = default;
-DefaultScene& DefaultScene::operator=(DefaultScene&&) noexcept = default;
-DefaultScene::~DefaultScene() = default;
+ClassicScene::ClassicScene(std::unique_ptr<State> state) : state_(std::move(state)) {}
+ClassicScene::ClassicScene(ClassicScene&&) noexcept = default;
+ClassicScene& ClassicScene::operator=(ClassicScene&&) noexcept = default;
+ClassicScene::~ClassicScene() = default;
 
-Result<DefaultScene> DefaultScene::create(Device& device, const DefaultSceneOptions& options) {
+Result<ClassicScene> ClassicScene::create(Device& device, const ClassicSceneOptions& options) {
   auto st = std::make_unique<State>();
   st->device = &device;
   if (!is_color_format(options.color_format) || options.color_format == Format::kR8_UNORM)
-    return make_error(ErrorCode::kInvalidArgument, std::string("the default scene renders to RGBA colour, not ") +
+    return make_error(ErrorCode::kInvalidArgument, std::string("the classic scene renders to RGBA colour, not ") +
                                                        to_string(options.color_format));
   auto color = device.create_texture({.width = options.width, .height = options.height,
                                       .format = options.color_format, .samples = options.samples});
@@ -285,10 +285,10 @@ Result<DefaultScene> DefaultScene::create(Device& device, const DefaultSceneOpti
     st->draws.push_back({*vb, *ib, o.index16 ? IndexType::kUint16 : IndexType::kUint32,
                          uint32_t(o.mesh.indices.size()), u, o.opacity < 1.0f});
   }
-  return DefaultScene(std::move(st));
+  return ClassicScene(std::move(st));
 }
 
-Status DefaultScene::render() {
+Status ClassicScene::render() {
   Device& device = *state_->device;
   PassDesc pass;
   pass.color[0] = {.texture = state_->color, .clear = true, .clear_color = state_->sky};
@@ -313,39 +313,22 @@ Status DefaultScene::render() {
   return {};
 }
 
-Result<Image> DefaultScene::image() const {
+Result<Image> ClassicScene::image() const {
   return state_->device->read_image(state_->resolved.valid() ? state_->resolved : state_->color);
 }
 
-Result<std::vector<std::byte>> DefaultScene::texels() const {
+Result<std::vector<std::byte>> ClassicScene::texels() const {
   std::vector<std::byte> out(size_t(state_->width) * state_->height * bytes_per_pixel(state_->format));
   const Texture image = state_->resolved.valid() ? state_->resolved : state_->color;
   if (Status s = state_->device->read_texture(image, out); !s) return s.error();
   return out;
 }
 
-bool sampler_for_filter(const std::string& name, SamplerDesc* out) {
-  SamplerDesc s;  // trilinear
-  if (name == "nearest") {
-    s.mag_filter = s.min_filter = Filter::kNearest;
-    s.mipmap_mode = MipmapMode::kNone;
-  } else if (name == "bilinear") {
-    s.mipmap_mode = MipmapMode::kNone;
-  } else if (name == "trilinear") {
-  } else if (name == "aniso2" || name == "aniso4" || name == "aniso8" || name == "aniso16") {
-    s.max_anisotropy = float(std::stoi(name.substr(5)));
-  } else {
-    return false;
-  }
-  *out = s;
-  return true;
-}
-
-Result<Image> render_default_scene(Device& device, const DefaultSceneOptions& options) {
-  auto scene = DefaultScene::create(device, options);
+Result<Image> render_classic_scene(Device& device, const ClassicSceneOptions& options) {
+  auto scene = ClassicScene::create(device, options);
   if (!scene) return scene.error();
   if (Status s = scene->render(); !s) return s.error();
   return scene->image();
 }
 
-}  // namespace tessera::app
+}  // namespace tessera::demos
