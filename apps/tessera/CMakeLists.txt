@@ -8,9 +8,13 @@ target_include_directories(tessera_viewer_controls PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(tessera_viewer_controls PUBLIC tessera_scene_render tessera_present
   PRIVATE tessera_warnings)
 
-add_executable(tessera_cli main.cpp scene_commands.cpp scene_setup.cpp)
+# CLI11 (Debian's libcli11-dev), header only, parses the command line.
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(tessera_cli main.cpp cli_options.cpp scene_commands.cpp scene_setup.cpp bench_command.cpp
+  info_command.cpp)
 set_target_properties(tessera_cli PROPERTIES OUTPUT_NAME tessera)
-target_link_libraries(tessera_cli PRIVATE tessera_demos tessera_bench_scenes tessera_scene_render tessera_scene tessera tessera_present tessera_warnings)
+target_link_libraries(tessera_cli PRIVATE tessera_demos tessera_bench_scenes tessera_scene_render tessera_scene tessera tessera_present CLI11::CLI11
+  tessera_warnings)
 if(TESSERA_BUILD_VIEWER)
   target_sources(tessera_cli PRIVATE view_command.cpp)
   target_link_libraries(tessera_cli PRIVATE tessera_viewer_controls tessera_window)

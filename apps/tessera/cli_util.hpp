@@ -1,5 +1,5 @@
-// Small helpers the tessera command's subcommands share: failing with one
-// line, and parsing whole numbers and SIMD target names.
+// Small helpers the hand-parsed subcommands (render, view) share: whole
+// numbers, sizes and SIMD target names.
 #pragma once
 
 #include <cstdint>
@@ -7,15 +7,10 @@
 #include <cstdlib>
 #include <string>
 
+#include "cli_options.hpp"
 #include "tessera/types.hpp"
 
 namespace tessera::app {
-
-// Prints "tessera: MESSAGE" to stderr and exits with status 2.
-[[noreturn]] inline void fail(const std::string& message) {
-  std::fprintf(stderr, "tessera: %s\n", message.c_str());
-  std::exit(2);
-}
 
 // A decimal number 0..max with nothing else in the string.
 inline bool parse_uint(const char* s, uint32_t max, uint32_t* out) {
@@ -50,10 +45,9 @@ inline bool parse_simd(const std::string& v, SimdTarget* out) {
   return true;
 }
 
-// `tessera render FILE ...` and `tessera info FILE` (scene_commands.cpp);
-// argv holds the options after the file name.
+// `tessera render FILE ...` (scene_commands.cpp); argv holds the options
+// after the file name.
 int render_file(const std::string& path, int argc, char** argv);
-int info_file(const std::string& path);
 // `tessera view [FILE] ...` (view_command.cpp); path empty: the built-in scene.
 int view_file(const std::string& path, int argc, char** argv);
 

@@ -1,59 +1,25 @@
-// The tessera command: render (a scene file or the built-in scene to PNG),
-// view (the same in a window), bench and info, each a subcommand here.
+// The tessera command: parses the command line with CLI11 into one of the
+// subcommands (render, view, bench, info) and runs it. Help goes to stdout with status 0; a
+// parse error is one line "tessera: ..." on stderr with status 2.
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <chrono>
-#include <filesystem>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include "bench_scenes.hpp"
-#include "cli_util.hpp"
 #include "classic_scene.hpp"
+#include "cli_options.hpp"
+#include "cli_util.hpp"
 #include "filters.hpp"
 #include "tessera/device.hpp"
 #include "tessera/image.hpp"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: tessera <command> [options]\n"
-    "\n"
-    "Tessera renders 3D scenes on the CPU.\n"
-    "\n"
-    "commands:\n"
-    "  render    render a glTF or OBJ file, or the built-in scene, to PNG\n"
-    "  view      show a glTF or OBJ file, or the built-in scene, in a window\n"
-    "  bench     time the reference benchmark scenes (fill rate, triangle rate)\n"
-    "  info      what a glTF or OBJ file holds, or the SIMD targets here\n"
-    "\n"
-    "Run 'tessera <command> --help' for the options of a command.\n";
-
-constexpr const char* kBenchUsage =
-    "usage: tessera bench [--scene NAME[,NAME...]] [--threads N] [--frames N]\n"
-    "                     [--min-seconds S] [--png-dir DIR] [--csv] [--list] [--simd TARGET]\n"
-    "                     [--tile N]\n"
-    "\n"
-    "Renders the reference scenes (defined exactly so other renderers can draw the\n"
-    "same frames): 2 warm-up frames, then at least --frames frames (default 10) and\n"
-    "--min-seconds seconds (default 1); prints the median time per frame and the\n"
-    "rate: Mpixels/s for fill scenes, Mtriangles/s for many_tris, frames/s others.\n"
-    "\n"
-    "options:\n"
-    "  --scene LIST     comma-separated scene names (default: every available one)\n"
-    "  --threads N      threads doing rendering work in total, the calling thread\n"
-    "                   included; 0 means one per core (default: 0)\n"
-    "  --frames N       timed frames at least (default: 10)\n"
-    "  --min-seconds S  timed seconds at least (default: 1)\n"
-    "  --png-dir DIR    write each scene's last frame to DIR/<scene>.png\n"
-    "  --csv            print scene,threads,ms_per_frame,rate,unit only\n"
-    "  --list           list the scenes and whether each is available\n"
-    "  --simd TARGET    best, avx512, avx2, sse4 or neon (default: best)\n"
-    "  --tile N         tile size, 16..128 in steps of 16, or 0 to choose from\n"
-    "                   the formats (default: 0)\n"
-    "  -h, --help       show this help\n";
+using tessera::app::Command;
 
 constexpr const char* kRenderUsage =
     "usage: tessera render [FILE] [options]  (a glTF or OBJ scene, or without FILE the built-in\n"
@@ -92,177 +58,6 @@ constexpr const char* kRenderUsage =
 using tessera::app::fail;
 using tessera::app::parse_simd;
 using tessera::app::parse_uint;
-
-const char* unit_name(tessera::bench::RateUnit u) {
-  switch (u) {
-    case tessera::bench::RateUnit::kMpixels: return "Mpixels/s";
-    case tessera::bench::RateUnit::kMtriangles: return "Mtriangles/s";
-    case tessera::bench::RateUnit::kFrames: return "frames/s";
-  }
-  return "";
-}
-
-int cmd_bench(int argc, char** argv) {
-  using tessera::bench::bench_scenes;
-  std::vector<std::string> names;
-  tessera::DeviceDesc dev_desc;
-  uint32_t frames = 10;
-  double min_seconds = 1.0;
-  std::string png_dir;
-  bool csv = false, list = false;
-  for (int i = 0; i < argc; ++i) {
-    std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) fail("option " + a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
-      std::fputs(kBenchUsage, stdout);
-      return 0;
-    } else if (a == "--scene") {
-      std::string v = value();
-      size_t start = 0;
-      while (start <= v.size()) {
-        size_t comma = v.find(',', start);
-        std::string n = v.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-        if (!n.empty()) names.push_back(n);
-        if (comma == std::string::npos) break;
-        start = comma + 1;
-      }
-    } else if (a == "--threads") {
-      std::string v = value();
-      if (!parse_uint(v.c_str(), 256, &dev_desc.threads))
-        fail("--threads takes a whole number from 0 to 256, not '" + v + "'");
-    } else if (a == "--frames") {
-      std::string v = value();
-      if (!parse_uint(v.c_str(), 1000000, &frames) || frames == 0)
-        fail("--frames takes a whole number from 1 to 1000000, not '" + v + "'");
-    } else if (a == "--min-seconds") {
-      std::string v = value();
-      char* end = nullptr;
-      min_seconds = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !(min_seconds >= 0 && min_seconds <= 3600))
-        fail("--min-seconds takes a number of seconds from 0 to 3600, not '" + v + "'");
-    } else if (a == "--png-dir") {
-      png_dir = value();
-    } else if (a == "--csv") {
-      csv = true;
-    } else if (a == "--list") {
-      list = true;
-    } else if (a == "--simd") {
-      std::string v = value();
-      if (!parse_simd(v, &dev_desc.simd)) fail("--simd takes best, avx512, avx2, sse4 or neon, not '" + v + "'");
-    } else if (a == "--tile") {
-      std::string v = value();
-      if (!parse_uint(v.c_str(), 128, &dev_desc.tile_size) ||
-          (dev_desc.tile_size != 0 && (dev_desc.tile_size < 16 || dev_desc.tile_size % 16 != 0)))
-        fail("--tile takes 0 or a multiple of 16 from 16 to 128, not '" + v + "'");
-    } else {
-      fail("unknown option '" + a + "' for bench (see 'tessera bench --help')");
-    }
-  }
-  if (list) {
-    for (const auto& s : bench_scenes())
-      std::printf("%-20s %s\n", s.name, s.available ? "available" : (std::string("unavailable: needs ") + s.missing).c_str());
-    return 0;
-  }
-  if (names.empty()) {
-    for (const auto& s : bench_scenes())
-      if (s.available) names.push_back(s.name);
-  }
-  for (const auto& n : names) {
-    auto it = std::find_if(bench_scenes().begin(), bench_scenes().end(), [&](const auto& s) { return n == s.name; });
-    if (it == bench_scenes().end()) {
-      std::string known;
-      for (const auto& s : bench_scenes()) known += std::string(known.empty() ? "" : ", ") + s.name;
-      fail("unknown scene '" + n + "'; the scenes are: " + known);
-    }
-  }
-  if (!png_dir.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(png_dir, ec);
-    if (ec) fail("cannot create --png-dir " + png_dir + ": " + ec.message());
-  }
-  auto device = tessera::Device::create(dev_desc);
-  if (!device) fail(device.error().message);
-  if (csv) std::printf("scene,threads,ms_per_frame,rate,unit\n");
-  for (const auto& n : names) {
-    const auto& info = *std::find_if(bench_scenes().begin(), bench_scenes().end(),
-                                     [&](const auto& s) { return n == s.name; });
-    if (!info.available) {
-      if (csv) {
-        std::printf("%s,%u,unavailable,,\n", info.name, device->thread_count());
-      } else {
-        std::printf("%-20s unavailable: needs %s\n", info.name, info.missing);
-      }
-      continue;
-    }
-    auto scene = tessera::bench::make_bench_scene(n);
-    if (tessera::Status s = scene->prepare(*device); !s) fail(n + ": " + s.error().message);
-    for (int w = 0; w < 2; ++w)
-      if (tessera::Status s = scene->frame(*device); !s) fail(n + ": " + s.error().message);
-    std::vector<double> times;
-    tessera::FrameStats stats;
-    const auto start = std::chrono::steady_clock::now();
-    for (;;) {
-      device->reset_stats();
-      const auto t0 = std::chrono::steady_clock::now();
-      if (tessera::Status s = scene->frame(*device); !s) fail(n + ": " + s.error().message);
-      const auto t1 = std::chrono::steady_clock::now();
-      times.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-      stats = device->stats();
-      if (times.size() >= frames && std::chrono::duration<double>(t1 - start).count() >= min_seconds) break;
-    }
-    std::sort(times.begin(), times.end());
-    const double ms = times.size() % 2 ? times[times.size() / 2]
-                                       : 0.5 * (times[times.size() / 2 - 1] + times[times.size() / 2]);
-    double rate = 1000.0 / ms;  // frames/s
-    if (info.unit == tessera::bench::RateUnit::kMpixels) rate = double(stats.pixels_written) / (ms * 1000.0);
-    if (info.unit == tessera::bench::RateUnit::kMtriangles) rate = info.work_per_frame / (ms * 1000.0);
-    if (csv) {
-      std::printf("%s,%u,%.3f,%.2f,%s\n", info.name, device->thread_count(), ms, rate, unit_name(info.unit));
-    } else {
-      std::printf("%-18s %u thr  %9.3f ms/frame  %10.2f %-12s (%zu frames)\n", info.name,
-                  device->thread_count(), ms, rate, unit_name(info.unit), times.size());
-      std::printf("  primitives in %llu, culled %llu, clipped %llu; fragments shaded %llu, depth-rejected early %llu;\n"
-                  "  texels fetched %llu; pixels written %llu; front end %.2f ms, back end %.2f ms\n",
-                  (unsigned long long)stats.primitives_in, (unsigned long long)stats.primitives_culled,
-                  (unsigned long long)stats.primitives_clipped, (unsigned long long)stats.fragments_shaded,
-                  (unsigned long long)stats.fragments_depth_rejected, (unsigned long long)stats.texels_fetched,
-                  (unsigned long long)stats.pixels_written, stats.front_end_ms, stats.back_end_ms);
-    }
-    std::fflush(stdout);
-    if (!png_dir.empty()) {
-      auto image = device->read_image(scene->color());
-      if (!image) fail(n + ": " + image.error().message);
-      const std::string path = png_dir + "/" + n + ".png";
-      if (tessera::Status s = tessera::save_png(*image, path); !s) fail(s.error().message);
-    }
-  }
-  return 0;
-}
-
-int cmd_info(int argc, char** argv) {
-  if (argc == 1 && argv[0][0] != '-') return tessera::app::info_file(argv[0]);
-  if (argc > 0) {
-    const std::string a = argv[0];
-    if (a == "-h" || a == "--help") {
-      std::fputs("usage: tessera info [FILE]\n\nWith a glTF or OBJ file: what was loaded from it (nodes, meshes,\n"
-                 "primitives, triangles, materials, textures, skins, animations, cameras,\n"
-                 "lights, extensions). Without: the SIMD targets this build has and this CPU runs.\n",
-                 stdout);
-      return 0;
-    }
-    fail("info takes at most one file name (see 'tessera info --help')");
-  }
-  std::printf("SIMD targets runnable here, widest first:");
-  for (auto t : {tessera::SimdTarget::kAVX512, tessera::SimdTarget::kAVX2, tessera::SimdTarget::kSSE4,
-                 tessera::SimdTarget::kNEON}) {
-    if (tessera::Device::create({.threads = 1, .simd = t})) std::printf(" %s", tessera::to_string(t));
-  }
-  std::printf("\n");
-  return 0;
-}
 
 int cmd_render(int argc, char** argv) {
   if (argc > 0 && argv[0][0] != '-') return tessera::app::render_file(argv[0], argc - 1, argv + 1);
@@ -390,28 +185,93 @@ int cmd_render(int argc, char** argv) {
   return 0;
 }
 
+// The commands not yet on CLI11: their arguments, as they were given,
+// to their own parsers.
+Command add_pass_through(CLI::App& app, const char* name, const char* description, int (*run)(int, char**)) {
+  CLI::App* cmd = app.add_subcommand(name, description);
+  cmd->prefix_command();
+  cmd->set_help_flag();
+  return [cmd, run] {
+    std::vector<std::string> args = cmd->remaining();
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    return run(int(args.size()), argv.data());
+  };
+}
+
+Command add_render(CLI::App& app) {
+  return add_pass_through(app, "render", "render a glTF or OBJ file, or the built-in scene, to PNG", cmd_render);
+}
+
+#if TESSERA_HAS_VIEWER
+int cmd_view(int argc, char** argv) {
+  if (argc > 0 && argv[0][0] != '-') return tessera::app::view_file(argv[0], argc - 1, argv + 1);
+  return tessera::app::view_file("", argc, argv);
+}
+
+Command add_view(CLI::App& app) {
+  return add_pass_through(app, "view", "show a glTF or OBJ file, or the built-in scene, in a window", cmd_view);
+}
+#endif
+
+#if !TESSERA_HAS_VIEWER
+Command add_missing_view_command(CLI::App& app) {
+  app.add_subcommand("view", "show a scene in a window (not in this build)")->allow_extras();
+  return []() -> int {
+    tessera::app::fail("this tessera was built without the viewer (SDL2 was not found, or TESSERA_BUILD_VIEWER=OFF)");
+  };
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  namespace app = tessera::app;
+  CLI::App cli("Tessera renders 3D scenes on the CPU.", "tessera");
+  // Inherited by every subcommand: a repeated option takes its last
+  // value, as before; arguments no command knows are refused by
+  // refuse_extras with the command's own line.
+  cli.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  cli.allow_extras();
+  cli.require_subcommand(0, 1);
+  cli.set_help_flag("-h,--help", "show this help");
+  cli.formatter(app::make_formatter());
+
+  std::vector<std::pair<CLI::App*, Command>> commands;
+  auto add = [&](const char* name, Command (*make)(CLI::App&)) {
+    Command run = make(cli);
+    commands.emplace_back(cli.get_subcommand(name), std::move(run));
+  };
+  add("render", add_render);
+#if TESSERA_HAS_VIEWER
+  add("view", add_view);
+#else
+  add("view", add_missing_view_command);
+#endif
+  add("bench", app::add_bench_command);
+  add("info", app::add_info_command);
+  cli.footer("Run 'tessera COMMAND --help' for the options of a command.");
+
   if (argc < 2) {
-    std::fputs(kUsage, stderr);
+    std::fputs(cli.help().c_str(), stderr);
     return 2;
   }
-  std::string cmd = argv[1];
-  if (cmd == "-h" || cmd == "--help" || cmd == "help") {
-    std::fputs(kUsage, stdout);
+  if (std::string(argv[1]) == "help") {
+    std::fputs(cli.help().c_str(), stdout);
     return 0;
   }
-  if (cmd == "render") return cmd_render(argc - 2, argv + 2);
-  if (cmd == "info") return cmd_info(argc - 2, argv + 2);
-  if (cmd == "bench") return cmd_bench(argc - 2, argv + 2);
-  if (cmd == "view") {
-#if TESSERA_HAS_VIEWER
-    if (argc > 2 && argv[2][0] != '-') return tessera::app::view_file(argv[2], argc - 3, argv + 3);
-    return tessera::app::view_file("", argc - 2, argv + 2);
-#else
-    fail("this tessera was built without the viewer (SDL2 was not found, or TESSERA_BUILD_VIEWER=OFF)");
-#endif
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::Success& help) {
+    return cli.exit(help);
+  } catch (const CLI::ParseError& e) {
+    app::fail(app::one_line(e));
   }
-  fail("unknown command '" + cmd + "' (see 'tessera --help')");
+  for (auto& [cmd, run] : commands)
+    if (cmd->parsed()) return run();
+  const std::vector<std::string> extras = cli.remaining();
+  if (!extras.empty()) app::fail("unknown command '" + extras.front() + "' (see 'tessera --help')");
+  std::fputs(cli.help().c_str(), stderr);
+  return 2;
 }

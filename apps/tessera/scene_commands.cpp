@@ -1,6 +1,5 @@
-// `tessera render FILE` and `tessera info FILE`: glTF and OBJ scenes from
-// the command line, one still or a numbered sequence of an animation or an
-// orbit.
+// `tessera render FILE`: glTF and OBJ scenes from the command line, one
+// still or a numbered sequence of an animation or an orbit.
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <string>
 #include <vector>
 
@@ -168,94 +166,6 @@ int render_file(const std::string& path, int argc, char** argv) {
                 (unsigned long long)st.fragments_shaded, (unsigned long long)st.pixels_written,
                 (unsigned long long)st.texels_fetched, st.front_end_ms, st.back_end_ms);
   }
-  return 0;
-}
-
-int info_file(const std::string& path) {
-  auto loaded = scene::load_scene(path);
-  if (!loaded) fail(loaded.error().message);
-  const scene::Model& m = *loaded;
-  uint64_t triangles = 0, vertices = 0, primitives = 0;
-  std::map<Topology, uint64_t> modes;
-  for (const auto& mesh : m.meshes)
-    for (const auto& p : mesh.primitives) {
-      ++primitives;
-      vertices += p.vertex_count;
-      const uint64_t n = p.indices.empty() ? p.vertex_count : p.indices.size();
-      ++modes[p.topology];
-      if (p.topology == Topology::kTriangleList) triangles += n / 3;
-      if ((p.topology == Topology::kTriangleStrip || p.topology == Topology::kTriangleFan) && n >= 3) triangles += n - 2;
-    }
-  std::printf("%s: %s\n", path.c_str(), m.format.c_str());
-  std::printf("scenes: %zu (default %d)\n", m.scenes.size(), m.default_scene);
-  for (size_t i = 0; i < m.scenes.size(); ++i)
-    std::printf("  scene %zu '%s': %zu root node(s)\n", i, m.scenes[i].name.c_str(), m.scenes[i].nodes.size());
-  std::printf("nodes: %zu\n", m.nodes.size());
-  std::printf("meshes: %zu, primitives: %llu, vertices: %llu, triangles: %llu\n", m.meshes.size(),
-              (unsigned long long)primitives, (unsigned long long)vertices, (unsigned long long)triangles);
-  for (size_t i = 0; i < m.meshes.size(); ++i) {
-    const auto& mesh = m.meshes[i];
-    std::printf("  mesh %zu '%s':", i, mesh.name.c_str());
-    for (const auto& p : mesh.primitives) {
-      std::printf(" [%u vertices, %zu indices, %zu UV set(s)%s%s%s%s, material %d", p.vertex_count, p.indices.size(),
-                  p.texcoords.size(), p.normals.empty() ? "" : ", normals", p.colors.empty() ? "" : ", colours",
-                  p.tangents.empty() ? "" : (p.tangents_generated ? ", tangents (generated)" : ", tangents"),
-                  p.joints.empty() ? "" : ", skinned", p.material);
-      if (!p.targets.empty()) std::printf(", %zu morph target(s)", p.targets.size());
-      std::printf("]");
-    }
-    std::printf("\n");
-  }
-  static const char* kAlpha[] = {"OPAQUE", "MASK", "BLEND"};
-  std::printf("materials: %zu\n", m.materials.size());
-  for (size_t i = 0; i < m.materials.size(); ++i) {
-    const auto& mat = m.materials[i];
-    std::printf("  material %zu '%s': %s%s%s, base colour (%.3g %.3g %.3g %.3g)", i, mat.name.c_str(),
-                kAlpha[int(mat.alpha_mode)], mat.double_sided ? ", double-sided" : "", mat.unlit ? ", unlit" : "",
-                mat.base_color_factor.x, mat.base_color_factor.y, mat.base_color_factor.z, mat.base_color_factor.w);
-    const std::pair<const char*, const scene::TextureUse*> uses[] = {
-        {"base colour", &mat.base_color}, {"metallic-roughness", &mat.metallic_roughness}, {"normal", &mat.normal},
-        {"occlusion", &mat.occlusion},    {"emissive", &mat.emissive},                     {"specular", &mat.specular},
-        {"bump", &mat.bump}};
-    for (const auto& [name, use] : uses)
-      if (use->valid()) std::printf(", %s texture %d (UV %u)", name, use->texture, use->texcoord);
-    std::printf("\n");
-  }
-  std::printf("textures: %zu, images: %zu\n", m.textures.size(), m.images.size());
-  for (size_t i = 0; i < m.images.size(); ++i)
-    std::printf("  image %zu '%s': %ux%u\n", i, m.images[i].name.c_str(), m.images[i].image.width,
-                m.images[i].image.height);
-  std::printf("skins: %zu\n", m.skins.size());
-  for (size_t i = 0; i < m.skins.size(); ++i)
-    std::printf("  skin %zu '%s': %zu joints\n", i, m.skins[i].name.c_str(), m.skins[i].joints.size());
-  std::printf("animations: %zu\n", m.animations.size());
-  for (size_t i = 0; i < m.animations.size(); ++i)
-    std::printf("  animation %zu '%s': %.3f s (%.3f to %.3f), %zu channel(s)\n", i, m.animations[i].name.c_str(),
-                m.animations[i].end - m.animations[i].start, m.animations[i].start, m.animations[i].end,
-                m.animations[i].channels.size());
-  std::printf("cameras: %zu\n", m.cameras.size());
-  for (size_t i = 0; i < m.cameras.size(); ++i) {
-    const auto& c = m.cameras[i];
-    if (c.type == scene::Camera::Type::kPerspective)
-      std::printf("  camera %zu '%s': perspective, yfov %.4g rad, znear %.4g, zfar %s\n", i, c.name.c_str(), c.yfov,
-                  c.znear, c.zfar > 0 ? std::to_string(c.zfar).c_str() : "infinite");
-    else
-      std::printf("  camera %zu '%s': orthographic, xmag %.4g, ymag %.4g, znear %.4g, zfar %.4g\n", i,
-                  c.name.c_str(), c.xmag, c.ymag, c.znear, c.zfar);
-  }
-  static const char* kLight[] = {"directional", "point", "spot"};
-  std::printf("lights: %zu\n", m.lights.size());
-  for (size_t i = 0; i < m.lights.size(); ++i)
-    std::printf("  light %zu '%s': %s, intensity %.4g\n", i, m.lights[i].name.c_str(), kLight[int(m.lights[i].type)],
-                m.lights[i].intensity);
-  auto list = [](const std::vector<std::string>& v) {
-    std::string s;
-    for (const auto& e : v) s += (s.empty() ? "" : ", ") + e;
-    return s.empty() ? std::string("none") : s;
-  };
-  std::printf("extensions used: %s\n", list(m.extensions_used).c_str());
-  std::printf("extensions not supported (ignored): %s\n", list(m.extensions_unsupported).c_str());
-  for (const auto& w : m.warnings) std::printf("warning: %s\n", w.c_str());
   return 0;
 }
 

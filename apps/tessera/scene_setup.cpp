@@ -93,15 +93,6 @@ bool parse_background(const std::string& v, std::array<float, 4>* out) {
 
 }  // namespace
 
-bool parse_float(const std::string& s, float lo, float hi, float* out) {
-  char* end = nullptr;
-  const float x = std::strtof(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !(x >= lo && x <= hi)) return false;
-  *out = x;
-  return true;
-}
-
-
 // 2^ev without libm (reproducible): 2^floor exactly, the fraction's
 // power from its Taylor series.
 float exp2_stops(float ev) {
@@ -118,22 +109,6 @@ SceneSetup default_scene_setup() {
   (void)parse_background("#3e3e44", &setup.options.background);
   return setup;
 }
-
-namespace {
-
-// "A,B,C..." split at its commas.
-std::vector<std::string> split_commas(const std::string& v) {
-  std::vector<std::string> parts;
-  for (size_t s = 0;;) {
-    const size_t comma = v.find(',', s);
-    parts.push_back(v.substr(s, comma == std::string::npos ? std::string::npos : comma - s));
-    if (comma == std::string::npos) break;
-    s = comma + 1;
-  }
-  return parts;
-}
-
-}  // namespace
 
 bool parse_scene_option(int argc, char** argv, int* i, SceneSetup* setup) {
   scene::RenderOptions& options = setup->options;

@@ -49,8 +49,6 @@ extern const char* const kSceneOptionsHelp;
 void load_scene_setup(const std::string& path, SceneSetup* setup, scene::Model* model,
                       scene::Environment* environment);
 
-// Values for the options above, as the command line spells them.
-bool parse_float(const std::string& s, float lo, float hi, float* out);
 // 2^ev, computed without libm so that it is the same everywhere.
 float exp2_stops(float ev);
 
