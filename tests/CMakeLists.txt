@@ -216,6 +216,36 @@ if(TARGET tessera_cli)
                        PROPERTIES LABELS "unit;badinput")
 endif()
 
+# The parser (CLI11): each command's generated help, a value missing at
+# the end, an argument or option a command does not take, a command that
+# does not exist, and a scene file after its options.
+if(TARGET tessera_cli)
+  add_test(NAME cli_help COMMAND tessera_cli --help)
+  set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "render .*view .*bench .*info")
+  add_test(NAME cli_render_help COMMAND tessera_cli render --help)
+  set_tests_properties(cli_render_help PROPERTIES PASS_REGULAR_EXPRESSION "Render options:.*--orbit YAW,PITCH")
+  add_test(NAME cli_classic_help COMMAND tessera_cli render --classic --help)
+  set_tests_properties(cli_classic_help PROPERTIES PASS_REGULAR_EXPRESSION "--format FORMAT.*--tile N")
+  add_test(NAME cli_bench_list COMMAND tessera_cli bench --list)
+  set_tests_properties(cli_bench_list PROPERTIES PASS_REGULAR_EXPRESSION "fill_flat +available")
+  add_test(NAME cli_no_command COMMAND ${fails} "^Usage: tessera" $<TARGET_FILE:tessera_cli>)
+  add_test(NAME cli_unknown_command COMMAND ${fails} "^tessera: unknown command 'paint'" $<TARGET_FILE:tessera_cli> paint)
+  add_test(NAME cli_missing_value COMMAND ${fails} "^tessera: option --size needs a value$" $<TARGET_FILE:tessera_cli>
+           render --size)
+  add_test(NAME cli_extra_file COMMAND ${fails} "^tessera: unexpected argument 'b.glb' for render" $<TARGET_FILE:tessera_cli>
+           render a.glb b.glb)
+  add_test(NAME cli_classic_scene_option COMMAND ${fails} "^tessera: unknown option '--camera' for render"
+           $<TARGET_FILE:tessera_cli> render --classic --camera 1)
+  add_test(NAME cli_info_two_files COMMAND ${fails} "^tessera: unexpected argument 'b.glb' for info"
+           $<TARGET_FILE:tessera_cli> info a.glb b.glb)
+  add_test(NAME cli_render_file_last COMMAND tessera_cli render --size 48x32 --threads 2 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_box_last.png
+           ${assets}/Box/glTF-Binary/Box.glb)
+  set_tests_properties(cli_render_file_last PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*cli_box_last.png \\(48x32, 12 triangles")
+  set_tests_properties(cli_help cli_render_help cli_classic_help cli_bench_list cli_no_command cli_unknown_command
+                       cli_missing_value cli_extra_file cli_classic_scene_option cli_info_two_files cli_render_file_last
+                       PROPERTIES LABELS "unit;badinput")
+endif()
+
 # x11_drive (support/x11_drive.cpp): finds a window under Xvfb by title, sends
 # it keys, drags and wheel clicks through XTEST, captures it to a PNG and
 # closes it, for the tests of `tessera view`. Built only where Xlib and the

@@ -10,8 +10,8 @@ target_link_libraries(tessera_viewer_controls PUBLIC tessera_scene_render tesser
 
 # CLI11 (Debian's libcli11-dev), header only, parses the command line.
 find_package(CLI11 CONFIG REQUIRED)
-add_executable(tessera_cli main.cpp cli_options.cpp scene_commands.cpp scene_setup.cpp bench_command.cpp
-  info_command.cpp)
+add_executable(tessera_cli main.cpp cli_options.cpp scene_setup.cpp render_command.cpp classic_command.cpp
+  bench_command.cpp info_command.cpp)
 set_target_properties(tessera_cli PROPERTIES OUTPUT_NAME tessera)
 target_link_libraries(tessera_cli PRIVATE tessera_demos tessera_bench_scenes tessera_scene_render tessera_scene tessera tessera_present CLI11::CLI11
   tessera_warnings)

@@ -83,6 +83,9 @@ void refuse_extras(const CLI::App& cmd, const std::string& help_command);
 // The commands: each adds its subcommand to `app` and returns what runs it
 // once the command line is parsed into its options.
 using Command = std::function<int()>;
+Command add_render_command(CLI::App& app);   // render_command.cpp
+Command add_classic_command(CLI::App& app);  // classic_command.cpp: render --classic
+Command add_view_command(CLI::App& app);     // view_command.cpp
 Command add_bench_command(CLI::App& app);    // bench_command.cpp
 Command add_info_command(CLI::App& app);     // info_command.cpp
 

@@ -1,5 +1,6 @@
 // The options `tessera render FILE` and `tessera view FILE` share
-// (scene_setup.hpp), and making the scene they name ready to render.
+// (scene_setup.hpp), checked and stored by CLI11, and making the scene
+// they name ready to render.
 #include "scene_setup.hpp"
 
 #include <cctype>
@@ -8,49 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "cli_util.hpp"
+#include "cli_options.hpp"
 #include "filters.hpp"
 #include "tessera/detail/srgb_tables.hpp"
 
 namespace tessera::app {
-
-const char* const kSceneOptionsHelp =
-    "  --size WxH            image size in pixels, 1..16384 each (default: 1920x1080;\n"
-    "                        view: the window's first size, 1280x720)\n"
-    "  --camera N            look through the file's camera N (default: a camera that\n"
-    "                        frames the whole scene from the front, +Z)\n"
-    "  --orbit YAW,PITCH[,DISTANCE]\n"
-    "                        the framing camera turned YAW degrees about +Y and raised\n"
-    "                        PITCH degrees, at DISTANCE from its target (default: 0,0\n"
-    "                        and as close as shows the whole scene)\n"
-    "  --target X,Y,Z        the point the framing camera looks at (default: the\n"
-    "                        centre of the scene's bounds)\n"
-    "  --animation N|none    which animation plays (default: 0 when the file has any)\n"
-    "  --time T              seconds into the animation (default: 0)\n"
-    "  --filter FILTER       filter every texture with nearest, bilinear, trilinear,\n"
-    "                        aniso2, aniso4, aniso8 or aniso16 (default: the file's\n"
-    "                        samplers; trilinear where it gives none)\n"
-    "  --msaa N              samples per pixel: 1, 2, 4 or 8 (default: 1)\n"
-    "  --threads N           rendering threads, the calling one included; 0: one per\n"
-    "                        core (default: 0)\n"
-    "  --background COLOUR   #RRGGBB or #RRGGBBAA (sRGB, as in CSS), R,G,B[,A] (linear,\n"
-    "                        0..1), black, white, grey, transparent, or sky: the\n"
-    "                        environment (default: #3e3e44; the built-in scene: sky)\n"
-    "  --shading MODE        flat (a colour per triangle), gouraud (lit per vertex),\n"
-    "                        phong (Blinn-Phong per pixel), pbr (glTF's metallic-\n"
-    "                        roughness BRDF with every map), unlit (base colour times\n"
-    "                        vertex colour, no light, no tone map); default: pbr\n"
-    "  --env FILE|sky|none   image-based light from an equirectangular .hdr or .exr,\n"
-    "                        the built-in sky and its sun (default), or none (a key\n"
-    "                        and a fill light and a constant ambient)\n"
-    "  --exposure EV         stops of exposure before the tone map (default: 0)\n"
-    "  --tone-map CURVE      aces (default), reinhard or none (clamp)\n"
-    "  --shadows on|off      shadow maps for directional and spot lights (default: on)\n"
-    "  --wireframe           draw every triangle's edges over the shaded scene\n"
-    "  --affine              interpolate texture coordinates without perspective, as\n"
-    "                        the first texture mappers did (textures swim)\n"
-    "  --scene N             which of the file's scenes (default: its default scene)\n"
-    "  --simd TARGET         best, avx512, avx2, sse4 or neon (default: best)\n";
 
 namespace {
 
@@ -110,113 +73,148 @@ SceneSetup default_scene_setup() {
   return setup;
 }
 
-bool parse_scene_option(int argc, char** argv, int* i, SceneSetup* setup) {
+namespace {
+
+// --orbit's value: the distance only when given.
+struct Orbit {
+  float yaw = 0, pitch = 0, distance = 0;
+  bool has_distance = false;
+};
+
+bool parse_orbit(const std::string& v, Orbit* out) {
+  const std::vector<std::string> parts = split_commas(v);
+  Orbit o;
+  o.has_distance = parts.size() == 3;
+  if ((parts.size() != 2 && parts.size() != 3) || !parse_float(parts[0], -1e6f, 1e6f, &o.yaw) ||
+      !parse_float(parts[1], -90.0f, 90.0f, &o.pitch) ||
+      (o.has_distance && !parse_float(parts[2], 1e-6f, 1e30f, &o.distance)))
+    return false;
+  *out = o;
+  return true;
+}
+
+bool parse_target(const std::string& v, Vec3f* out) {
+  const std::vector<std::string> parts = split_commas(v);
+  Vec3f t;
+  if (parts.size() != 3 || !parse_float(parts[0], -1e30f, 1e30f, &t.x) || !parse_float(parts[1], -1e30f, 1e30f, &t.y) ||
+      !parse_float(parts[2], -1e30f, 1e30f, &t.z))
+    return false;
+  *out = t;
+  return true;
+}
+
+bool parse_animation(const std::string& v, int32_t* out) {
+  uint32_t n = 0;
+  if (v == "none") *out = -1;
+  else if (parse_uint(v, 1u << 30, &n)) *out = int32_t(n);
+  else return false;
+  return true;
+}
+
+// --background's value: a colour, or the environment.
+struct Background {
+  std::array<float, 4> color{};
+  bool environment = false;
+};
+
+bool parse_background_option(const std::string& v, Background* out) {
+  if (v == "sky" || v == "env") return out->environment = true;
+  return parse_background(v, &out->color);
+}
+
+}  // namespace
+
+void add_scene_options(CLI::App& cmd, SceneSetup* setup) {
   scene::RenderOptions& options = setup->options;
   scene::FrameOptions& frame = setup->frame;
-  const std::string a = argv[*i];
-  auto value = [&]() -> std::string {
-    if (*i + 1 >= argc) fail("option " + a + " needs a value");
-    return argv[++*i];
-  };
-  if (a == "--size") {
-    parse_size(value(), &options.width, &options.height);
-  } else if (a == "--camera") {
-    const std::string v = value();
-    uint32_t c = 0;
-    if (!parse_uint(v.c_str(), 1u << 30, &c)) fail("--camera takes a camera number, not '" + v + "'");
-    frame.camera = int32_t(c);
-  } else if (a == "--orbit") {
-    const std::string v = value();
-    const std::vector<std::string> parts = split_commas(v);
-    if ((parts.size() != 2 && parts.size() != 3) || !parse_float(parts[0], -1e6f, 1e6f, &frame.yaw) ||
-        !parse_float(parts[1], -90.0f, 90.0f, &frame.pitch) ||
-        (parts.size() == 3 && !parse_float(parts[2], 1e-6f, 1e30f, &frame.distance)))
-      fail("--orbit takes YAW,PITCH[,DISTANCE] in degrees (pitch -90..90) and scene units, not '" + v + "'");
-    setup->orbit_given = true;
-  } else if (a == "--target") {
-    const std::string v = value();
-    const std::vector<std::string> parts = split_commas(v);
-    if (parts.size() != 3 || !parse_float(parts[0], -1e30f, 1e30f, &frame.target.x) ||
-        !parse_float(parts[1], -1e30f, 1e30f, &frame.target.y) ||
-        !parse_float(parts[2], -1e30f, 1e30f, &frame.target.z))
-      fail("--target takes X,Y,Z, three finite numbers, not '" + v + "'");
-  } else if (a == "--animation") {
-    const std::string v = value();
-    uint32_t n = 0;
-    if (v == "none") {
-      frame.animation = -1;
-    } else if (parse_uint(v.c_str(), 1u << 30, &n)) {
-      frame.animation = int32_t(n);
-    } else {
-      fail("--animation takes an animation number or none, not '" + v + "'");
-    }
-    setup->animation_given = true;
-  } else if (a == "--time") {
-    const std::string v = value();
-    if (!parse_float(v, -1e9f, 1e9f, &frame.time)) fail("--time takes a number of seconds, not '" + v + "'");
-  } else if (a == "--filter") {
-    const std::string v = value();
-    if (!sampler_for_filter(v, &options.filter))
-      fail("--filter takes nearest, bilinear, trilinear, aniso2, aniso4, aniso8 or aniso16, not '" + v + "'");
-    options.override_filter = true;
-  } else if (a == "--msaa") {
-    const std::string v = value();
-    if (!parse_uint(v.c_str(), 8, &options.samples) ||
-        (options.samples != 1 && options.samples != 2 && options.samples != 4 && options.samples != 8))
-      fail("--msaa takes 1, 2, 4 or 8 samples per pixel, not '" + v + "'");
-  } else if (a == "--threads") {
-    const std::string v = value();
-    if (!parse_uint(v.c_str(), 256, &setup->device.threads))
-      fail("--threads takes a whole number from 0 to 256, not '" + v + "'");
-  } else if (a == "--background") {
-    const std::string v = value();
-    setup->background_given = true;
-    if (v == "sky" || v == "env") {
-      options.environment_background = true;
-    } else if (!parse_background(v, &options.background)) {
-      fail("--background takes #RRGGBB, #RRGGBBAA, R,G,B[,A] in 0..1, black, white, grey, transparent or sky, not '" +
-           v + "'");
-    }
-  } else if (a == "--shading") {
-    const std::string v = value();
-    if (!scene::shading_from_name(v, &options.shading))
-      fail("--shading takes flat, gouraud, phong, pbr, unlit or default, not '" + v + "'");
-    setup->shading_given = true;
-  } else if (a == "--env") {
-    setup->env_file = value();
-    if (setup->env_file.empty()) fail("--env takes an .hdr or .exr file, sky or none");
-  } else if (a == "--exposure") {
-    const std::string v = value();
-    float ev = 0.0f;
-    if (!parse_float(v, -20.0f, 20.0f, &ev)) fail("--exposure takes stops from -20 to 20, not '" + v + "'");
-    options.exposure = exp2_stops(ev);
-  } else if (a == "--tone-map") {
-    const std::string v = value();
-    if (v == "aces") options.tone_map = post::ToneMap::kAces;
-    else if (v == "reinhard") options.tone_map = post::ToneMap::kReinhard;
-    else if (v == "none") options.tone_map = post::ToneMap::kNone;
-    else fail("--tone-map takes aces, reinhard or none, not '" + v + "'");
-  } else if (a == "--shadows") {
-    const std::string v = value();
-    if (v == "on") options.shadows = true;
-    else if (v == "off") options.shadows = false;
-    else fail("--shadows takes on or off, not '" + v + "'");
-  } else if (a == "--wireframe") {
-    options.wireframe = true;
-  } else if (a == "--affine") {
-    options.affine = true;
-  } else if (a == "--scene") {
-    const std::string v = value();
-    uint32_t n = 0;
-    if (!parse_uint(v.c_str(), 1u << 30, &n)) fail("--scene takes a scene number, not '" + v + "'");
-    options.scene = int32_t(n);
-  } else if (a == "--simd") {
-    const std::string v = value();
-    if (!parse_simd(v, &setup->device.simd)) fail("--simd takes best, avx512, avx2, sse4 or neon, not '" + v + "'");
-  } else {
-    return false;
-  }
-  return true;
+  const size_t before = cmd.get_options().size();
+  add_size_option(cmd, &options.width, &options.height,
+                  "image size in pixels, 1..16384 each (default: 1920x1080;\n"
+                  "view: the window's first size, 1280x720)");
+  add_checked<uint32_t>(cmd, "--camera", "N",
+                        "look through the file's camera N (default: a camera\n"
+                        "that frames the whole scene)",
+                        "a camera number", whole(0, 1u << 30), [&frame](const uint32_t& c) { frame.camera = int32_t(c); });
+  add_checked<Orbit>(cmd, "--orbit", "YAW,PITCH[,DISTANCE]",
+                     "the framing camera turned YAW degrees about +Y and\n"
+                     "raised PITCH degrees, at DISTANCE from its target\n"
+                     "(default: as close as shows the whole scene)",
+                     "YAW,PITCH[,DISTANCE] in degrees (pitch -90..90) and scene units", parse_orbit,
+                     [&frame](const Orbit& o) {
+                       frame.yaw = o.yaw, frame.pitch = o.pitch;
+                       if (o.has_distance) frame.distance = o.distance;
+                     });
+  add_checked<Vec3f>(cmd, "--target", "X,Y,Z",
+                     "the point the framing camera looks at (default: the\n"
+                     "centre of the scene's bounds)",
+                     "X,Y,Z, three finite numbers", parse_target, &frame.target);
+  add_checked<int32_t>(cmd, "--animation", "N|none", "which animation plays (default: 0 when the file has any)",
+                       "an animation number or none", parse_animation, &frame.animation);
+  add_checked<float>(
+      cmd, "--time", "T", "seconds into the animation (default: 0)", "a number of seconds",
+      [](const std::string& v, float* t) { return parse_float(v, -1e9f, 1e9f, t); }, &frame.time);
+  add_checked<SamplerDesc>(cmd, "--filter", "FILTER",
+                           "filter every texture with nearest, bilinear, trilinear,\n"
+                           "aniso2, aniso4, aniso8 or aniso16 (default: the file's\n"
+                           "samplers; trilinear where it gives none)",
+                           "nearest, bilinear, trilinear, aniso2, aniso4, aniso8 or aniso16", sampler_for_filter,
+                           [&options](const SamplerDesc& f) { options.filter = f, options.override_filter = true; });
+  add_checked<uint32_t>(cmd, "--msaa", "N", "samples per pixel: 1, 2, 4 or 8 (default: 1)",
+                        "1, 2, 4 or 8 samples per pixel",
+                        one_of<uint32_t>({{"1", 1}, {"2", 2}, {"4", 4}, {"8", 8}}), &options.samples);
+  add_device_options(cmd, &setup->device, false);
+  add_checked<Background>(cmd, "--background", "COLOUR",
+                          "#RRGGBB or #RRGGBBAA (sRGB, as in CSS), R,G,B[,A]\n"
+                          "(linear, 0..1), black, white, grey, transparent, or\n"
+                          "sky: the environment (default: #3e3e44; the built-in\n"
+                          "scene: sky)",
+                          "#RRGGBB, #RRGGBBAA, R,G,B[,A] in 0..1, black, white, grey, transparent or sky",
+                          parse_background_option, [&options](const Background& b) {
+                            if (b.environment) options.environment_background = true;
+                            else options.background = b.color;
+                          });
+  add_checked<scene::Shading>(cmd, "--shading", "MODE",
+                              "flat (a colour per triangle), gouraud (lit per vertex),\n"
+                              "phong (Blinn-Phong per pixel), pbr (glTF's metallic-\n"
+                              "roughness BRDF with every map), unlit (base colour\n"
+                              "times vertex colour, no light, no tone map); default:\n"
+                              "pbr (the built-in scene: each rung its own)",
+                              "flat, gouraud, phong, pbr, unlit or default", scene::shading_from_name,
+                              &options.shading);
+  add_checked<std::string>(
+      cmd, "--env", "FILE|sky|none",
+      "image-based light from an equirectangular .hdr or .exr,\n"
+      "the built-in sky and its sun (default), or none (a key\n"
+      "and a fill light and a constant ambient)",
+      "an .hdr or .exr file, sky or none", [](const std::string& v, std::string* out) { return !v.empty() && (*out = v, true); },
+      &setup->env_file);
+  add_checked<float>(
+      cmd, "--exposure", "EV", "stops of exposure before the tone map (default: 0)", "stops from -20 to 20",
+      [](const std::string& v, float* ev) { return parse_float(v, -20.0f, 20.0f, ev); },
+      [&options](const float& ev) { options.exposure = exp2_stops(ev); });
+  add_checked<post::ToneMap>(cmd, "--tone-map", "CURVE", "aces (default), reinhard or none (clamp)",
+                             "aces, reinhard or none",
+                             one_of<post::ToneMap>({{"aces", post::ToneMap::kAces},
+                                                    {"reinhard", post::ToneMap::kReinhard},
+                                                    {"none", post::ToneMap::kNone}}),
+                             &options.tone_map);
+  add_checked<bool>(cmd, "--shadows", "on|off", "shadow maps for directional and spot lights (default: on)",
+                    "on or off", one_of<bool>({{"on", true}, {"off", false}}), &options.shadows);
+  cmd.add_flag("--wireframe", options.wireframe, "draw every triangle's edges over the shaded scene");
+  cmd.add_flag("--affine", options.affine,
+               "interpolate texture coordinates without perspective,\n"
+               "as the first texture mappers did (textures swim)");
+  add_checked<uint32_t>(cmd, "--scene", "N", "which of the file's scenes (default: its default scene)",
+                        "a scene number", whole(0, 1u << 30), [&options](const uint32_t& n) { options.scene = int32_t(n); });
+  const std::vector<CLI::Option*> all = cmd.get_options();
+  for (size_t k = before; k < all.size(); ++k) all[k]->group(kSceneOptionsGroup);
+}
+
+void note_given_options(const CLI::App& cmd, SceneSetup* setup) {
+  setup->animation_given = cmd.count("--animation") > 0;
+  setup->shading_given = cmd.count("--shading") > 0;
+  setup->orbit_given = cmd.count("--orbit") > 0;
+  setup->background_given = cmd.count("--background") > 0;
 }
 
 void load_scene_setup(const std::string& path, SceneSetup* setup, scene::Model* model,

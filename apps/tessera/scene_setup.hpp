@@ -1,9 +1,12 @@
 // What `tessera render FILE` and `tessera view FILE` share: the options
 // that choose how a scene renders (size, camera, animation, filter, MSAA,
 // threads, shading, environment, output transform, wireframe, affine),
-// parsed one at a time, and the scene they name made ready: the file or
-// the built-in scene, its environment, the animation and camera checked.
+// defined once for both commands' CLI11 parsers, and the scene they name
+// made ready: the file or the built-in scene, its environment, the
+// animation and camera checked.
 #pragma once
+
+#include <CLI/CLI.hpp>
 
 #include <array>
 #include <string>
@@ -32,13 +35,14 @@ struct SceneSetup {
 // The defaults both commands start from (the background #3e3e44).
 SceneSetup default_scene_setup();
 
-// The option at argv[*i] (and its value, advancing *i), when it is one of
-// the shared ones; false when it is not. A bad value fails with one line
-// (cli_util.hpp's fail).
-bool parse_scene_option(int argc, char** argv, int* i, SceneSetup* setup);
-
-// The shared options' help lines, for both commands' usage.
-extern const char* const kSceneOptionsHelp;
+// The group the shared options appear under in --help.
+inline constexpr const char* kSceneOptionsGroup = "Render options";
+// Adds the shared options to `cmd`, each storing into *setup, which must
+// outlive parsing; a bad value ends parsing with one line.
+void add_scene_options(CLI::App& cmd, SceneSetup* setup);
+// After parsing: which of the options whose defaults depend on the scene
+// were given.
+void note_given_options(const CLI::App& cmd, SceneSetup* setup);
 
 // Loads `path` (empty: the built-in scene) into *model and the environment
 // --env names into *environment, filling in the defaults that depend on

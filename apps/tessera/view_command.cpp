@@ -11,12 +11,13 @@
 #include <condition_variable>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include "cli_util.hpp"
+#include "cli_options.hpp"
 #include "filters.hpp"
 #include "scene_setup.hpp"
 #include "tessera/device.hpp"
@@ -30,31 +31,14 @@ namespace tessera::app {
 
 namespace {
 
-constexpr const char* kViewUsage =
-    "usage: tessera view [FILE] [--frames N] [--screenshot PATTERN] [--no-overlay]\n"
-    "                    [and the render options of tessera render]\n"
-    "\n"
-    "Shows a glTF 2.0 or OBJ scene (without FILE, the built-in scene) in a window,\n"
-    "rendered continuously; animations play. Needs a display (X11 or Wayland), not\n"
-    "a GPU: frames are presented through the window system's software framebuffer.\n"
-    "\n"
-    "mouse: left drag orbits, right or middle drag (or shift+left) pans, the wheel\n"
-    "zooms. keys: arrows orbit, shift+arrows pan, +/- or PageUp/PageDown zoom,\n"
-    "R or Home resets the camera; F cycles the texture filter (the file's, nearest,\n"
-    "bilinear, trilinear, aniso 2x to 16x; shift+F back), S the shading model, M\n"
-    "MSAA (1, 2, 4, 8x); W toggles the wireframe overlay, A affine texturing, H or\n"
-    "F1 the statistics overlay, space pauses the animation; P or F12 writes a\n"
-    "screenshot; Q or Escape quits.\n"
-    "\n"
-    "The frame follows the window's size as it is resized (--size: its first).\n"
-    "\n"
-    "options:\n"
-    "  --frames N            quit after N frames and print the frames per second\n"
-    "  --screenshot PATTERN  screenshot files; a run of # becomes the next free number\n"
-    "                        (default: tessera_view_####.png)\n"
-    "  --no-overlay          start with the overlay hidden\n"
-    "  -h, --help            show this help\n"
-    "render options:\n";
+// What the command line asked for.
+struct ViewRequest {
+  SceneSetup setup = default_scene_setup();
+  std::string path;  // empty: the built-in scene
+  uint32_t max_frames = 0;
+  bool no_overlay = false;
+  std::string screenshot_pattern = "tessera_view_####.png";
+};
 
 // The next free name of PATTERN's run of # numbered from 1 (no run: the
 // pattern itself).
@@ -72,16 +56,23 @@ std::string next_screenshot_path(const std::string& pattern) {
   }
 }
 
-// Options of the command line that the viewer passes on unchanged to the
-// `tessera render` line a screenshot prints (the live ones it writes
+// The `tessera render` line a screenshot prints starts with the file and
+// the options given that the viewer does not change live (those it writes
 // itself; threads and SIMD target do not change the image).
-bool passed_on(const std::string& option) {
+std::string render_line(const CLI::App& cmd, const std::string& path) {
   static const char* const kLive[] = {"--size",  "--orbit",     "--target", "--camera",   "--filter",
                                       "--shading", "--msaa",    "--wireframe", "--affine", "--time",
                                       "--animation", "--threads", "--simd"};
-  for (const char* l : kLive)
-    if (option == l) return false;
-  return true;
+  std::string line = "tessera render" + (path.empty() ? std::string() : " " + path);
+  for (const CLI::Option* o : cmd.get_options()) {
+    const std::string name = o->get_name();
+    if (o->get_group() != kSceneOptionsGroup || o->count() == 0 ||
+        std::find(std::begin(kLive), std::end(kLive), name) != std::end(kLive))
+      continue;
+    line += " " + name;
+    if (o->get_expected_min() > 0) line += " " + o->results().back();
+  }
+  return line;
 }
 
 // What the two threads share, under `mutex`.
@@ -221,44 +212,12 @@ void render_loop(Shared& sh, const ViewContext& ctx) {
   }
 }
 
-}  // namespace
-
-int view_file(const std::string& path, int argc, char** argv) {
-  SceneSetup setup = default_scene_setup();
-  setup.options.width = 1280;
-  setup.options.height = 720;
-  uint64_t max_frames = 0;
-  bool overlay = true;
-  std::string screenshot_pattern = "tessera_view_####.png";
-  std::string render_line = "tessera render" + (path.empty() ? std::string() : " " + path);
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) fail("option " + a + " needs a value");
-      return argv[++i];
-    };
-    const int at = i;
-    if (a == "-h" || a == "--help") {
-      std::fputs(kViewUsage, stdout);
-      std::fputs(kSceneOptionsHelp, stdout);
-      return 0;
-    } else if (parse_scene_option(argc, argv, &i, &setup)) {
-      if (passed_on(a))
-        for (int k = at; k <= i; ++k) render_line += std::string(" ") + argv[k];
-    } else if (a == "--frames") {
-      const std::string v = value();
-      uint32_t n = 0;
-      if (!parse_uint(v.c_str(), 1u << 30, &n) || n == 0) fail("--frames takes a number of frames, not '" + v + "'");
-      max_frames = n;
-    } else if (a == "--screenshot") {
-      screenshot_pattern = value();
-      if (screenshot_pattern.empty()) fail("--screenshot takes a file name pattern");
-    } else if (a == "--no-overlay") {
-      overlay = false;
-    } else {
-      fail("unknown option '" + a + "' for view (see 'tessera view --help')");
-    }
-  }
+int view(ViewRequest& request, const std::string& render_line) {
+  SceneSetup& setup = request.setup;
+  const std::string& path = request.path;
+  const uint64_t max_frames = request.max_frames;
+  const bool overlay = !request.no_overlay;
+  const std::string& screenshot_pattern = request.screenshot_pattern;
   scene::Model model;
   scene::Environment environment;
   load_scene_setup(path, &setup, &model, &environment);
@@ -367,6 +326,43 @@ int view_file(const std::string& path, int argc, char** argv) {
                 shared.controls.settings().height, device->thread_count(), to_string(device->simd_target()));
   }
   return 0;
+}
+
+}  // namespace
+
+Command add_view_command(CLI::App& app) {
+  auto request = std::make_shared<ViewRequest>();
+  request->setup.options.width = 1280;
+  request->setup.options.height = 720;
+  CLI::App* cmd = app.add_subcommand("view", "show a glTF or OBJ file, or the built-in scene, in a window");
+  cmd->footer(
+      "Shows a glTF 2.0 or OBJ scene (without FILE, the built-in scene) in a window,\n"
+      "rendered continuously; animations play. Needs a display (X11 or Wayland), not\n"
+      "a GPU: frames are presented through the window system's software framebuffer.\n"
+      "The frame follows the window's size as it is resized (--size: its first).\n"
+      "\n"
+      "mouse: left drag orbits, right or middle drag (or shift+left) pans, the wheel\n"
+      "zooms. keys: arrows orbit, shift+arrows pan, +/- or PageUp/PageDown zoom,\n"
+      "R or Home resets the camera; F cycles the texture filter (the file's, nearest,\n"
+      "bilinear, trilinear, aniso 2x to 16x; shift+F back), S the shading model, M\n"
+      "MSAA (1, 2, 4, 8x); W toggles the wireframe overlay, A affine texturing, H or\n"
+      "F1 the statistics overlay, space pauses the animation; P or F12 writes a\n"
+      "screenshot; Q or Escape quits.");
+  cmd->add_option("FILE", request->path, "the scene (default: the built-in scene)")->type_name("");
+  add_checked<uint32_t>(*cmd, "--frames", "N", "quit after N frames and print the frames per second",
+                        "a number of frames", whole(1, 1u << 30), &request->max_frames);
+  add_checked<std::string>(
+      *cmd, "--screenshot", "PATTERN",
+      "screenshot files; a run of # becomes the next free\nnumber (default: tessera_view_####.png)",
+      "a file name pattern", [](const std::string& v, std::string* out) { return !v.empty() && (*out = v, true); },
+      &request->screenshot_pattern);
+  cmd->add_flag("--no-overlay", request->no_overlay, "start with the overlay hidden");
+  add_scene_options(*cmd, &request->setup);
+  return [request, cmd] {
+    refuse_extras(*cmd, "tessera view --help");
+    note_given_options(*cmd, &request->setup);
+    return view(*request, render_line(*cmd, request->path));
+  };
 }
 
 }  // namespace tessera::app

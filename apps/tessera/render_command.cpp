@@ -1,5 +1,6 @@
-// `tessera render FILE`: glTF and OBJ scenes from the command line, one
-// still or a numbered sequence of an animation or an orbit.
+// `tessera render [FILE]`: a glTF or OBJ scene, or the built-in one, to
+// PNG, one still or a numbered sequence of an animation or an orbit. Its
+// options are the shared render options (scene_setup.hpp) and the output's.
 #include <unistd.h>
 
 #include <algorithm>
@@ -7,10 +8,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
-#include "cli_util.hpp"
+#include "cli_options.hpp"
 #include "scene_setup.hpp"
 #include "tessera/animation.hpp"
 #include "tessera/device.hpp"
@@ -23,26 +25,32 @@ namespace tessera::app {
 
 namespace {
 
-constexpr const char* kRenderFileUsage =
-    "usage: tessera render FILE [-o OUT.png] [--size WxH] [--camera N] [--orbit YAW,PITCH[,DISTANCE]]\n"
-    "                      [--target X,Y,Z] [--animation N|none] [--time T] [--frames A-B] [--fps F]\n"
-    "                      [--filter FILTER] [--msaa N] [--threads N] [--background COLOUR]\n"
-    "                      [--shading MODE] [--env FILE|sky|none] [--exposure EV] [--tone-map CURVE]\n"
-    "                      [--shadows on|off] [--wireframe] [--affine] [--scene N] [--simd TARGET]\n"
-    "                      [--stats]\n"
-    "\n"
-    "Renders a glTF 2.0 (.gltf, .glb) or OBJ (.obj with its .mtl) scene to PNG;\n"
-    "without FILE, the built-in scene: the shading ladder side by side.\n"
-    "\n"
-    "options:\n"
-    "  -o, --output FILE     where to write the PNG (default: the scene's name .png);\n"
-    "                        with --frames, a run of # in it becomes the frame number\n"
-    "                        (walk_####.png), else _NNNN goes before the extension\n"
-    "  --frames A-B          render frames A to B: frame i at time T + i / fps; a file\n"
-    "                        without animation orbits once around it over the frames\n"
-    "  --fps F               frames per second of the sequence (default: 24)\n"
-    "  --stats               print the last frame's pipeline statistics\n"
-    "  -h, --help            show this help\n";
+// --frames A-B (or A alone): the frames of a sequence.
+struct Frames {
+  uint32_t first = 0, last = 0;
+};
+
+bool parse_frames(const std::string& v, Frames* out) {
+  const size_t dash = v.find('-');
+  Frames f;
+  const bool ok = dash == std::string::npos
+                      ? parse_uint(v, 10000000, &f.first) && (f.last = f.first, true)
+                      : parse_uint(v.substr(0, dash), 10000000, &f.first) &&
+                            parse_uint(v.substr(dash + 1), 10000000, &f.last) && f.last >= f.first;
+  if (ok) *out = f;
+  return ok;
+}
+
+// What the command line asked for.
+struct RenderRequest {
+  SceneSetup setup = default_scene_setup();
+  std::string path;    // empty: the built-in scene
+  std::string output;  // empty: the scene's name .png
+  bool stats = false;
+  bool sequence = false;
+  Frames frames;
+  float fps = 24.0f;
+};
 
 // The file name for frame `frame` of a sequence.
 std::string frame_path(const std::string& pattern, uint32_t frame) {
@@ -70,47 +78,13 @@ void progress(uint32_t done, uint32_t total, double ms_per_frame) {
   std::fflush(stderr);
 }
 
-}  // namespace
-
-int render_file(const std::string& path, int argc, char** argv) {
-  SceneSetup setup = default_scene_setup();
-  std::string output;
-  bool stats = false, sequence = false;
-  uint32_t first = 0, last = 0;
-  float fps = 24.0f;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) fail("option " + a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
-      std::fputs(kRenderFileUsage, stdout);
-      std::fputs(kSceneOptionsHelp, stdout);
-      return 0;
-    } else if (parse_scene_option(argc, argv, &i, &setup)) {
-      continue;
-    } else if (a == "-o" || a == "--output") {
-      output = value();
-      if (output.empty()) fail("the output file name is empty");
-    } else if (a == "--frames") {
-      const std::string v = value();
-      const size_t dash = v.find('-');
-      const bool ok = dash == std::string::npos
-                          ? parse_uint(v.c_str(), 10000000, &first) && (last = first, true)
-                          : parse_uint(v.substr(0, dash).c_str(), 10000000, &first) &&
-                                parse_uint(v.substr(dash + 1).c_str(), 10000000, &last) && last >= first;
-      if (!ok) fail("--frames takes A-B, whole numbers with A <= B, not '" + v + "'");
-      sequence = true;
-    } else if (a == "--fps") {
-      const std::string v = value();
-      if (!parse_float(v, 0.001f, 100000.0f, &fps)) fail("--fps takes a positive number, not '" + v + "'");
-    } else if (a == "--stats") {
-      stats = true;
-    } else {
-      fail("unknown option '" + a + "' for render (see 'tessera render FILE --help')");
-    }
-  }
+int render(RenderRequest& request) {
+  SceneSetup& setup = request.setup;
+  const std::string& path = request.path;
+  std::string output = request.output;
+  const bool stats = request.stats, sequence = request.sequence;
+  const uint32_t first = request.frames.first, last = request.frames.last;
+  const float fps = request.fps;
   scene::Model model_storage;
   scene::Environment environment;
   load_scene_setup(path, &setup, &model_storage, &environment);
@@ -167,6 +141,45 @@ int render_file(const std::string& path, int argc, char** argv) {
                 (unsigned long long)st.texels_fetched, st.front_end_ms, st.back_end_ms);
   }
   return 0;
+}
+
+}  // namespace
+
+Command add_render_command(CLI::App& app) {
+  auto request = std::make_shared<RenderRequest>();
+  CLI::App* cmd = app.add_subcommand("render", "render a glTF or OBJ file, or the built-in scene, to PNG");
+  cmd->footer(
+      "Renders a glTF 2.0 (.gltf, .glb) or OBJ (.obj with its .mtl) scene to PNG;\n"
+      "without FILE, the built-in scene: the shading ladder side by side.\n"
+      "'tessera render --classic --help' tells of the classic scene.");
+  cmd->add_option("FILE", request->path, "the scene (default: the built-in scene)")->type_name("");
+  add_checked<std::string>(
+      *cmd, "-o,--output", "FILE",
+      "where to write the PNG (default: the scene's name .png,\n"
+      "tessera.png for the built-in scene); with --frames, a run\n"
+      "of # in it becomes the frame number (walk_####.png), else\n"
+      "_NNNN goes before the extension",
+      "a file name", [](const std::string& v, std::string* out) { return !v.empty() && (*out = v, true); },
+      &request->output);
+  add_checked<Frames>(*cmd, "--frames", "A-B",
+                      "render frames A to B: frame i at time T + i / fps; a file\n"
+                      "without animation orbits once around it over the frames",
+                      "A-B, whole numbers with A <= B", parse_frames, [request](const Frames& f) {
+                        request->frames = f;
+                        request->sequence = true;
+                      });
+  add_checked<float>(
+      *cmd, "--fps", "F", "frames per second of the sequence (default: 24)", "a positive number",
+      [](const std::string& v, float* fps) { return parse_float(v, 0.001f, 100000.0f, fps); }, &request->fps);
+  cmd->add_flag("--stats", request->stats, "print the last frame's pipeline statistics");
+  // Only for --help: main.cpp gives `render --classic` a parser of its own.
+  cmd->add_flag("--classic")->description("render the classic scene instead (its own options)");
+  add_scene_options(*cmd, &request->setup);
+  return [request, cmd] {
+    refuse_extras(*cmd, "tessera render --help");
+    note_given_options(*cmd, &request->setup);
+    return render(*request);
+  };
 }
 
 }  // namespace tessera::app
