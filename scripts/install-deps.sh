@@ -13,8 +13,9 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libhwy-dev libspng-dev libjpeg62-turbo-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtinygltf-dev libtinyobjloader-dev libtinyexr-dev clang-14 libclang-rt-14-dev
-  libsdl2-dev libcli11-dev
+  libsdl2-dev
   libxtst-dev xvfb xauth
+  libcli11-dev
   "$@"
 )
 
