@@ -228,6 +228,11 @@ if(TARGET tessera_cli)
   set_tests_properties(cli_classic_help PROPERTIES PASS_REGULAR_EXPRESSION "--format FORMAT.*--tile N")
   add_test(NAME cli_bench_list COMMAND tessera_cli bench --list)
   set_tests_properties(cli_bench_list PROPERTIES PASS_REGULAR_EXPRESSION "fill_flat +available")
+  add_test(NAME cli_bench_json COMMAND tessera_cli bench --json --scene fill_flat --frames 1 --min-seconds 0 --threads 2)
+  set_tests_properties(cli_bench_json PROPERTIES PASS_REGULAR_EXPRESSION
+                       "^\\{\"threads\": 2, \"scenes\": \\[\n  \\{\"scene\": \"fill_flat\", \"available\": true, \"ms_per_frame\": [0-9.]+, \"rate\": [0-9.]+, \"unit\": \"Mpixels/s\", \"frames\": [0-9]+\\}\n\\]\\}")
+  add_test(NAME cli_bench_json_csv COMMAND ${fails} "^tessera: --csv excludes --json" $<TARGET_FILE:tessera_cli>
+           bench --json --csv)
   add_test(NAME cli_no_command COMMAND ${fails} "^Usage: tessera" $<TARGET_FILE:tessera_cli>)
   add_test(NAME cli_unknown_command COMMAND ${fails} "^tessera: unknown command 'paint'" $<TARGET_FILE:tessera_cli> paint)
   add_test(NAME cli_missing_value COMMAND ${fails} "^tessera: option --size needs a value$" $<TARGET_FILE:tessera_cli>
@@ -241,7 +246,7 @@ if(TARGET tessera_cli)
   add_test(NAME cli_render_file_last COMMAND tessera_cli render --size 48x32 --threads 2 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_box_last.png
            ${assets}/Box/glTF-Binary/Box.glb)
   set_tests_properties(cli_render_file_last PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*cli_box_last.png \\(48x32, 12 triangles")
-  set_tests_properties(cli_help cli_render_help cli_classic_help cli_bench_list cli_no_command cli_unknown_command
+  set_tests_properties(cli_help cli_render_help cli_classic_help cli_bench_list cli_bench_json cli_bench_json_csv cli_no_command cli_unknown_command
                        cli_missing_value cli_extra_file cli_classic_scene_option cli_info_two_files cli_render_file_last
                        PROPERTIES LABELS "unit;badinput")
 endif()

@@ -1,8 +1,8 @@
 // `tessera bench`: times the reference benchmark scenes (bench/scenes): 2
 // warm-up frames, then at least --frames frames and --min-seconds seconds;
-// prints each scene's median time per frame and its rate, as a table or as
-// the CSV that bench/compare_llvmpipe.py reads; --list says which scenes
-// exist and whether each is available.
+// prints each scene's median time per frame and its rate, as a table, as
+// the CSV that bench/compare_llvmpipe.py reads or as JSON; --list says
+// which scenes exist and whether each is available.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -27,8 +27,43 @@ struct BenchRequest {
   uint32_t frames = 10;
   double min_seconds = 1.0;
   std::string png_dir;
-  bool csv = false, list = false;
+  bool csv = false, json = false, list = false;
 };
+
+// One scene's result, for --json.
+struct Timing {
+  std::string scene;
+  bool available = true;
+  std::string missing;  // what an unavailable scene waits for
+  double ms_per_frame = 0, rate = 0;
+  const char* unit = "";
+  size_t frames = 0;
+};
+
+// A name or message as a JSON string (they hold no control characters).
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+void print_json(const std::vector<Timing>& timings, uint32_t threads) {
+  std::printf("{\"threads\": %u, \"scenes\": [", threads);
+  for (size_t i = 0; i < timings.size(); ++i) {
+    const Timing& t = timings[i];
+    std::printf("%s\n  {\"scene\": %s, \"available\": %s", i ? "," : "", json_string(t.scene).c_str(),
+                t.available ? "true" : "false");
+    if (t.available)
+      std::printf(", \"ms_per_frame\": %.3f, \"rate\": %.2f, \"unit\": %s, \"frames\": %zu}", t.ms_per_frame,
+                  t.rate, json_string(t.unit).c_str(), t.frames);
+    else
+      std::printf(", \"needs\": %s}", json_string(t.missing).c_str());
+  }
+  std::printf("\n]}\n");
+}
 
 const char* unit_name(bench::RateUnit u) {
   switch (u) {
@@ -45,8 +80,9 @@ const bench::BenchSceneInfo* find_scene(const std::string& name) {
   return it == all.end() ? nullptr : &*it;
 }
 
-// Times one available scene and prints its line (or lines).
-void time_scene(Device& device, const bench::BenchSceneInfo& info, const BenchRequest& request) {
+// Times one available scene and prints its line (or lines; none for
+// --json, which prints every scene's timing at the end).
+Timing time_scene(Device& device, const bench::BenchSceneInfo& info, const BenchRequest& request) {
   const std::string n = info.name;
   auto scene = bench::make_bench_scene(n);
   if (Status s = scene->prepare(device); !s) fail(n + ": " + s.error().message);
@@ -73,7 +109,7 @@ void time_scene(Device& device, const bench::BenchSceneInfo& info, const BenchRe
   if (info.unit == bench::RateUnit::kMtriangles) rate = info.work_per_frame / (ms * 1000.0);
   if (request.csv) {
     std::printf("%s,%u,%.3f,%.2f,%s\n", info.name, device.thread_count(), ms, rate, unit_name(info.unit));
-  } else {
+  } else if (!request.json) {
     std::printf("%-18s %u thr  %9.3f ms/frame  %10.2f %-12s (%zu frames)\n", info.name, device.thread_count(), ms,
                 rate, unit_name(info.unit), times.size());
     std::printf("  primitives in %llu, culled %llu, clipped %llu; fragments shaded %llu, depth-rejected early %llu;\n"
@@ -90,6 +126,7 @@ void time_scene(Device& device, const bench::BenchSceneInfo& info, const BenchRe
     const std::string path = request.png_dir + "/" + n + ".png";
     if (Status s = save_png(*image, path); !s) fail(s.error().message);
   }
+  return {.scene = n, .ms_per_frame = ms, .rate = rate, .unit = unit_name(info.unit), .frames = times.size()};
 }
 
 int run_bench(BenchRequest& request) {
@@ -119,16 +156,20 @@ int run_bench(BenchRequest& request) {
   auto device = Device::create(request.device);
   if (!device) fail(device.error().message);
   if (request.csv) std::printf("scene,threads,ms_per_frame,rate,unit\n");
+  std::vector<Timing> timings;
   for (const auto& n : names) {
     const bench::BenchSceneInfo& info = *find_scene(n);
     if (info.available) {
-      time_scene(*device, info, request);
+      timings.push_back(time_scene(*device, info, request));
+    } else if (request.json) {
+      timings.push_back({.scene = n, .available = false, .missing = info.missing});
     } else if (request.csv) {
       std::printf("%s,%u,unavailable,,\n", info.name, device->thread_count());
     } else {
       std::printf("%-20s unavailable: needs %s\n", info.name, info.missing);
     }
   }
+  if (request.json) print_json(timings, device->thread_count());
   return 0;
 }
 
@@ -170,7 +211,11 @@ Command add_bench_command(CLI::App& app) {
   add_checked<std::string>(
       *cmd, "--png-dir", "DIR", "write each scene's last frame to DIR/<scene>.png", "a directory",
       [](const std::string& v, std::string* out) { return *out = v, true; }, &request->png_dir);
-  cmd->add_flag("--csv", request->csv, "print scene,threads,ms_per_frame,rate,unit only");
+  CLI::Option* csv = cmd->add_flag("--csv", request->csv, "print scene,threads,ms_per_frame,rate,unit only");
+  cmd->add_flag("--json", request->json,
+                "print only a JSON object: the threads, and per scene its\n"
+                "name, ms_per_frame, rate, unit and frames timed")
+      ->excludes(csv);
   cmd->add_flag("--list", request->list, "list the scenes and whether each is available");
   return [request, cmd] {
     refuse_extras(*cmd, "tessera bench --help");
