@@ -15,6 +15,7 @@ packages=(
   libtinygltf-dev libtinyexr-dev clang-14 libclang-rt-14-dev
   libsdl2-dev
   libxtst-dev xvfb xauth
+  libcli11-dev
   "$@"
 )
 

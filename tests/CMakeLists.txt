@@ -3,7 +3,7 @@
 find_package(GTest REQUIRED)
 
 add_library(tessera_test_support STATIC
-  support/image_compare.cpp support/reference_raster.cpp support/test_shaders.cpp support/test_shaders_b.cpp
+  support/image_compare.cpp support/reference_raster.cpp support/test_shaders.cpp support/test_shaders_samples_targets.cpp
   support/render_helpers.cpp support/reference_sampler.cpp support/sampler_properties.cpp)
 target_include_directories(tessera_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   ${PROJECT_SOURCE_DIR}/src)
@@ -66,11 +66,9 @@ target_link_libraries(tone_map_test PRIVATE tessera_post)
 # The glTF metallic-roughness BRDF and Blinn-Phong (brdf.hpp) against
 # double-precision references, white-furnace integrals and edge inputs.
 tessera_test(brdf_test unit brdf_test.cpp)
-# The determinism test renders the command's built-in scene too.
-if(TARGET determinism_test AND TARGET tessera_scenes)
-  target_link_libraries(determinism_test PRIVATE tessera_scenes)
-elseif(TARGET determinism_test)
-  set_tests_properties(determinism_test PROPERTIES DISABLED TRUE)
+# The determinism test renders the classic scene (demos/) too.
+if(TARGET determinism_test)
+  target_link_libraries(determinism_test PRIVATE tessera_demos)
 endif()
 # The landscape_* scenes at 320 x 180 against goldens and a supersampled
 # ground truth, with the benchmark's camera and shader and its crate texture
@@ -78,17 +76,15 @@ endif()
 # truth is too slow for the sanitizer job, which runs unit and badinput.
 # And textures through the device: draws with the same TexturedColor
 # shader, and mip chains checked against crate.hpp's.
-if(TARGET tessera_scenes)
-  tessera_test(texture_golden_test golden texture_golden_test.cpp)
-  tessera_test(texture_test "unit;badinput" texture_test.cpp)
-  foreach(t texture_golden_test texture_test)
-    if(NOT TARGET ${t})
-      continue()
-    endif()
-    target_link_libraries(${t} PRIVATE tessera_scenes)
-    target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/bench/reference)
-  endforeach()
-endif()
+tessera_test(texture_golden_test golden texture_golden_test.cpp)
+tessera_test(texture_test "unit;badinput" texture_test.cpp)
+foreach(t texture_golden_test texture_test)
+  if(NOT TARGET ${t})
+    continue()
+  endif()
+  target_link_libraries(${t} PRIVATE tessera_bench_scenes)
+  target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/bench/reference)
+endforeach()
 
 # Scenes from files (src/scene): the glTF and OBJ loaders on the sample
 # models copied into tests/assets (with their attribution), their errors on
@@ -234,6 +230,41 @@ if(TARGET tessera_cli)
                        cli_render_bad_frames cli_render_shading_flat cli_render_shading_gouraud
                        cli_render_shading_phong cli_render_shading_pbr cli_render_bad_shading
                        cli_render_missing_env cli_render_env_not_hdr cli_render_bad_exposure
+                       PROPERTIES LABELS "unit;badinput")
+endif()
+
+# The parser (CLI11): each command's generated help, a value missing at
+# the end, an argument or option a command does not take, a command that
+# does not exist, and a scene file after its options.
+if(TARGET tessera_cli)
+  add_test(NAME cli_help COMMAND tessera_cli --help)
+  set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "render .*view .*bench .*info")
+  add_test(NAME cli_render_help COMMAND tessera_cli render --help)
+  set_tests_properties(cli_render_help PROPERTIES PASS_REGULAR_EXPRESSION "Render options:.*--orbit YAW,PITCH")
+  add_test(NAME cli_classic_help COMMAND tessera_cli render --classic --help)
+  set_tests_properties(cli_classic_help PROPERTIES PASS_REGULAR_EXPRESSION "--format FORMAT.*--tile N")
+  add_test(NAME cli_bench_list COMMAND tessera_cli bench --list)
+  set_tests_properties(cli_bench_list PROPERTIES PASS_REGULAR_EXPRESSION "fill_flat +available")
+  add_test(NAME cli_bench_json COMMAND tessera_cli bench --json --scene fill_flat --frames 1 --min-seconds 0 --threads 2)
+  set_tests_properties(cli_bench_json PROPERTIES PASS_REGULAR_EXPRESSION
+                       "^\\{\"threads\": 2, \"scenes\": \\[\n  \\{\"scene\": \"fill_flat\", \"available\": true, \"ms_per_frame\": [0-9.]+, \"rate\": [0-9.]+, \"unit\": \"Mpixels/s\", \"frames\": [0-9]+\\}\n\\]\\}")
+  add_test(NAME cli_bench_json_csv COMMAND ${fails} "^tessera: --csv excludes --json" $<TARGET_FILE:tessera_cli>
+           bench --json --csv)
+  add_test(NAME cli_no_command COMMAND ${fails} "^Usage: tessera" $<TARGET_FILE:tessera_cli>)
+  add_test(NAME cli_unknown_command COMMAND ${fails} "^tessera: unknown command 'paint'" $<TARGET_FILE:tessera_cli> paint)
+  add_test(NAME cli_missing_value COMMAND ${fails} "^tessera: option --size needs a value$" $<TARGET_FILE:tessera_cli>
+           render --size)
+  add_test(NAME cli_extra_file COMMAND ${fails} "^tessera: unexpected argument 'b.glb' for render" $<TARGET_FILE:tessera_cli>
+           render a.glb b.glb)
+  add_test(NAME cli_classic_scene_option COMMAND ${fails} "^tessera: unknown option '--camera' for render"
+           $<TARGET_FILE:tessera_cli> render --classic --camera 1)
+  add_test(NAME cli_info_two_files COMMAND ${fails} "^tessera: unexpected argument 'b.glb' for info"
+           $<TARGET_FILE:tessera_cli> info a.glb b.glb)
+  add_test(NAME cli_render_file_last COMMAND tessera_cli render --size 48x32 --threads 2 -o ${CMAKE_CURRENT_BINARY_DIR}/cli_box_last.png
+           ${assets}/Box/glTF-Binary/Box.glb)
+  set_tests_properties(cli_render_file_last PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*cli_box_last.png \\(48x32, 12 triangles")
+  set_tests_properties(cli_help cli_render_help cli_classic_help cli_bench_list cli_bench_json cli_bench_json_csv cli_no_command cli_unknown_command
+                       cli_missing_value cli_extra_file cli_classic_scene_option cli_info_two_files cli_render_file_last
                        PROPERTIES LABELS "unit;badinput")
 endif()
 
