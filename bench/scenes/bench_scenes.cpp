@@ -1,5 +1,5 @@
 // The benchmark scenes (bench_scenes.hpp), each generated exactly as
-// SCENES.md defines it.
+// docs/bench-scenes.md defines it.
 #include "bench_scenes.hpp"
 
 #include <cmath>
@@ -30,7 +30,7 @@ void add_quad(std::vector<Vertex>* out, const Vertex corners[4]) {
 }
 
 // A scene's kWidth x kHeight RGBA8 target, a D32F depth target where it
-// tests depth, and the pass that clears both (SCENES.md's common rules) and
+// tests depth, and the pass that clears both (the scenes' common rules) and
 // stores colour alone.
 struct FrameTargets {
   Texture color{}, depth{};
@@ -126,7 +126,7 @@ class FillGouraud : public GeometryScene {
   }
 };
 
-// Not in SCENES.md: fill_blend's quads and blending (alpha 128, src x
+// Beyond the scenes' common definition: fill_blend's quads and blending (alpha 128, src x
 // srcAlpha + dst x (1 - srcAlpha) on all four channels) with fill_flat's
 // colour c_k instead of the texel times c_k.
 class FillBlendFlat : public GeometryScene {
@@ -187,8 +187,9 @@ class ManyTris : public GeometryScene {
   }
 };
 
-// The crate of SCENES.md as a texture, its chain (where asked) made by
-// generate_mipmaps, whose 2 x 2 box rounds as SCENES.md's does.
+// The benchmark crate (bench/reference/crate.hpp) as a texture, its chain
+// (where asked) made by generate_mipmaps, whose 2 x 2 box rounds as the
+// crate's own chain does.
 Result<Texture> make_crate(Device& device, bool mipmaps) {
   const glref::TextureLevel crate = glref::make_crate();
   auto t = device.create_texture({.width = uint32_t(crate.width), .height = uint32_t(crate.height),

@@ -1,6 +1,6 @@
-// The reference benchmark scenes of SCENES.md (in the steering repository's
-// bench/), built from their formulas, so the same frames can be rendered by
-// Tessera and by any other renderer and compared. A scene whose stage does
+// The reference benchmark scenes of docs/bench-scenes.md, built from their
+// formulas, so the same frames can be rendered by Tessera and by any other
+// renderer and compared. A scene whose stage does
 // not exist yet is listed as unavailable, never approximated.
 #pragma once
 

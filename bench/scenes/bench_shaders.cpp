@@ -71,8 +71,8 @@ struct TexturedColor {
   }
 };
 
-// Colour = the texel at uv: the landscape scenes' fragment, as SCENES.md
-// defines it (no vertex colour to interpolate or multiply by).
+// Colour = the texel at uv: the landscape scenes' fragment, as
+// docs/bench-scenes.md defines it (no vertex colour to interpolate or multiply by).
 struct Textured {
   using Uniforms = BenchUniforms;
   static constexpr ShaderFeatures kFeatures = kBenchFeatures;
