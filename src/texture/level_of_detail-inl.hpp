@@ -1,9 +1,9 @@
 // Texture sampling, the level of detail of a 2D sample: lambda from the
 // derivatives of (u, v) in level-0 texels and, under anisotropic filtering,
 // the probe count and step along the major axis (Footprint). The bias,
-// clamps and level choice that follow are detail_tex's (shader.hpp), shared
-// with the shader's inline path. Per SIMD target; a part of sampler.cpp's
-// translation unit, used by the 2D and cube kernels.
+// clamps and level choice that follow are the shading language's
+// (detail_tex), shared with its inline path. Per SIMD target; a part of
+// sampler.cpp's translation unit, used by the 2D and cube kernels.
 
 #if defined(TESSERA_TEXTURE_LEVEL_OF_DETAIL_INL_HPP_) == defined(HWY_TARGET_TOGGLE)
 #ifdef TESSERA_TEXTURE_LEVEL_OF_DETAIL_INL_HPP_
