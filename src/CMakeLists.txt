@@ -79,6 +79,7 @@ target_link_libraries(tessera_scene PUBLIC tessera tessera_present
   PRIVATE TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader tessera_image_flags tessera_warnings)
 
 add_library(tessera_scene_render STATIC scene/scene_render.cpp scene/builtin_scene.cpp scene/pbr_shader.cpp scene/phong_shader.cpp
+  scene/scene_upload.cpp scene/scene_camera.cpp scene/scene_lights.cpp
   scene/sky_shader.cpp
   scene/flat_gouraud_shaders.cpp)
 add_library(tessera::scene_render ALIAS tessera_scene_render)
