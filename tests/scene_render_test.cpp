@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "gltf_builder.hpp"
 #include "support/image_compare.hpp"
 #include "tessera/animation.hpp"
 #include "tessera/device.hpp"
@@ -631,7 +632,7 @@ TEST(SceneRender, AffineTexturingDiffersOnlyWhereDepthVariesAcrossAFace) {
   EXPECT_GT(differing({.yaw = 40.0f, .pitch = 30.0f}), 300u);
   // Square on: 1/w is the same at the face's corners, so nothing swims
   // (a pixel or two may round the other way).
-  EXPECT_LT(differing({}), 20u);
+  EXPECT_LT(differing({.pitch = 0.0f}), 20u);
 }
 
 // The framing camera looks at FrameOptions::target when it is given, and
@@ -663,6 +664,72 @@ TEST(SceneRender, TargetMovesTheFramingCameraAndFrameCameraPredictsIt) {
   EXPECT_FALSE(r->image()->pixels == centred.pixels);
   // A file camera that is not there is an error here too.
   EXPECT_FALSE(r->frame_camera({.camera = 3}));
+}
+
+
+// ---- The framing camera's default view ----------------------------------
+
+// The covered (not the corner's colour) pixels of the first and of the
+// last row that has any.
+void silhouette_ends(const Image& img, uint32_t* top_width, uint32_t* bottom_width) {
+  const uint8_t* bg = img.row(0);
+  *top_width = *bottom_width = 0;
+  for (uint32_t y = 0; y < img.height; ++y) {
+    uint32_t n = 0;
+    for (uint32_t x = 0; x < img.width; ++x) {
+      const uint8_t* p = img.row(y) + 4 * x;
+      n += !(p[0] == bg[0] && p[1] == bg[1] && p[2] == bg[2]);
+    }
+    if (n == 0) continue;
+    if (*top_width == 0) *top_width = n;
+    *bottom_width = n;
+  }
+}
+
+// By default the framing camera looks from 15 degrees above, so a cube is
+// seen in depth: its near top edge wider than its far bottom edge, where
+// straight from the front (an explicit pitch of 0, which stays absolute)
+// it is a flat square. (Framed this close, a unit cube's top face is just
+// edge-on at 15 degrees: the eye is 0.49 above its centre.)
+TEST(SceneFraming, ByDefaultACubeIsSeenFromAbove) {
+  EXPECT_EQ(FrameOptions{}.pitch, 15.0f);
+  auto above = render("Box/glTF-Binary/Box.glb", {});
+  auto level = render("Box/glTF-Binary/Box.glb", {.pitch = 0.0f});
+  ASSERT_TRUE(above.ok() && level.ok());
+  uint32_t top = 0, bottom = 0;
+  silhouette_ends(*level, &top, &bottom);
+  EXPECT_GT(top, kWidth / 2);
+  EXPECT_EQ(top, bottom) << "seen level, the cube is a square";
+  silhouette_ends(*above, &top, &bottom);
+  EXPECT_GT(top, bottom + 8) << "seen from above, the cube's top edge is nearer than its bottom";
+}
+
+// A horizontal plane (as Khronos' TwoSidedPlane), a .glb made here: seen
+// level it is edge-on and covers nothing; by default it shows its face.
+TEST(SceneFraming, ByDefaultAHorizontalPlaneIsSeen) {
+  test_gltf::Bytes b;
+  b.put_all<float>({-1, 0, -1, 1, 0, -1, 1, 0, 1, -1, 0, 1});  // positions
+  b.put_all<float>({0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0});      // normals
+  b.put_all<uint16_t>({0, 2, 1, 0, 3, 2});
+  const std::string parts = R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+      "materials": [{"doubleSided": true, "pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.6, 0.2, 1]}}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1}, "indices": 2, "material": 0}]}],
+      "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 48},
+                      {"buffer": 0, "byteOffset": 96, "byteLength": 12}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+                     "min": [-1, 0, -1], "max": [1, 0, 1]},
+                    {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC3"},
+                    {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}])";
+  const std::vector<uint8_t> glb = test_gltf::glb_with(parts, b.data);
+  auto model = load_gltf_from_memory(test_gltf::as_bytes(glb), "plane.glb");
+  ASSERT_TRUE(model) << model.error().message;
+  auto covered_from = [&](const FrameOptions& frame) -> size_t {
+    auto img = render_model(*model, frame);
+    EXPECT_TRUE(img.ok());
+    return img.ok() ? covered(*img) : 0;
+  };
+  EXPECT_EQ(covered_from({.pitch = 0.0f}), 0u);
+  EXPECT_GT(covered_from({}), size_t(128 * 128 / 10));
 }
 
 }  // namespace

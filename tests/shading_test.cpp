@@ -1178,9 +1178,10 @@ Result<Frame> render_file(const char* file, RenderOptions options, FrameOptions 
 
 const GoldenCase kGoldens[] = {
     // Under the built-in sky, as shipped: the bumps on both sides of each
-    // pair should look alike, each lit from the upper right (the sun).
+    // pair should look alike, each lit from the upper right (the sun). The
+    // chart is seen square on, from the front.
     {"normal_tangent_test",
-     [](uint32_t t) { return render_file(kNormalTangentTest, {.width = 192, .height = 192}, {}, t); }},
+     [](uint32_t t) { return render_file(kNormalTangentTest, {.width = 192, .height = 192}, {.pitch = 0}, t); }},
     {"light_mapped_wall", [](uint32_t t) { return render(light_mapped_wall(), wall_options(), kCamera0, t); }},
     // The shadow scene from above the front left, under the built-in sky
     // and the scene's own light (which replaces the sky's sun).

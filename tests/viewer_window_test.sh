@@ -174,6 +174,9 @@ wait_for_line 1
 anim=$(render_args 1)
 echo "animation: tessera render $anim"
 [[ " $anim " == *" --animation 0 --time "* ]] || fail "the screenshot line should name the animation's time: $anim"
+# A file without cameras opens where `tessera render` frames it: yaw 0,
+# 15 degrees above.
+near 0,15 "$(field --orbit "$anim")" || fail "a file should open at yaw 0, pitch 15: $anim"
 # shellcheck disable=SC2086
 "$tessera" render $anim --threads 2 -o render_anim.png >/dev/null || fail "tessera render $anim failed"
 "$png_diff" render_anim.png anim_1.png || fail "the paused frame is not what tessera render draws at its time"

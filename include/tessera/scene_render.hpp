@@ -102,9 +102,12 @@ struct FrameOptions {
   // The framing camera: the scene's bounds seen from yaw (degrees about +Y,
   // 0 looks down -Z from the +Z side, glTF's front) and pitch (degrees
   // above the horizon), at `distance` from their centre (0: as close as
-  // shows all of them).
+  // shows all of them). Both are absolute: yaw 0, pitch 0 looks straight
+  // along -Z. The default pitch looks from a little above, as model
+  // viewers do: straight from the front, a cube would show one face as a
+  // flat square and a horizontal plane only its edge.
   float yaw = 0.0f;
-  float pitch = 0.0f;
+  float pitch = 15.0f;
   float distance = 0.0f;
   // The framing camera frames the bounds at this animation time rather
   // than at `time`, so that a sequence keeps one camera (NaN: `time`).
