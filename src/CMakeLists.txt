@@ -71,6 +71,8 @@ find_package(TinyGLTF REQUIRED)
 find_package(tinyobjloader REQUIRED)
 add_library(tessera_scene STATIC scene/gltf_loader.cpp scene/tangents.cpp scene/obj_loader.cpp
   scene/animation.cpp scene/load_scene.cpp scene/environment.cpp)
+# The built-in procedural sky, beside the environment lighting it feeds.
+target_sources(tessera_scene PRIVATE scene/sky.cpp)
 add_library(tessera::scene ALIAS tessera_scene)
 target_include_directories(tessera_scene PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>

@@ -5,13 +5,14 @@
 // diffuse irradiance as order-2 spherical harmonics, and the split-sum
 // environment BRDF table. The image loaders live in the present library
 // (src/present/hdr_image.cpp), the rest in the scene library
-// (src/scene/environment.cpp); the scene renderer calls prefilter_sky or
-// prefilter_equirect once at start-up and upload() for its shaders.
+// (src/scene/environment.cpp, the sky in src/scene/sky.cpp); the scene
+// renderer calls prefilter_sky or prefilter_equirect once at start-up and
+// upload() for its shaders.
 //
 // Every result is the same bits on every machine and every run: the sample
 // points are Hammersley's, and the only transcendental functions are the
 // project's own (tessera::sin/cos, scene::acos/atan2, and exp and log2
-// built from + - * / inside environment.cpp).
+// built from + - * / inside environment.cpp and sky.cpp).
 #pragma once
 
 #include <array>
