@@ -119,6 +119,12 @@ tessera_scene_test(scene_render_test golden scene_render_test.cpp)
 if(TARGET scene_render_test)
   target_link_libraries(scene_render_test PRIVATE tessera_scene_render)
 endif()
+# What the scene renderer draws behind a scene: the built-in sky against
+# its analytic model, and a named background colour as the output pixel.
+tessera_scene_test(scene_background_test golden scene_background_test.cpp)
+if(TARGET scene_background_test)
+  target_link_libraries(scene_background_test PRIVATE tessera_scene_render)
+endif()
 # The shading models rendered: Lambert, Blinn-Phong, Gouraud and flat
 # against double-precision references, a white furnace, normal and light
 # maps, shadows, and shaded goldens (tests/golden/shading) on 1 and 3

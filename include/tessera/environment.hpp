@@ -90,6 +90,14 @@ namespace tessera::scene {
 // half a texel of the square's outer edge (directions within half a texel
 // of those half-meridians, all below the horizon), the edge texel instead
 // of its mirror across the fold; what remains is that much blur error there.
+// Inside the square the map is continuous but not smooth across the axes
+// px = 0 and pz = 0 (the meridians x = 0 and z = 0, where |x| and |z| of
+// s change sign): bilinear filtering, which is linear between texel
+// centres half a texel either side, cannot follow the crease there and
+// leaves a ridge about a texel wide along those meridians, as large as
+// the radiance's gradient across them is steep. Lighting, which reads the
+// map blurred by roughness, hardly shows it; the scene renderer draws the
+// built-in sky's background from its closed form instead.
 Vec2f octahedral_encode(Vec3f dir);
 Vec3f octahedral_decode(Vec2f uv);  // a unit vector
 

@@ -210,6 +210,7 @@ Status SceneRenderer::configure(const RenderOptions& options) {
     if (lighting) {
       std::swap(st.sky_pipeline, fresh.sky_pipeline), std::swap(st.sky_triangle, fresh.sky_triangle);
       std::swap(st.env, fresh.env), std::swap(st.has_env, fresh.has_env), std::swap(st.sun, fresh.sun);
+      std::swap(st.sky_model, fresh.sky_model);
     }
     if (*scene != st.scene) st.bounds_valid = false;
     st.scene = *scene;
@@ -420,7 +421,7 @@ Status SceneRenderer::State::render_main_pass(Frame* f) {
 // pixel's ray through the inverse view-projection.
 Status SceneRenderer::State::draw_background(const Frame& f) {
   if (!sky_pipeline.valid()) return {};
-  detail::SkyUniforms sky_u{};
+  detail::SkyUniforms sky_u = sky_model;
   if (!invert(f.view_proj, &sky_u.inv_view_proj)) sky_u.inv_view_proj = Mat4f::identity();
   sky_u.eye = {camera.eye.x, camera.eye.y, camera.eye.z, 1};
   sky_u.intensity = options.environment_intensity;

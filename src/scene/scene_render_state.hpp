@@ -146,6 +146,7 @@ struct SceneRenderer::State {
   Sampler default_sampler;
   Pipeline sky_pipeline;
   Buffer sky_triangle;
+  detail::SkyUniforms sky_model{};  // the background's uniforms but the camera's
   scene::EnvironmentTextures env{};
   bool has_env = false;
   SunLight sun{};

@@ -140,7 +140,17 @@ struct SkyUniforms {
   Vec4f eye;
   float lod = 0.75f;    // the environment level shown (0: the sharpest; a little blur hides its texels)
   float intensity = 1;  // the environment's intensity
-  float pad_[2] = {};
+  // 1: the built-in sky, evaluated per pixel in closed form from the terms
+  // below (sky_model.hpp's SkyModel, in float), not read from the map. The
+  // map's texels (about 1.4 degrees at the horizon) blur the horizon's
+  // 2-degree blend into the ground, and bilinear filtering cannot follow
+  // the octahedral parametrisation's creases (the meridians x = 0 and
+  // z = 0, where |x| and |z| change sign): across a crease it leaves a
+  // ridge a texel wide, brightest where the sky's gradient is steep.
+  uint32_t analytic = 0;
+  float haze = 0;
+  Vec4f sun;  // xyz: the unit direction towards the sun
+  Vec4f zenith, horizon, band, glow_wide, glow_tight, ground;  // rgb
 };
 
 Program Sky_program();

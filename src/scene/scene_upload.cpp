@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "scene/scene_render_state.hpp"
+#include "scene/sky_model.hpp"
 
 namespace tessera::scene {
 
@@ -96,6 +97,15 @@ Status SceneRenderer::State::make_lighting(const RenderOptions& o) {
     if (!sky) return sky.error();
     e = &*sky;
     sun = sky_sun(SkyDesc{});
+    // The background evaluates the sky itself (SkyUniforms::analytic).
+    const detail::SkyModel m = detail::make_sky_model(SkyDesc{});
+    auto rgb = [](const double (&c)[3]) { return Vec4f{float(c[0]), float(c[1]), float(c[2]), 0.0f}; };
+    sky_model.analytic = 1;
+    sky_model.haze = float(m.haze);
+    sky_model.sun = rgb(m.sun);
+    sky_model.zenith = rgb(m.zenith), sky_model.horizon = rgb(m.horizon), sky_model.band = rgb(m.band);
+    sky_model.glow_wide = rgb(m.glow_wide), sky_model.glow_tight = rgb(m.glow_tight);
+    sky_model.ground = rgb(m.ground);
   }
   auto up = scene::upload(*device, *e);
   if (!up) return up.error();
@@ -126,6 +136,7 @@ void SceneRenderer::State::destroy_lighting() {
   env = {};
   has_env = false;
   sun = {};
+  sky_model = {};
 }
 
 Result<Pipeline> SceneRenderer::State::pipeline(const PipelineKey& key) {
