@@ -3,7 +3,7 @@
 // along each pixel's ray, through the same exposure, tone curve and sRGB
 // encoding), within 2 levels over the whole image and from several views;
 // and a background colour a user names, which is the output pixel's
-// colour, with a model's edge over it free of halos.
+// colour, with a model's edge over it free of halos (tests/assets' Box).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "tessera/detail/srgb_tables.hpp"
 #include "tessera/device.hpp"
 #include "tessera/environment.hpp"
 #include "tessera/post.hpp"
@@ -82,6 +83,111 @@ TEST_P(SkyBackground, MatchesTheAnalyticSkyWithinTwoLevels) {
 INSTANTIATE_TEST_SUITE_P(Views, SkyBackground,
                          ::testing::Values(SkyView{0, 15}, SkyView{0, 0}, SkyView{90, 5}, SkyView{45, 40},
                                            SkyView{180, -10}, SkyView{-135, -60}, SkyView{30, 85}));
+
+
+// ---- A background colour a user names -------------------------------------
+
+const std::string kBox = TESSERA_TEST_ASSETS_DIR "/gltf/Box/glTF-Binary/Box.glb";
+const float kGrey = tessera::detail::kSrgbDecode[128];  // #808080, as `tessera render` parses it
+
+Result<Image> render_box(const RenderOptions& options, const FrameOptions& frame = {}) {
+  auto model = load_scene(kBox);
+  if (!model) return model.error();
+  auto device = Device::create({.threads = 2});
+  if (!device) return device.error();
+  auto r = SceneRenderer::create(*device, *model, options);
+  if (!r) return r.error();
+  if (Status s = r->render(frame); !s) return s.error();
+  return r->image();
+}
+
+// #808080 is (128, 128, 128) in every pixel the scene leaves, whatever the
+// tone curve, exposure, shading or sample count: a display colour, not
+// radiance through the curve (it was (104, 104, 104) under ACES).
+TEST(NamedBackground, IsTheOutputPixelsColour) {
+  struct Case {
+    const char* what;
+    RenderOptions o;
+  };
+  const RenderOptions base{.width = 96, .height = 72, .background = {kGrey, kGrey, kGrey, 1}};
+  RenderOptions bright = base, reinhard = base, unlit = base, msaa = base;
+  bright.exposure = 4.0f;
+  reinhard.tone_map = post::ToneMap::kReinhard;
+  unlit.shading = Shading::kUnlit;
+  msaa.samples = 4;
+  for (const Case& c : {Case{"aces", base}, Case{"exposure 2 EV", bright}, Case{"reinhard", reinhard},
+                        Case{"unlit", unlit}, Case{"msaa 4", msaa}}) {
+    auto img = render_box(c.o);
+    ASSERT_TRUE(img.ok()) << c.what << ": " << img.error().message;
+    size_t grey = 0;
+    for (uint32_t y = 0; y < img->height; ++y)
+      for (uint32_t x = 0; x < img->width; ++x) {
+        const uint8_t* p = img->row(y) + 4 * x;
+        grey += p[0] == 128 && p[1] == 128 && p[2] == 128 && p[3] == 255;
+      }
+    // The corners are background; so is the most of the image the cube
+    // leaves.
+    for (uint32_t corner : {0u, img->width - 1})
+      for (uint32_t row : {0u, img->height - 1}) {
+        const uint8_t* p = img->row(row) + 4 * corner;
+        EXPECT_TRUE(p[0] == 128 && p[1] == 128 && p[2] == 128 && p[3] == 255)
+            << c.what << ": corner (" << corner << ", " << row << ") is " << int(p[0]) << ", " << int(p[1]) << ", "
+            << int(p[2]) << ", " << int(p[3]);
+      }
+    EXPECT_GT(grey, size_t(96 * 72 / 3)) << c.what;
+  }
+  // A transparent background leaves alpha 0 there, and the cube opaque.
+  RenderOptions clear = base;
+  clear.background = {0, 0, 0, 0};
+  auto img = render_box(clear);
+  ASSERT_TRUE(img.ok());
+  EXPECT_EQ(img->row(0)[3], 0);
+  EXPECT_EQ(img->row(36)[4 * 48 + 3], 255);
+  // Outside 0..1 it is not a display colour.
+  auto bad = render_box({.width = 8, .height = 8, .background = {0, 1.5f, 0, 1}});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("background"), std::string::npos) << bad.error().message;
+}
+
+// Across a silhouette with MSAA, each channel moves monotonically from the
+// background's value to the model's: partly covered pixels lie between the
+// two, never brighter or darker than both (no halo). The default view's
+// slanted sides cross pixels at every coverage; flat shading gives the
+// face one colour a triangle.
+TEST(NamedBackground, AnEdgeOverItHasAMonotonicProfile) {
+  for (uint32_t samples : {4u, 8u}) {
+    for (const std::array<float, 4>& bg :
+         {std::array<float, 4>{kGrey, kGrey, kGrey, 1}, std::array<float, 4>{1, 1, 1, 1}}) {
+      constexpr uint32_t kW = 160, kH = 120;
+      auto img = render_box({.width = kW, .height = kH, .samples = samples, .shading = Shading::kFlat,
+                             .background = bg});
+      ASSERT_TRUE(img.ok()) << img.error().message;
+      const uint8_t* back = img->row(0);
+      uint32_t rows = 0;
+      for (uint32_t y = kH / 4; y < kH * 3 / 4; ++y) {
+        const uint8_t* row = img->row(y);
+        uint32_t edge = 0;  // the first pixel that is not background
+        while (edge < kW / 2 && std::equal(row + 4 * edge, row + 4 * edge + 3, back)) ++edge;
+        if (edge == 0 || edge + 4 >= kW / 2) continue;
+        ++rows;
+        const uint8_t* inside = row + 4 * (edge + 3);
+        for (int c = 0; c < 3; ++c) {
+          const int from = back[c], to = inside[c];
+          int last = from;
+          for (uint32_t x = edge - 1; x <= edge + 3; ++x) {
+            const int v = row[4 * x + c];
+            const bool between = v >= std::min(from, to) && v <= std::max(from, to);
+            const bool onward = to >= from ? v >= last : v <= last;
+            EXPECT_TRUE(between && onward) << samples << " samples, row " << y << " pixel " << x << " channel " << c
+                                           << ": " << v << " after " << last << ", from " << from << " to " << to;
+            last = v;
+          }
+        }
+      }
+      EXPECT_GT(rows, kH / 4) << "the left edge should cross most rows";
+    }
+  }
+}
 
 }  // namespace
 }  // namespace tessera::scene

@@ -18,6 +18,7 @@
 
 #include "support/render_helpers.hpp"
 #include "support/rng.hpp"
+#include "tessera/detail/srgb_tables.hpp"
 #include "tessera/device.hpp"
 #include "tessera/math.hpp"
 #include "tessera/post.hpp"
@@ -353,6 +354,10 @@ TEST(ToneMapBadInput, EveryBadArgumentIsAnErrorAndLeavesTheDestination) {
       {"exposure negative", src, dst, {.exposure = -1.0f}, ErrorCode::kInvalidArgument},
       {"exposure infinite", src, dst, {.exposure = kInf}, ErrorCode::kInvalidArgument},
       {"unknown curve", src, dst, {.curve = ToneMap(7)}, ErrorCode::kInvalidArgument},
+      {"background above 1", src, dst, {.composite = true, .background = {0, 2, 0, 1}}, ErrorCode::kInvalidArgument},
+      {"background negative", src, dst, {.composite = true, .background = {0, 0, 0, -1}},
+       ErrorCode::kInvalidArgument},
+      {"background NaN", src, dst, {.composite = true, .background = {kNaN, 0, 0, 1}}, ErrorCode::kInvalidArgument},
   };
   for (const Case& c : cases) {
     const Status s = mapper.apply(c.src, c.dst, c.desc);
@@ -383,6 +388,72 @@ TEST(ToneMapBadInput, EveryBadArgumentIsAnErrorAndLeavesTheDestination) {
   ToneMapper moved = std::move(mapper);
   EXPECT_EQ(mapper.apply(src, dst, {}).error().code, ErrorCode::kInvalidState);  // NOLINT(bugprone-use-after-move)
   EXPECT_TRUE(moved.apply(src, dst, {}).ok());
+}
+
+// ---- Compositing over a background colour ----------------------------------------
+
+// With composite, every pixel (premultiplied: colour times alpha) is the
+// scalar reference's bits on a float target and, in double, the curve of
+// rgb / a laid over the background: within 1e-5 and 1 in a byte. An empty
+// pixel is the background exactly, whatever the curve and exposure.
+TEST(ToneMap, CompositesThePremultipliedSceneOverTheBackgroundInDisplaySpace) {
+  Device device = make_device();
+  Frame frame = test_frame(29, 23, 5);
+  // Premultiplied, as a scene cleared to transparent holds it.
+  for (size_t i = 400; i < frame.pixels.size(); ++i)
+    for (int c = 0; c < 3; ++c) frame.pixels[i][c] *= frame.pixels[i][3];
+  frame.pixels[401] = {0, 0, 0, 0};
+  frame = stored_as(frame, Format::kRGBA32_FLOAT);
+  const float grey = tessera::detail::kSrgbDecode[128];  // #808080
+  const Rgba backgrounds[] = {{grey, grey, grey, 1}, {1, 0.5f, 0, 0.5f}, {0, 0, 0, 0}};
+  for (const Rgba& bg : backgrounds) {
+    for (ToneMap curve : kCurves) {
+      const ToneMapDesc desc{.exposure = 1.5f, .curve = curve, .composite = true, .background = bg};
+      const Output f32 = tone_map(device, frame, Format::kRGBA32_FLOAT, Format::kRGBA32_FLOAT, desc);
+      const Output srgb = tone_map(device, frame, Format::kRGBA32_FLOAT, Format::kRGBA8_SRGB, desc);
+      ASSERT_TRUE(f32.status.ok() && srgb.status.ok()) << f32.status.error().message;
+      int failures = 0;
+      for (size_t i = 0; i < frame.pixels.size() && failures < 10; ++i) {
+        const Rgba& p = frame.pixels[i];
+        const Vec4f exact = post::tone_map_pixel_reference(Vec4f{p[0], p[1], p[2], p[3]}, desc);
+        // In double: un-premultiplied, the curve, then over bg.
+        const double a = alpha_reference(p[3]);
+        Rgba straight = {0, 0, 0, 1};
+        for (int c = 0; c < 3; ++c) straight[c] = a > 0.0 ? float(double(p[c]) / a) : 0.0f;
+        const auto curved = reference(straight, desc);
+        const double out_a = double(bg[3]) + a * (1.0 - double(bg[3]));
+        for (int c = 0; c < 4; ++c) {
+          double w = out_a;
+          if (c < 3) w = out_a > 0.0 ? (curved[c] * a + double(bg[c]) * double(bg[3]) * (1.0 - a)) / out_a : 0.0;
+          const float got = f32_at(f32.bytes, 4 * i + c);
+          const float e = c == 0 ? exact.x : c == 1 ? exact.y : c == 2 ? exact.z : exact.w;
+          const int byte = int(srgb.bytes[4 * i + c]);
+          const int want_byte = c < 3 ? srgb_byte(w) : int(std::lround(255.0 * w));
+          // Dividing by a tiny alpha magnifies the float rounding of the
+          // source's rgb / a: the double reference is looser there.
+          const double tol = a > 1e-3 ? 1e-5 : 1e-3;
+          if (std::memcmp(&got, &e, 4) != 0 || !(std::abs(double(got) - w) <= tol) ||
+              std::abs(byte - want_byte) > 1) {
+            ++failures;
+            ADD_FAILURE() << describe(p, desc) << " over (" << bg[0] << ", " << bg[1] << ", " << bg[2] << ", "
+                          << bg[3] << ") channel " << c << ": float " << got << " (scalar " << e << ", double " << w
+                          << "), byte " << byte << " (want " << want_byte << ")";
+          }
+        }
+      }
+      // The empty pixel: the background itself, bit for bit.
+      for (int c = 0; c < 4; ++c) {
+        const float want = bg[3] > 0.0f || c == 3 ? bg[c] : 0.0f;
+        EXPECT_EQ(f32_at(f32.bytes, 4 * 401 + c), want) << "channel " << c;
+      }
+    }
+  }
+  // #808080 over nothing is the byte 128 on an sRGB target.
+  const Frame empty{4, 4, std::vector<Rgba>(16, Rgba{0, 0, 0, 0})};
+  const ToneMapDesc over_grey{.composite = true, .background = {grey, grey, grey, 1}};
+  const Output out = tone_map(device, empty, Format::kRGBA16_FLOAT, Format::kRGBA8_SRGB, over_grey);
+  ASSERT_TRUE(out.status.ok());
+  for (size_t i = 0; i < out.bytes.size(); ++i) EXPECT_EQ(int(out.bytes[i]), i % 4 == 3 ? 255 : 128) << i;
 }
 
 // ---- Determinism -------------------------------------------------------------------

@@ -5,6 +5,7 @@
 // HDR colour target into the displayable image: exposure, a tone curve, sRGB.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "tessera/device.hpp"
@@ -33,6 +34,19 @@ struct ToneMapDesc {
   // 2^EV); must be finite and > 0.
   float exposure = 1.0f;
   ToneMap curve = ToneMap::kAces;
+  // Compositing over a background colour in display space, as a browser
+  // lays a canvas over its page: when set, the source holds colour
+  // premultiplied by its alpha (a frame cleared to transparent, then
+  // resolved), each pixel's colour is divided by its alpha before the
+  // exposure and the curve, and the result is laid over `background`, the
+  // colour the output shows where the source is empty (display-referred
+  // linear RGBA, straight alpha, each in [0, 1]):
+  //   a' = bg.a + a (1 - bg.a),  rgb' = (curve(rgb / a) a + bg.rgb bg.a (1 - a)) / a'
+  // (rgb' = 0 where a' = 0; with an opaque background a' = 1 exactly and an
+  // empty pixel is bg.rgb exactly). Without it, the colour is taken as it
+  // is and alpha copied.
+  bool composite = false;
+  std::array<float, 4> background{0, 0, 0, 0};
 };
 
 // The output transform pass. Created once per device (it holds the pipeline
@@ -59,8 +73,10 @@ class ToneMapper {
   // Not while a pass is open: it runs one pass to completion. Each colour
   // channel, after exposure and before the curve: NaN and negative values
   // become 0, +inf (and anything past 2^60) becomes 2^60, which every
-  // curve takes to 1. Alpha is copied, clamped to [0, 1] (NaN to 0). The
-  // curve is tone_map_reference's, with the same float operations.
+  // curve takes to 1. Alpha is copied, clamped to [0, 1] (NaN to 0), and
+  // with desc.composite becomes the composited alpha. The curve and the
+  // compositing are those of tone_map_reference and
+  // tone_map_pixel_reference, with the same float operations.
   Status apply(Texture src, Texture dst, const ToneMapDesc& desc);
 
  private:
@@ -77,5 +93,9 @@ class ToneMapper {
 // exposure, the input rules of ToneMapper::apply, then the curve. The pass
 // gives the same result within float rounding (in fact the same bits).
 Vec3f tone_map_reference(Vec3f linear, const ToneMapDesc& desc);
+// One whole pixel as the pass makes it, before any sRGB encoding: alpha's
+// rules, then the curve, and with desc.composite the division by alpha and
+// the compositing over the background.
+Vec4f tone_map_pixel_reference(Vec4f src, const ToneMapDesc& desc);
 
 }  // namespace tessera::post

@@ -55,8 +55,13 @@ struct RenderOptions {
   // stay).
   bool override_filter = false;
   SamplerDesc filter{};
-  // Linear RGBA scene radiance: it goes through the tone map like the
-  // scene, except under kUnlit.
+  // The colour of the output pixels the scene leaves empty: display-
+  // referred linear RGBA, straight alpha, each in [0, 1] (so #808080
+  // comes out as 128, 128, 128). Not scene radiance: the scene renders
+  // over transparent, goes through the tone map, and is then composited
+  // over this colour in display space (post::ToneMapDesc::composite), so
+  // a model's edges blend into it without a halo. The environment as the
+  // background (environment_background) is scene radiance instead.
   std::array<float, 4> background{0.05f, 0.05f, 0.06f, 1.0f};
   int32_t scene = -1;  // -1: the file's default scene
   // Image-based light: a prefiltered environment (environment.hpp), such
@@ -156,7 +161,9 @@ class SceneRenderer {
   // frame.time, the file's camera or the framing camera and its distance.
   Result<CameraState> frame_camera(const FrameOptions& frame);
   // The frame before the output transform: linear RGBA floats, rows top
-  // to bottom (resolved when multisampled), as the RGBA16F target holds it.
+  // to bottom (resolved when multisampled), as the RGBA16F target holds it:
+  // colour premultiplied by coverage, (0, 0, 0, 0) where the scene leaves
+  // the background colour.
   Result<std::vector<float>> linear() const;
   const CameraState& camera() const;
   uint64_t triangles() const;  // drawn by the last frame (triangle primitives)

@@ -56,6 +56,22 @@ Vec3f tone_map_reference(Vec3f linear, const ToneMapDesc& desc) {
   return {saturate(c.x), saturate(c.y), saturate(c.z)};
 }
 
+Vec4f tone_map_pixel_reference(Vec4f src, const ToneMapDesc& desc) {
+  float a = sanitize(src.w, 1.0f);
+  Vec3f c{src.x, src.y, src.z};
+  if (desc.composite) c = a > 0.0f ? Vec3f{c.x / a, c.y / a, c.z / a} : Vec3f{0, 0, 0};
+  c = tone_map_reference(c, desc);
+  if (desc.composite) {
+    const auto& bg = desc.background;
+    const float out_a = bg[3] + a * (1.0f - bg[3]);
+    const float k = bg[3] * (1.0f - a);
+    const Vec3f over{c.x * a + bg[0] * k, c.y * a + bg[1] * k, c.z * a + bg[2] * k};
+    c = out_a > 0.0f ? Vec3f{over.x / out_a, over.y / out_a, over.z / out_a} : Vec3f{0, 0, 0};
+    a = out_a;
+  }
+  return {c.x, c.y, c.z, a};
+}
+
 Result<ToneMapper> ToneMapper::create(Device& device) {
   Result<Buffer> triangle = device.create_buffer({.data = std::as_bytes(std::span(kFullScreenTriangle))});
   if (!triangle) return triangle.error();
@@ -105,6 +121,10 @@ Status ToneMapper::apply(Texture src, Texture dst, const ToneMapDesc& desc) {
                 "exposure must be finite and above 0, not " + std::to_string(desc.exposure));
   if (uint8_t(desc.curve) > uint8_t(ToneMap::kNone))
     return fail(ErrorCode::kInvalidArgument, "the curve holds an unknown value " + std::to_string(int(desc.curve)));
+  for (float v : desc.background)
+    if (desc.composite && !(v >= 0.0f && v <= 1.0f))
+      return fail(ErrorCode::kInvalidArgument,
+                  "the background's channels must be within 0..1 (display-referred), not " + std::to_string(v));
   const Result<TextureDesc> src_desc = describe(*device_, src, kWhat, "source");
   if (!src_desc) return src_desc.error();
   const Result<TextureDesc> dst_desc = describe(*device_, dst, kWhat, "destination");
@@ -133,7 +153,10 @@ Status ToneMapper::apply(Texture src, Texture dst, const ToneMapDesc& desc) {
   if (Status st = device_->begin_pass(pass); !st) return fail(st.error().code, st.error().message);
   const detail::ToneMapUniforms u{.exposure = desc.exposure,
                                   .curve = uint32_t(desc.curve),
-                                  .encode_srgb = d->format == Format::kRGBA8_UNORM ? 1u : 0u};
+                                  .encode_srgb = d->format == Format::kRGBA8_UNORM ? 1u : 0u,
+                                  .composite = desc.composite ? 1u : 0u,
+                                  .background = {desc.background[0], desc.background[1], desc.background[2],
+                                                 desc.background[3]}};
   DrawDesc draw{};
   draw.vertex_buffers[0] = {.buffer = triangle_};
   draw.count = 3;

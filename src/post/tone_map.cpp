@@ -1,7 +1,8 @@
 // The tone-map shader (tone_map.hpp): a full-screen triangle whose fragment
 // stage reads its pixel's texel of the HDR source exactly (texel_fetch, no
-// filtering), applies exposure and the curve, and writes display-referred
-// linear colour, or on RGBA8_UNORM targets the sRGB byte's value. Compiled
+// filtering), applies exposure and the curve (and, compositing, lays the
+// result over a background colour), and writes display-referred linear
+// colour, or on RGBA8_UNORM targets the sRGB byte's value. Compiled
 // per SIMD target through foreach_target; post.cpp holds the host side and
 // the scalar reference, with the same float operations in the same order.
 #undef HWY_TARGET_INCLUDE
@@ -57,7 +58,11 @@ struct ToneMapShader {
     const Int<D> x(hn::ConvertTo(di, frag.frag_coord.x.v));
     const Int<D> y(hn::ConvertTo(di, frag.frag_coord.y.v));
     const Vec4<D> hdr = texel_fetch(frag.textures[0], x, y);
-    Vec3<D> c = hdr.rgb() * Float<D>(u.exposure);
+    Float<D> alpha = sanitize(hdr.w, 1.0f);
+    Vec3<D> c = hdr.rgb();
+    // Premultiplied: the colour of what covers the pixel is rgb / a.
+    if (u.composite != 0) c = select(alpha > 0.0f, c / alpha, Vec3<D>(Float<D>(0.0f)));
+    c = c * Float<D>(u.exposure);
     for (int i = 0; i < 3; ++i) c[i] = sanitize(c[i], kMaxInput);
     if (u.curve == uint32_t(ToneMap::kAces)) {
       // v in the fit's space, f(v) = (v (v + a0) - a1) / (v (b0 v + b1) + b2)
@@ -71,6 +76,15 @@ struct ToneMapShader {
     } else {
       c = saturate(c);
     }
+    if (u.composite != 0) {
+      // Over the background, straight alpha: a' = bg.a + a (1 - bg.a).
+      const Float<D> bg_a(u.background[3]);
+      const Float<D> out_a = bg_a + alpha * (Float<D>(1.0f) - bg_a);
+      const Vec3<D> bg(Float<D>(u.background[0]), Float<D>(u.background[1]), Float<D>(u.background[2]));
+      const Vec3<D> over = c * alpha + bg * (bg_a * (Float<D>(1.0f) - alpha));
+      c = select(out_a > 0.0f, over / out_a, Vec3<D>(Float<D>(0.0f)));
+      alpha = out_a;
+    }
     if (u.encode_srgb != 0) {
       // The byte an RGBA8_SRGB target would store (the output stage's own
       // encoder), as the value an RGBA8_UNORM store rounds back to it.
@@ -80,7 +94,7 @@ struct ToneMapShader {
                                 hn::Set(d, tessera::detail::kInv255)));
     }
     FragmentOut<D> out;
-    out.color[0] = Vec4<D>(c, sanitize(hdr.w, 1.0f));
+    out.color[0] = Vec4<D>(c, alpha);
     return out;
   }
 };

@@ -13,7 +13,8 @@ struct ToneMapUniforms {
   float exposure = 1.0f;
   uint32_t curve = 0;        // ToneMap
   uint32_t encode_srgb = 0;  // 1 on RGBA8_UNORM targets: write the sRGB byte's value
-  uint32_t pad = 0;
+  uint32_t composite = 0;    // ToneMapDesc::composite
+  float background[4] = {};  // ToneMapDesc::background
 };
 
 // After exposure, inputs are clamped to [0, kMaxInput]: +inf becomes a

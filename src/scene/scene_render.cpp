@@ -96,7 +96,8 @@ Status validate(const RenderOptions& o) {
     return error(ErrorCode::kInvalidSize,
                  "scene image size " + std::to_string(o.width) + "x" + std::to_string(o.height) + " is outside 1..16384");
   for (const auto& c : o.background)
-    if (!std::isfinite(c)) return error(ErrorCode::kInvalidArgument, "background colour must be finite");
+    if (!(c >= 0.0f && c <= 1.0f))
+      return error(ErrorCode::kInvalidArgument, "background colour channels must be within 0..1");
   for (const auto& c : o.wireframe_color)
     if (!std::isfinite(c)) return error(ErrorCode::kInvalidArgument, "wireframe colour must be finite");
   if (!(o.exposure > 0.0f) || !std::isfinite(o.exposure))
@@ -405,7 +406,9 @@ Status SceneRenderer::State::bind_maps(const Material& mat, const Primitive& pri
 // One pass into the HDR target: the background, the draws, the overlay.
 Status SceneRenderer::State::render_main_pass(Frame* f) {
   PassDesc pass{};
-  pass.color[0] = ColorAttachment{.texture = color, .clear = true, .clear_color = options.background};
+  // Cleared to transparent: output_transform lays the background colour
+  // under the tone-mapped scene.
+  pass.color[0] = ColorAttachment{.texture = color, .clear = true, .clear_color = {0, 0, 0, 0}};
   pass.depth = DepthAttachment{.texture = depth, .clear = true, .clear_depth = 1.0f, .store = false};
   if (Status s = device->begin_pass(pass); !s) return s;
   triangles = 0;
@@ -484,15 +487,17 @@ Status SceneRenderer::State::draw_wireframe(const Frame& f) {
 }
 
 // The HDR target (resolved when multisampled) through exposure and the
-// tone curve into the image; unlit shading shows the base colours as
-// they are.
+// tone curve, over the background colour, into the image; unlit shading
+// shows the base colours as they are.
 Status SceneRenderer::State::output_transform() {
   if (options.samples > 1)
     if (Status s = device->resolve(color, resolved); !s) return s;
   const bool unlit = options.shading == Shading::kUnlit;
   return tone_mapper->apply(options.samples > 1 ? resolved : color, final_image,
                             {.exposure = unlit ? 1.0f : options.exposure,
-                             .curve = unlit ? post::ToneMap::kNone : options.tone_map});
+                             .curve = unlit ? post::ToneMap::kNone : options.tone_map,
+                             .composite = true,
+                             .background = options.background});
 }
 
 Result<Image> SceneRenderer::image() const { return state_->device->read_image(state_->final_image); }

@@ -178,7 +178,15 @@ Result<Pipeline> SceneRenderer::State::pipeline(const PipelineKey& key) {
   for (uint32_t i = 0; i < std::size(attrs); ++i)
     d.attributes[i] = VertexAttribute{.binding = 0, .format = attrs[i].format, .offset = attrs[i].offset};
   d.attribute_count = uint32_t(std::size(attrs));
-  if (key.blend && !key.wire) d.blend[0] = kBlendAlpha;
+  // "Over" with coverage in alpha (a + dst.a (1 - a)), so that the
+  // target holds colour premultiplied by coverage over its transparent
+  // clear, as output_transform composites it.
+  if (key.blend && !key.wire)
+    d.blend[0] = BlendState{.enable = true,
+                            .src_color = BlendFactor::kSrcAlpha,
+                            .dst_color = BlendFactor::kOneMinusSrcAlpha,
+                            .src_alpha = BlendFactor::kOne,
+                            .dst_alpha = BlendFactor::kOneMinusSrcAlpha};
   auto p = device->create_pipeline(programs[size_t(key.program)], d);
   if (!p) return p.error();
   pipelines.emplace(key, *p);
