@@ -4,9 +4,10 @@
 // file's own, or one that frames the scene's bounds, orbiting it by yaw and
 // pitch. Shadow maps render first, one pass per shadowed light; then
 // opaque and MASK primitives draw in the file's order, BLEND ones after
-// them sorted back to front, into a linear HDR target that the tone map
-// turns into the image. Double-sided materials are not culled. Skinning
-// and morph targets run in the vertex stage.
+// them sorted back to front, into a linear HDR target cleared to
+// transparent, which the tone map turns into the image over the
+// background colour. Double-sided materials are not culled. Skinning and
+// morph targets run in the vertex stage.
 #pragma once
 
 #include <array>

@@ -234,13 +234,19 @@ Status SceneRenderer::render(const FrameOptions& frame) {
   return st.output_transform();
 }
 
+// The frame's animation at its time (the rest pose without one).
+Pose SceneRenderer::State::pose_at(const FrameOptions& frame) const {
+  Pose pose = rest_pose(*model);
+  if (frame.animation >= 0 && size_t(frame.animation) < model->animations.size())
+    animate(*model, uint32_t(frame.animation), frame.time, &pose);
+  return pose;
+}
+
 // The pose at the frame's time, the camera, the uniforms every draw
 // starts from, and the draws: every primitive of every node of the scene,
 // depth first.
 Status SceneRenderer::State::collect(const FrameOptions& frame, Frame* f) {
-  f->pose = rest_pose(*model);
-  if (frame.animation >= 0 && size_t(frame.animation) < model->animations.size())
-    animate(*model, uint32_t(frame.animation), frame.time, &f->pose);
+  f->pose = pose_at(frame);
   if (Status s = set_camera(frame, f->pose); !s) return s;
   f->view_proj = camera.proj * camera.view;
 
@@ -513,9 +519,7 @@ Status SceneRenderer::read_image(Image* out) const {
 
 Result<CameraState> SceneRenderer::frame_camera(const FrameOptions& frame) {
   State& st = *state_;
-  Pose pose = rest_pose(*st.model);
-  if (frame.animation >= 0 && size_t(frame.animation) < st.model->animations.size())
-    animate(*st.model, uint32_t(frame.animation), frame.time, &pose);
+  const Pose pose = st.pose_at(frame);
   const CameraState last = st.camera;
   const Status s = st.set_camera(frame, pose);
   const CameraState made = st.camera;

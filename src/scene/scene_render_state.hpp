@@ -189,6 +189,7 @@ struct SceneRenderer::State {
 
   // The steps of render(), in order. scene_render.cpp: the pose, the
   // camera and the draw list.
+  Pose pose_at(const FrameOptions& frame) const;
   Status collect(const FrameOptions& frame, detail::Frame* f);
   // scene_lights.cpp: the frame's lights (frame_lights) and the uniforms
   // every draw shares.
