@@ -74,6 +74,8 @@ add_library(tessera_scene STATIC scene/gltf_loader.cpp scene/gltf_glb.cpp scene/
   scene/gltf_convert.cpp scene/gltf_convert_mesh.cpp scene/tangents.cpp scene/obj_loader.cpp
   scene/obj_parser.cpp scene/mtl_parser.cpp
   scene/animation.cpp scene/load_scene.cpp scene/environment.cpp)
+# The built-in procedural sky, beside the environment lighting it feeds.
+target_sources(tessera_scene PRIVATE scene/sky.cpp)
 add_library(tessera::scene ALIAS tessera_scene)
 target_include_directories(tessera_scene PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
@@ -82,6 +84,7 @@ target_link_libraries(tessera_scene PUBLIC tessera tessera_present
   PRIVATE TinyGLTF::TinyGLTF tessera_image_flags tessera_warnings)
 
 add_library(tessera_scene_render STATIC scene/scene_render.cpp scene/builtin_scene.cpp scene/pbr_shader.cpp scene/phong_shader.cpp
+  scene/scene_upload.cpp scene/scene_camera.cpp scene/scene_lights.cpp
   scene/sky_shader.cpp
   scene/flat_gouraud_shaders.cpp)
 add_library(tessera::scene_render ALIAS tessera_scene_render)

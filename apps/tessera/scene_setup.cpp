@@ -138,7 +138,8 @@ void add_scene_options(CLI::App& cmd, SceneSetup* setup) {
   add_checked<Orbit>(cmd, "--orbit", "YAW,PITCH[,DISTANCE]",
                      "the framing camera turned YAW degrees about +Y and\n"
                      "raised PITCH degrees, at DISTANCE from its target\n"
-                     "(default: as close as shows the whole scene)",
+                     "(default: 0,15, from the front, +Z, a little above, and\n"
+                     "as close as shows the whole scene)",
                      "YAW,PITCH[,DISTANCE] in degrees (pitch -90..90) and scene units", parse_orbit,
                      [&frame](const Orbit& o) {
                        frame.yaw = o.yaw, frame.pitch = o.pitch;

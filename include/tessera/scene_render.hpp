@@ -4,9 +4,10 @@
 // file's own, or one that frames the scene's bounds, orbiting it by yaw and
 // pitch. Shadow maps render first, one pass per shadowed light; then
 // opaque and MASK primitives draw in the file's order, BLEND ones after
-// them sorted back to front, into a linear HDR target that the tone map
-// turns into the image. Double-sided materials are not culled. Skinning
-// and morph targets run in the vertex stage.
+// them sorted back to front, into a linear HDR target cleared to
+// transparent, which the tone map turns into the image over the
+// background colour. Double-sided materials are not culled. Skinning and
+// morph targets run in the vertex stage.
 #pragma once
 
 #include <array>
@@ -55,8 +56,13 @@ struct RenderOptions {
   // stay).
   bool override_filter = false;
   SamplerDesc filter{};
-  // Linear RGBA scene radiance: it goes through the tone map like the
-  // scene, except under kUnlit.
+  // The colour of the output pixels the scene leaves empty: display-
+  // referred linear RGBA, straight alpha, each in [0, 1] (so #808080
+  // comes out as 128, 128, 128). Not scene radiance: the scene renders
+  // over transparent, goes through the tone map, and is then composited
+  // over this colour in display space (post::ToneMapDesc::composite), so
+  // a model's edges blend into it without a halo. The environment as the
+  // background (environment_background) is scene radiance instead.
   std::array<float, 4> background{0.05f, 0.05f, 0.06f, 1.0f};
   int32_t scene = -1;  // -1: the file's default scene
   // Image-based light: a prefiltered environment (environment.hpp), such
@@ -102,9 +108,12 @@ struct FrameOptions {
   // The framing camera: the scene's bounds seen from yaw (degrees about +Y,
   // 0 looks down -Z from the +Z side, glTF's front) and pitch (degrees
   // above the horizon), at `distance` from their centre (0: as close as
-  // shows all of them).
+  // shows all of them). Both are absolute: yaw 0, pitch 0 looks straight
+  // along -Z. The default pitch looks from a little above, as model
+  // viewers do: straight from the front, a cube would show one face as a
+  // flat square and a horizontal plane only its edge.
   float yaw = 0.0f;
-  float pitch = 0.0f;
+  float pitch = 15.0f;
   float distance = 0.0f;
   // The framing camera frames the bounds at this animation time rather
   // than at `time`, so that a sequence keeps one camera (NaN: `time`).
@@ -153,7 +162,9 @@ class SceneRenderer {
   // frame.time, the file's camera or the framing camera and its distance.
   Result<CameraState> frame_camera(const FrameOptions& frame);
   // The frame before the output transform: linear RGBA floats, rows top
-  // to bottom (resolved when multisampled), as the RGBA16F target holds it.
+  // to bottom (resolved when multisampled), as the RGBA16F target holds it:
+  // colour premultiplied by coverage, (0, 0, 0, 0) where the scene leaves
+  // the background colour.
   Result<std::vector<float>> linear() const;
   const CameraState& camera() const;
   uint64_t triangles() const;  // drawn by the last frame (triangle primitives)
