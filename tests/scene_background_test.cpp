@@ -163,8 +163,23 @@ TEST(NamedBackground, AnEdgeOverItHasAMonotonicProfile) {
                              .background = bg});
       ASSERT_TRUE(img.ok()) << img.error().message;
       const uint8_t* back = img->row(0);
+      // The middle half of the box's rows: there the three pixels inside
+      // the edge lie on its front face, while near its top they reach the
+      // top face, a colour of its own.
+      uint32_t top = kH, bottom = 0;
+      for (uint32_t y = 0; y < kH; ++y) {
+        const uint8_t* row = img->row(y);
+        for (uint32_t x = 0; x < kW; ++x) {
+          if (!std::equal(row + 4 * x, row + 4 * x + 3, back)) {
+            top = std::min(top, y), bottom = std::max(bottom, y);
+            break;
+          }
+        }
+      }
+      ASSERT_LT(top + 8, bottom) << "the box should cover many rows";
+      const uint32_t quarter = (bottom - top) / 4;
       uint32_t rows = 0;
-      for (uint32_t y = kH / 4; y < kH * 3 / 4; ++y) {
+      for (uint32_t y = top + quarter; y < bottom - quarter; ++y) {
         const uint8_t* row = img->row(y);
         uint32_t edge = 0;  // the first pixel that is not background
         while (edge < kW / 2 && std::equal(row + 4 * edge, row + 4 * edge + 3, back)) ++edge;
@@ -184,7 +199,7 @@ TEST(NamedBackground, AnEdgeOverItHasAMonotonicProfile) {
           }
         }
       }
-      EXPECT_GT(rows, kH / 4) << "the left edge should cross most rows";
+      EXPECT_GT(rows, quarter) << "the left edge should cross most rows";
     }
   }
 }

@@ -687,10 +687,12 @@ void silhouette_ends(const Image& img, uint32_t* top_width, uint32_t* bottom_wid
 }
 
 // By default the framing camera looks from 15 degrees above, so a cube is
-// seen in depth: its near top edge wider than its far bottom edge, where
-// straight from the front (an explicit pitch of 0, which stays absolute)
-// it is a flat square. (Framed this close, a unit cube's top face is just
-// edge-on at 15 degrees: the eye is 0.49 above its centre.)
+// seen in depth, its top face showing: the silhouette's first row is then
+// the top face's far edge and its last the front face's near bottom edge,
+// so the last is the wider. Straight from the front (an explicit pitch of
+// 0, which stays absolute) it is a flat square; and framed as close as its
+// corners allow, the eye stayed below the top face's plane and the top
+// row was the front face's near top edge, the wider one.
 TEST(SceneFraming, ByDefaultACubeIsSeenFromAbove) {
   EXPECT_EQ(FrameOptions{}.pitch, 15.0f);
   auto above = render("Box/glTF-Binary/Box.glb", {});
@@ -698,10 +700,10 @@ TEST(SceneFraming, ByDefaultACubeIsSeenFromAbove) {
   ASSERT_TRUE(above.ok() && level.ok());
   uint32_t top = 0, bottom = 0;
   silhouette_ends(*level, &top, &bottom);
-  EXPECT_GT(top, kWidth / 2);
+  EXPECT_GT(top, kWidth / 4);
   EXPECT_EQ(top, bottom) << "seen level, the cube is a square";
   silhouette_ends(*above, &top, &bottom);
-  EXPECT_GT(top, bottom + 8) << "seen from above, the cube's top edge is nearer than its bottom";
+  EXPECT_GT(bottom, top + 4) << "seen from above, the top face's far edge is narrower than the near bottom edge";
 }
 
 // A horizontal plane (as Khronos' TwoSidedPlane), a .glb made here: seen

@@ -1181,7 +1181,7 @@ const GoldenCase kGoldens[] = {
     // pair should look alike, each lit from the upper right (the sun). The
     // chart is seen square on, from the front.
     {"normal_tangent_test",
-     [](uint32_t t) { return render_file(kNormalTangentTest, {.width = 192, .height = 192}, {.pitch = 0}, t); }},
+     [](uint32_t t) { return render_file(kNormalTangentTest, {.width = 192, .height = 192}, {.pitch = 0, .framing = Framing::kCorners}, t); }},
     {"light_mapped_wall", [](uint32_t t) { return render(light_mapped_wall(), wall_options(), kCamera0, t); }},
     // The shadow scene from above the front left, under the built-in sky
     // and the scene's own light (which replaces the sky's sun).
@@ -1199,7 +1199,7 @@ const GoldenCase kGoldens[] = {
        // As `tessera render` shows it: the sky behind the scene.
        RenderOptions options{.width = 256, .height = 144, .material_shading = scene.value().material_shading};
        options.environment_background = true;
-       return render(scene.value().model, options, {.pitch = scene.value().pitch}, t);
+       return render(scene.value().model, options, {.pitch = scene.value().pitch, .framing = scene.value().framing}, t);
      }},
 };
 

@@ -138,8 +138,8 @@ void add_scene_options(CLI::App& cmd, SceneSetup* setup) {
   add_checked<Orbit>(cmd, "--orbit", "YAW,PITCH[,DISTANCE]",
                      "the framing camera turned YAW degrees about +Y and\n"
                      "raised PITCH degrees, at DISTANCE from its target\n"
-                     "(default: 0,15, from the front, +Z, a little above, and\n"
-                     "as close as shows the whole scene)",
+                     "(default: 0,15, from the front, +Z, a little above, far\n"
+                     "enough that the sphere around the scene fits the view)",
                      "YAW,PITCH[,DISTANCE] in degrees (pitch -90..90) and scene units", parse_orbit,
                      [&frame](const Orbit& o) {
                        frame.yaw = o.yaw, frame.pitch = o.pitch;
@@ -232,6 +232,7 @@ void load_scene_setup(const std::string& path, SceneSetup* setup, scene::Model* 
     *model = std::move(setup->builtin.model);
     if (!setup->shading_given) options.material_shading = setup->builtin.material_shading;
     if (!setup->orbit_given) frame.pitch = setup->builtin.pitch;
+    frame.framing = setup->builtin.framing;
     if (!setup->background_given) options.environment_background = true;
   } else {
     auto loaded = scene::load_scene(path);

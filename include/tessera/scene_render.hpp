@@ -100,6 +100,17 @@ struct RenderOptions {
   bool affine = false;
 };
 
+// How far the framing camera stands when FrameOptions::distance is 0.
+enum class Framing : uint8_t {
+  // The bounds' sphere (radius half their diagonal) fits the narrower field
+  // of view, as model viewers frame a model: the whole scene shows from any
+  // direction, and at the default pitch a box shows its top face.
+  kSphere,
+  // As close as keeps the bounds' eight corners in view with a 5% margin
+  // (never inside their sphere): a wide or flat scene fills the frame.
+  kCorners,
+};
+
 // Where one frame looks from and when.
 struct FrameOptions {
   int32_t animation = 0;  // -1: none (the rest pose); past the file's count: none
@@ -107,14 +118,15 @@ struct FrameOptions {
   int32_t camera = -1;    // a camera of the file; -1: the framing camera
   // The framing camera: the scene's bounds seen from yaw (degrees about +Y,
   // 0 looks down -Z from the +Z side, glTF's front) and pitch (degrees
-  // above the horizon), at `distance` from their centre (0: as close as
-  // shows all of them). Both are absolute: yaw 0, pitch 0 looks straight
+  // above the horizon), at `distance` from their centre (0: as `framing`
+  // says). Both angles are absolute: yaw 0, pitch 0 looks straight
   // along -Z. The default pitch looks from a little above, as model
   // viewers do: straight from the front, a cube would show one face as a
   // flat square and a horizontal plane only its edge.
   float yaw = 0.0f;
   float pitch = 15.0f;
   float distance = 0.0f;
+  Framing framing = Framing::kSphere;
   // The framing camera frames the bounds at this animation time rather
   // than at `time`, so that a sequence keeps one camera (NaN: `time`).
   float framing_time = __builtin_nanf("");
@@ -180,11 +192,13 @@ class SceneRenderer {
 // right a sphere shaded flat, one Gouraud, one Blinn-Phong per pixel, and
 // a tiled, normal-mapped PBR sphere, all casting shadows from the sun.
 // Made in code (procedural meshes and textures); render it with its
-// material_shading and seen from `pitch` degrees above.
+// material_shading, seen from `pitch` degrees above and framed by its
+// corners (the row of spheres is wide and low).
 struct BuiltinScene {
   Model model;
   std::vector<Shading> material_shading;
   float pitch = 0.0f;
+  Framing framing = Framing::kCorners;
 };
 Result<BuiltinScene> builtin_scene();
 

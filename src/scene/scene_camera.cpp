@@ -105,16 +105,19 @@ Status SceneRenderer::State::set_camera(const FrameOptions& f, const Pose& pose)
   const double yaw_r = radians(f.yaw), pitch_r = radians(pitch);
   const Vec3f dir{float(tessera::cos(pitch_r) * tessera::sin(yaw_r)), float(tessera::sin(pitch_r)),
                   float(tessera::cos(pitch_r) * tessera::cos(yaw_r))};
-  // As close as keeps the eight corners of the bounds inside the view
-  // from this direction (5% margin), and never inside the bounding sphere.
-  const Vec3f right = normalize(cross(Vec3f{0, 1, 0}, dir));
-  const Vec3f up = cross(dir, right);
-  double fit = double(r) * 1.01;
-  for (int k = 0; k < 8; ++k) {
-    const Vec3f corner{(k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z};
-    const Vec3f p = corner - c;
-    const double z = dot(p, dir);
-    fit = std::max({fit, z + std::abs(dot(p, right)) / th * 1.05, z + std::abs(dot(p, up)) / t * 1.05});
+  double fit = 0.0;
+  if (f.framing == Framing::kSphere) {
+    fit = double(r) / std::min(t / std::sqrt(1.0 + t * t), th / std::sqrt(1.0 + th * th));
+  } else {
+    const Vec3f right = normalize(cross(Vec3f{0, 1, 0}, dir));
+    const Vec3f up = cross(dir, right);
+    fit = double(r) * 1.01;
+    for (int k = 0; k < 8; ++k) {
+      const Vec3f corner{(k & 1) ? hi.x : lo.x, (k & 2) ? hi.y : lo.y, (k & 4) ? hi.z : lo.z};
+      const Vec3f p = corner - c;
+      const double z = dot(p, dir);
+      fit = std::max({fit, z + std::abs(dot(p, right)) / th * 1.05, z + std::abs(dot(p, up)) / t * 1.05});
+    }
   }
   const float d = f.distance > 0.0f ? f.distance : float(fit);
   camera.eye = c + dir * d;
