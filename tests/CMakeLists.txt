@@ -78,7 +78,8 @@ endif()
 # shader, and mip chains checked against crate.hpp's.
 if(TARGET tessera_scenes)
   tessera_test(texture_golden_test golden texture_golden_test.cpp)
-  tessera_test(texture_test "unit;badinput" texture_test.cpp)
+  tessera_test(texture_test "unit;badinput" texture_validation_test.cpp texture_contents_test.cpp
+               texture_sampling_test.cpp)
   foreach(t texture_golden_test texture_test)
     if(NOT TARGET ${t})
       continue()

@@ -14,6 +14,7 @@
 #include "support/must.hpp"
 #include "support/render_helpers.hpp"
 #include "support/rng.hpp"
+#include "support/srgb_curve.hpp"
 #include "support/test_shaders.hpp"
 #include "tessera/device.hpp"
 #include "tessera/math.hpp"
@@ -22,20 +23,16 @@ namespace tessera::test {
 
 using Color = std::array<float, 4>;
 
-
 inline constexpr Format kNewFormats[] = {Format::kBGRA8_UNORM,  Format::kRGBA8_SRGB, Format::kRGB565_UNORM,
-                                  Format::kRG8_UNORM,    Format::kRGBA16_FLOAT, Format::kD16_UNORM,
-                                  Format::kD32_FLOAT_S8_UINT};
+                                         Format::kRG8_UNORM,    Format::kRGBA16_FLOAT, Format::kD16_UNORM,
+                                         Format::kD32_FLOAT_S8_UINT};
 inline constexpr Format kAllFormats[] = {Format::kR8_UNORM,     Format::kRGBA8_UNORM,   Format::kRGBA32_FLOAT,
-                                  Format::kD32_FLOAT,    Format::kD24_UNORM_S8_UINT, Format::kBGRA8_UNORM,
-                                  Format::kRGBA8_SRGB,   Format::kRGB565_UNORM,  Format::kRG8_UNORM,
-                                  Format::kRGBA16_FLOAT, Format::kD16_UNORM,     Format::kD32_FLOAT_S8_UINT};
+                                         Format::kD32_FLOAT,    Format::kD24_UNORM_S8_UINT, Format::kBGRA8_UNORM,
+                                         Format::kRGBA8_SRGB,   Format::kRGB565_UNORM,  Format::kRG8_UNORM,
+                                         Format::kRGBA16_FLOAT, Format::kD16_UNORM,     Format::kD32_FLOAT_S8_UINT};
 
 // ---- Independent definitions ------------------------------------------------
-
-// IEC 61966-2-1 in double.
-inline double srgb_decode(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
-inline double srgb_encode(double l) { return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1.0 / 2.4) - 0.055; }
+// (the sRGB curve is support/srgb_curve.hpp)
 
 inline uint16_t u16_at(const std::vector<std::byte>& v, size_t i) {
   uint16_t h;
