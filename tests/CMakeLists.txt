@@ -103,7 +103,7 @@ function(tessera_scene_test name label)
 endfunction()
 tessera_scene_test(gltf_load_test unit gltf_load_test.cpp)
 tessera_scene_test(scene_bad_input_test badinput scene_bad_input_test.cpp)
-tessera_scene_test(animation_test unit animation_test.cpp)
+tessera_scene_test(animation_test unit animation_sampling_test.cpp animation_pose_test.cpp)
 tessera_scene_test(obj_load_test "unit;badinput" obj_load_test.cpp)
 # Environment lighting: .hdr and .exr files the test writes itself, the
 # octahedral map, the sky, and the prefiltered maps against double-precision

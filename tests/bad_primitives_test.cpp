@@ -80,7 +80,6 @@ template <class F>
   return image_is(px, kSize, kSize, [&](int x, int y) { return cov[size_t(y) * kSize + x] > 0; });
 }
 
-
 // ---- Hostile primitives ------------------------------------------------------------
 
 // Two triangles that must survive whatever else is in the draw.

@@ -210,7 +210,6 @@ TEST(Rg8, BlueIsZeroAndAlphaOne) {
 
 // ---- RGB565 -----------------------------------------------------------------
 
-
 // Without dither each channel is x * (2^bits - 1) rounded half up; alpha is
 // not stored; blending reads dst as v / 31 and v / 63.
 TEST(Rgb565, RoundsEachChannel) {
