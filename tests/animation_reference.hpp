@@ -139,7 +139,7 @@ inline bool same_bits(Quat a, Quat b) {
 }
 
 inline AnimationSampler make_sampler(std::vector<float> input, std::vector<float> output, uint32_t components,
-                              Interpolation interpolation) {
+                                     Interpolation interpolation) {
   AnimationSampler s;
   s.input = std::move(input);
   s.output = std::move(output);

@@ -110,7 +110,7 @@ struct Output {
 };
 
 inline Output run(const PassSpec& spec, const std::vector<DrawItem>& draws, SimdTarget simd = SimdTarget::kBest,
-           uint32_t tile_size = 0, uint32_t threads = 2) {
+                  uint32_t tile_size = 0, uint32_t threads = 2) {
   Output out;
   auto dev = Device::create({.threads = threads, .tile_size = tile_size, .simd = simd});
   if (!dev) {

@@ -152,7 +152,7 @@ struct TexVertex {
 // Two triangles over the window rectangle (x0, y0)-(x1, y1) in pixels,
 // uv from (u0, v0) at its top left to (u1, v1) at its bottom right.
 inline std::vector<TexVertex> quad(float x0, float y0, float x1, float y1, Color c = {1, 1, 1, 1},
-                            std::array<float, 4> uv = {0, 0, 1, 1}) {
+                                   std::array<float, 4> uv = {0, 0, 1, 1}) {
   const TexVertex tl{x0, y0, 0, c[0], c[1], c[2], c[3], uv[0], uv[1]};
   const TexVertex tr{x1, y0, 0, c[0], c[1], c[2], c[3], uv[2], uv[1]};
   const TexVertex br{x1, y1, 0, c[0], c[1], c[2], c[3], uv[2], uv[3]};
