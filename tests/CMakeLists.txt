@@ -225,14 +225,15 @@ if(TARGET tessera_cli)
                        PROPERTIES LABELS "unit;badinput")
 endif()
 
-# x11_drive (support/x11_drive.cpp): finds a window under Xvfb by title, sends
+# x11_drive (support/x11_*.cpp): finds a window under Xvfb by title, sends
 # it keys, drags and wheel clicks through XTEST, captures it to a PNG and
 # closes it, for the tests of `tessera view`. Built only where Xlib and the
 # XTEST client library are; its self-test (label window) skips with 77 when
 # xvfb-run or xauth is missing.
 find_package(X11)
 if(X11_FOUND AND X11_XTest_FOUND)
-  add_executable(x11_drive support/x11_drive.cpp)
+  add_executable(x11_drive support/x11_drive.cpp support/x11_windows.cpp support/x11_input.cpp
+                           support/x11_capture.cpp support/x11_selftest.cpp)
   target_link_libraries(x11_drive PRIVATE X11::X11 X11::Xtst tessera_present tessera_warnings)
   add_test(NAME x11_drive_selftest
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/x11_drive_selftest.sh $<TARGET_FILE:x11_drive>
