@@ -4,9 +4,11 @@
 // restart. Colours are exact (bytes in, the same bytes out).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include "draw_fixture.hpp"

@@ -46,6 +46,8 @@ TEST(Formats, NamesSizesAndKinds) {
   }
 }
 
+// ---- read_texture / write_texture, and a load and store through a pass ---------
+
 TEST(Formats, WriteThenReadEveryFormat) {
   auto dev = Device::create({.threads = 1});
   ASSERT_TRUE(dev.ok());

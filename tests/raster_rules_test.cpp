@@ -241,7 +241,7 @@ TEST(FillRule, LatticeTrianglesMatchTheReferenceInBothWindings) {
   }
 }
 
-// ---- (c) Scissor ----
+// ---- Scissor ----
 
 // Pixels outside the scissor keep the clear colour; inside, coverage is the
 // reference's. Scissors inside the target, across its edges, and one pixel.
@@ -289,7 +289,7 @@ TEST(Scissor, PixelsOutsideAreNeverWritten) {
   }
 }
 
-// ---- (d) Hierarchical depth ----
+// ---- Hierarchical depth ----
 
 // Depth of the background quad A at pixel column px: A spans the 64 x 64
 // target with window depth 0.25 at x = 0 and 0.75 at x = 64, so at the

@@ -49,7 +49,7 @@ RefTriangle to_ref(const Tri2& t) {
   return r;
 }
 
-// ---- (a) setup + raster against the block reference and the reference ----
+// ---- setup + raster against the block reference and the reference ----
 
 constexpr int kGrid = 256;  // pixels checked per triangle, a multiple of every tile size
 // Inside a block, 32-bit stepping is used when 3 * 256 * (|A| + |B|) < 2^31.
