@@ -37,14 +37,14 @@ tessera_test(text_test unit text_test.cpp)
 tessera_test(reference_raster_test unit reference_raster_test.cpp)
 tessera_test(reference_sampler_test "unit;property" reference_sampler_test.cpp)
 tessera_test(sampler_test "unit;property" sampler_test.cpp)
-tessera_test(raster_test unit raster_test.cpp)
+tessera_test(raster_test unit raster_tiles_test.cpp raster_rules_test.cpp)
 tessera_test(tile_buffer_test unit tile_buffer_test.cpp)
 tessera_test(watertight_test property watertight_test.cpp)
 tessera_test(edge_arithmetic_test property edge_arithmetic_test.cpp)
 tessera_test(golden_test golden golden_test.cpp)
 tessera_test(stencil_golden_test golden stencil_golden_test.cpp)
-tessera_test(draw_test unit draw_test.cpp)
-tessera_test(bad_input_test badinput bad_input_test.cpp)
+tessera_test(draw_test unit draw_vertex_fetch_test.cpp draw_pass_test.cpp)
+tessera_test(bad_input_test badinput bad_primitives_test.cpp bad_calls_test.cpp)
 tessera_test(clip_render_test unit clip_render_test.cpp)
 tessera_test(depth_test unit depth_test.cpp)
 tessera_test(interpolation_test unit interpolation_test.cpp)
@@ -58,7 +58,7 @@ tessera_test(accum_test "unit;badinput" accum_test.cpp)
 tessera_test(clear_test unit clear_test.cpp)
 tessera_test(depth_clamp_test unit depth_clamp_test.cpp)
 tessera_test(msaa_test unit msaa_test.cpp)
-tessera_test(formats_test "unit;badinput" formats_test.cpp)
+tessera_test(formats_test "unit;badinput" formats_storage_test.cpp formats_colour_test.cpp formats_depth_test.cpp)
 # The output transform pass (src/post): against double-precision curves,
 # every source and target format, bad arguments, threads and SIMD targets.
 tessera_test(tone_map_test unit tone_map_test.cpp)
@@ -77,7 +77,8 @@ endif()
 # And textures through the device: draws with the same TexturedColor
 # shader, and mip chains checked against crate.hpp's.
 tessera_test(texture_golden_test golden texture_golden_test.cpp)
-tessera_test(texture_test "unit;badinput" texture_test.cpp)
+tessera_test(texture_test "unit;badinput" texture_validation_test.cpp texture_contents_test.cpp
+             texture_sampling_test.cpp)
 foreach(t texture_golden_test texture_test)
   if(NOT TARGET ${t})
     continue()
@@ -100,7 +101,7 @@ function(tessera_scene_test name label)
 endfunction()
 tessera_scene_test(gltf_load_test unit gltf_load_test.cpp)
 tessera_scene_test(scene_bad_input_test badinput scene_bad_input_test.cpp)
-tessera_scene_test(animation_test unit animation_test.cpp)
+tessera_scene_test(animation_test unit animation_sampling_test.cpp animation_pose_test.cpp)
 tessera_scene_test(obj_load_test "unit;badinput" obj_load_test.cpp)
 # Environment lighting: .hdr and .exr files the test writes itself, the
 # octahedral map, the sky, and the prefiltered maps against double-precision
@@ -274,14 +275,15 @@ if(TARGET tessera_cli)
                        PROPERTIES LABELS "unit;badinput")
 endif()
 
-# x11_drive (support/x11_drive.cpp): finds a window under Xvfb by title, sends
+# x11_drive (support/x11_*.cpp): finds a window under Xvfb by title, sends
 # it keys, drags and wheel clicks through XTEST, captures it to a PNG and
 # closes it, for the tests of `tessera view`. Built only where Xlib and the
 # XTEST client library are; its self-test (label window) skips with 77 when
 # xvfb-run or xauth is missing.
 find_package(X11)
 if(X11_FOUND AND X11_XTest_FOUND)
-  add_executable(x11_drive support/x11_drive.cpp)
+  add_executable(x11_drive support/x11_drive.cpp support/x11_windows.cpp support/x11_input.cpp
+                           support/x11_capture.cpp support/x11_selftest.cpp)
   target_link_libraries(x11_drive PRIVATE X11::X11 X11::Xtst tessera_present tessera_warnings)
   add_test(NAME x11_drive_selftest
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/x11_drive_selftest.sh $<TARGET_FILE:x11_drive>
