@@ -128,7 +128,8 @@ endif()
 # against double-precision references, a white furnace, normal and light
 # maps, shadows, and shaded goldens (tests/golden/shading) on 1 and 3
 # threads. Golden only, as scene_render_test: it decodes the large models.
-tessera_scene_test(shading_test golden shading_test.cpp)
+tessera_scene_test(shading_test golden shading_ladder_test.cpp shading_maps_test.cpp shading_lights_test.cpp
+                   shading_golden_test.cpp)
 if(TARGET shading_test)
   target_link_libraries(shading_test PRIVATE tessera_scene_render)
 endif()
