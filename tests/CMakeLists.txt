@@ -107,7 +107,7 @@ tessera_scene_test(obj_load_test "unit;badinput" obj_load_test.cpp)
 # Environment lighting: .hdr and .exr files the test writes itself, the
 # octahedral map, the sky, and the prefiltered maps against double-precision
 # integrals. Writes its EXR inputs with tinyexr.
-tessera_scene_test(environment_test "unit;badinput" environment_test.cpp)
+tessera_scene_test(environment_test "unit;badinput" environment_decode_test.cpp environment_maps_test.cpp)
 if(TARGET environment_test)
   find_package(tinyexr REQUIRED)
   target_link_libraries(environment_test PRIVATE tinyexr::tinyexr)
