@@ -1,4 +1,4 @@
-# The pipeline library, one object library per stage (ARCHITECTURE.md), and
+# The pipeline library, one object library per stage (docs/architecture.md), and
 # the present library (PNG and JPEG files) on top of it.
 
 function(tessera_stage name)
@@ -63,7 +63,7 @@ if(TESSERA_BUILD_VIEWER)
   target_link_libraries(tessera_window PUBLIC tessera_present PRIVATE SDL2::SDL2 tessera_warnings)
 endif()
 
-# Scenes from files (ARCHITECTURE.md's src/scene): glTF 2.0 through
+# Scenes from files (docs/architecture.md's src/scene): glTF 2.0 through
 # Debian's tinygltf, OBJ and MTL through the loader's own parsers, animation
 # and posing. On top
 # of the pipeline and the present library; the renderer of a loaded scene
@@ -94,7 +94,7 @@ target_include_directories(tessera_scene_render PUBLIC
 target_link_libraries(tessera_scene_render PUBLIC tessera_scene tessera_post tessera tessera_present
   PRIVATE tessera_image_flags tessera_warnings)
 
-# Full-frame passes after a frame is rendered (ARCHITECTURE.md's src/post),
+# Full-frame passes after a frame is rendered (docs/architecture.md's src/post),
 # each a full-screen draw through the pipeline: the output transform
 # (exposure, tone curve, sRGB) first. Its shader compiles per SIMD target.
 add_library(tessera_post STATIC post/post.cpp post/tone_map.cpp)
@@ -104,3 +104,11 @@ target_include_directories(tessera_post PUBLIC
   PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(tessera_post PUBLIC tessera
   PRIVATE tessera_image_flags tessera_warnings)
+
+# The viewer's logic apart from any window (src/viewer): what its keys and
+# mouse do (an orbit camera and the live settings), its overlay, and the
+# filter names the command line shares; the tests drive it with events of
+# their own, and `tessera view` adds the window.
+add_library(tessera_viewer STATIC viewer/viewer_controls.cpp viewer/viewer_overlay.cpp)
+target_include_directories(tessera_viewer PUBLIC ${PROJECT_SOURCE_DIR}/src/viewer)
+target_link_libraries(tessera_viewer PUBLIC tessera_scene_render tessera_present PRIVATE tessera_warnings)

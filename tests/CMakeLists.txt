@@ -135,13 +135,13 @@ if(TARGET shading_test)
   target_link_libraries(shading_test PRIVATE tessera_scene_render)
 endif()
 
-# The viewer's keys and mouse without a window (apps/tessera/
+# The viewer's keys and mouse without a window (src/viewer/
 # viewer_controls.hpp): the orbit camera against SceneRenderer's framing,
 # the live settings, the render line a screenshot prints, the overlay.
-if(TARGET tessera_viewer_controls)
+if(TARGET tessera_viewer)
   tessera_test(viewer_controls_test unit viewer_controls_test.cpp)
   if(TARGET viewer_controls_test)
-    target_link_libraries(viewer_controls_test PRIVATE tessera_viewer_controls)
+    target_link_libraries(viewer_controls_test PRIVATE tessera_viewer)
   endif()
 endif()
 

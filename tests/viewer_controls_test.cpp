@@ -1,4 +1,4 @@
-// The viewer's input handling without a window (apps/tessera/
+// The viewer's input handling without a window (src/viewer/
 // viewer_controls.hpp): keys and mouse events into the orbit camera and
 // the live settings, checked against what SceneRenderer then frames (a
 // pan moves the scene with the pointer, an orbit moves the eye the way the
@@ -15,7 +15,7 @@
 #include "viewer_controls.hpp"
 #include "viewer_overlay.hpp"
 
-namespace tessera::app {
+namespace tessera::viewer {
 namespace {
 
 constexpr OrbitCamera kHome{.yaw = 0.0f, .pitch = 0.0f, .distance = 10.0f, .target = {1, 2, 3}};
@@ -393,4 +393,4 @@ TEST(ViewerOverlay, DrawsItsPanelInTheTopLeftCornerOnly) {
 }
 
 }  // namespace
-}  // namespace tessera::app
+}  // namespace tessera::viewer

@@ -12,11 +12,13 @@
 
 #include "classic_scene.hpp"
 #include "cli_options.hpp"
-#include "filters.hpp"
+#include "filter_names.hpp"
 #include "tessera/device.hpp"
 #include "tessera/image.hpp"
 
 namespace tessera::app {
+
+using viewer::sampler_for_filter;
 
 namespace {
 

@@ -10,10 +10,12 @@
 #include <vector>
 
 #include "cli_options.hpp"
-#include "filters.hpp"
+#include "filter_names.hpp"
 #include "tessera/detail/srgb_tables.hpp"
 
 namespace tessera::app {
+
+using viewer::sampler_for_filter;
 
 namespace {
 

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "cli_options.hpp"
-#include "filters.hpp"
+#include "filter_names.hpp"
 #include "scene_setup.hpp"
 #include "tessera/device.hpp"
 #include "tessera/image.hpp"
@@ -28,6 +28,8 @@
 #include "viewer_overlay.hpp"
 
 namespace tessera::app {
+
+using namespace tessera::viewer;
 
 namespace {
 

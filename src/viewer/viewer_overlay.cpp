@@ -7,7 +7,7 @@
 
 #include "tessera/text.hpp"
 
-namespace tessera::app {
+namespace tessera::viewer {
 
 namespace {
 
@@ -66,4 +66,4 @@ void draw_overlay(Image& image, const OverlayInfo& info) {
   draw_text(image, margin, margin, text, {.color = {255, 255, 255, 255}, .scale = scale, .shadow = false});
 }
 
-}  // namespace tessera::app
+}  // namespace tessera::viewer

@@ -7,7 +7,7 @@
 
 #include "tessera/types.hpp"
 
-namespace tessera::app {
+namespace tessera::viewer {
 
 // The sampler `name` stands for; false for any other name.
 inline bool sampler_for_filter(const std::string& name, SamplerDesc* out) {
@@ -27,4 +27,4 @@ inline bool sampler_for_filter(const std::string& name, SamplerDesc* out) {
   return true;
 }
 
-}  // namespace tessera::app
+}  // namespace tessera::viewer

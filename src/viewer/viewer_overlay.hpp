@@ -13,7 +13,7 @@
 #include "tessera/types.hpp"
 #include "viewer_controls.hpp"
 
-namespace tessera::app {
+namespace tessera::viewer {
 
 struct OverlayInfo {
   std::string scene;  // the file's name, or "built-in scene"
@@ -35,4 +35,4 @@ std::vector<std::string> overlay_lines(const OverlayInfo& info);
 // Draws the lines on `image` (RGBA): scale 2 from 1024 pixels wide, else 1.
 void draw_overlay(Image& image, const OverlayInfo& info);
 
-}  // namespace tessera::app
+}  // namespace tessera::viewer

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "filters.hpp"
+#include "filter_names.hpp"
 #include "tessera/math.hpp"
 
-namespace tessera::app {
+namespace tessera::viewer {
 
 namespace {
 
@@ -215,4 +215,4 @@ std::string ViewerControls::render_arguments() const {
   return s;
 }
 
-}  // namespace tessera::app
+}  // namespace tessera::viewer

@@ -13,7 +13,7 @@
 #include "tessera/scene_render.hpp"
 #include "tessera/window.hpp"
 
-namespace tessera::app {
+namespace tessera::viewer {
 
 // The framing camera of scene::FrameOptions as the viewer moves it: turned
 // yaw degrees about +Y and raised pitch degrees, at distance from target.
@@ -98,4 +98,4 @@ class ViewerControls {
   bool dragging_ = false;
 };
 
-}  // namespace tessera::app
+}  // namespace tessera::viewer
