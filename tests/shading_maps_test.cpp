@@ -201,7 +201,9 @@ Model light_mapped_wall() {
   return m;
 }
 
-const Environment& dark_environment() {
+// Only wall_options (declared in shading_scene.hpp, so shared with the
+// goldens) needs it.
+static const Environment& dark_environment() {
   static const Result<Environment> env = prefilter([](Vec3f) { return Vec3f{0, 0, 0}; }, {.size = 8, .levels = 4});
   EXPECT_TRUE(env.ok());
   return env.value();

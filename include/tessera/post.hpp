@@ -1,4 +1,4 @@
-// Full-frame passes after a frame is rendered (ARCHITECTURE.md's stage 14,
+// Full-frame passes after a frame is rendered (docs/architecture.md's stage 14,
 // src/post): each one draws a full-screen triangle through the pipeline, so it
 // runs on all the device's threads and SIMD lanes and gives the same bits for
 // any thread count. The first is the output transform, which turns a linear

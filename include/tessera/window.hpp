@@ -1,4 +1,4 @@
-// A window to present frames in (ARCHITECTURE.md's stage 15), and the
+// A window to present frames in (docs/architecture.md's stage 15), and the
 // keyboard and mouse input it receives, in types of Tessera's own so that
 // what reacts to input can be written and tested without a window. The
 // window shows the last image presented until the next one; presenting
