@@ -6,6 +6,7 @@
 
 #include <hwy/highway.h>
 
+#include "tessera/detail/kernel_table-inl.hpp"
 #include "tessera/program.hpp"
 
 #ifndef TESSERA_SHADER_HPP_TARGET_LIST_
