@@ -783,7 +783,7 @@ TEST_F(TextureTest, TexelCentresSampleTheirTexels) {
           << "pixel " << x << "," << y;
 }
 
-// shader.hpp's sample() reads 8-bit RGBA at level 0 inline (SamplerBinding::
+// shader_textures.hpp's sample() reads 8-bit RGBA at level 0 inline (SamplerBinding::
 // direct), and trilinear too; a mip-linear sampler with a colour key over
 // the same texture, magnified so that every lane is at level 0, takes the
 // general kernel instead (no texel has red 0, nor can a mip level's, so
@@ -997,7 +997,7 @@ TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
        .min_filter = Filter::kLinear,
        .mipmap_mode = MipmapMode::kLinear,
        .max_anisotropy = 16.0f},
-      // Without mipmaps: shader.hpp's inline path (SamplerBinding::direct).
+      // Without mipmaps: sample()'s inline path (SamplerBinding::direct).
       {.mag_filter = Filter::kNearest, .min_filter = Filter::kNearest, .mipmap_mode = MipmapMode::kNone},
       {.mag_filter = Filter::kLinear, .min_filter = Filter::kLinear, .mipmap_mode = MipmapMode::kNone},
       // Trilinear again with a colour key that no level's texel has, which

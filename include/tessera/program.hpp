@@ -1,5 +1,5 @@
 // Program: a shader compiled for every enabled SIMD target, as
-// TESSERA_REGISTER_SHADER (tessera/shader.hpp) produces it. A small value
+// TESSERA_REGISTER_SHADER (tessera/shader_registration.hpp) produces it. A small value
 // that points at static tables in the shader's translation unit; the device
 // picks the table of the target it runs.
 #pragma once

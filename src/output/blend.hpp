@@ -1,6 +1,6 @@
 // Stage 12's blending as a scalar reference: one pixel's colour after the
 // blend state of types.hpp, with the float operations of the fragment
-// kernel's blend_color (include/tessera/shader.hpp) in the same order, so
+// kernel's blend_color (include/tessera/detail/output_merge-inl.hpp) in the same order, so
 // tests can require equal bits. Also the UNORM conversions both use.
 #pragma once
 

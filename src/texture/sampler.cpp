@@ -549,7 +549,7 @@ void cube_level(Ctx& c, int level, int face, float s, float t, bool lin, float r
   }
 }
 
-// The scalar twin of log2 (shader.hpp's), one lane through the SIMD one.
+// The scalar twin of log2 (shader_builtins.hpp's), one lane through the SIMD one.
 float log2_scalar(float x) {
   HWY_ALIGN float v[16];
   const D d;

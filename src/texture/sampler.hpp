@@ -1,5 +1,5 @@
 // Stage 11, texture sampling: the kernels behind a shader's sample(),
-// sample_lod(), sample_compare(), gather() and texel_fetch() (shader.hpp),
+// sample_lod(), sample_compare(), gather() and texel_fetch() (shader_textures.hpp),
 // compiled for every SIMD target and chosen per texture format when a
 // draw binds its textures. One call samples a whole vector of lanes (whole
 // 2 x 2 quads), so the cost of the indirect call is paid per vector, never

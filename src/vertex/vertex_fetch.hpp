@@ -2,7 +2,7 @@
 // and a draw's vertex buffer views into the AttributeSources the vertex
 // kernel reads, with how many elements each can read, so no fetch ever
 // leaves a buffer. The vertex shader itself runs in the kernel compiled with
-// the shader (tessera/shader.hpp); the front end calls both.
+// the shader (tessera/detail/vertex_kernel-inl.hpp); the front end calls both.
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // The contract between the library and the kernels compiled from a user's
 // shader: plain structs that the front end and back end fill and the
-// per-target vertex and fragment kernels (include/tessera/shader.hpp) read.
+// per-target vertex and fragment kernels (include/tessera/detail/) read.
 // Target-independent; nothing here depends on the SIMD width.
 #pragma once
 
@@ -70,7 +70,7 @@ enum class ColorLayout : uint8_t { kRGBA8, kR8, kRGBA32F, kCount };
 inline constexpr float kInv255 = 1.0f / 255.0f;
 
 // How a colour target's format differs from its tile layout's plain
-// values, applied by blend_color on every write (shader.hpp): sRGB encodes
+// values, applied by blend_color on every write (output_merge-inl.hpp): sRGB encodes
 // linear colour (and blending decodes the stored value first), RGB565
 // rounds to 5/6/5 bits (with a 4 x 4 ordered dither), RG8 stores blue 0 and
 // alpha 1, RGBA16F rounds to half floats. kNone: stored as the layout is.
@@ -213,7 +213,7 @@ struct FragmentState {
   float blend_constant[4] = {};
   TargetEncoding encoding[kMaxColorTargets] = {};
   // Per target: nonzero when its blending is one of the common forms the
-  // kernel runs as straight-line code (blend_fast_rgba8 in shader.hpp).
+  // kernel runs as straight-line code (blend_fast_rgba8, output_merge-inl.hpp).
   uint8_t blend_fast[kMaxColorTargets] = {};
   bool logic_op_enable = false;
   LogicOp logic_op = LogicOp::kCopy;
@@ -315,7 +315,7 @@ struct TextureBinding {
   alignas(64) int32_t level_height[16] = {};
   alignas(64) int32_t level_offset[16] = {};
   int32_t layer_bytes = 0;
-  // The inline path of shader.hpp's sample() (detail/texel_ops.hpp) reads
+  // The inline path of sample() (shader_textures.hpp, detail/texel_ops.hpp) reads
   // this texture: 1 for RGBA8_UNORM, 2 for BGRA8_UNORM, of type 2D; else 0.
   uint8_t direct = 0;
   bool pow2 = false;  // level 0's width and height are powers of two (so every level's are)

@@ -1,9 +1,9 @@
 // The texel addressing and 8-bit filtering that both sampling paths share:
 // the kernels of src/texture/sampler.cpp, and the direct path that
-// shader.hpp's sample() takes inline for the commonest case (8-bit RGBA
+// shader_textures.hpp's sample() takes inline for the commonest case (8-bit RGBA
 // read at level 0 with one filter, TextureBinding::direct and
 // SamplerBinding::direct). One set of operations, so the two paths give
-// the same bits. Included once per SIMD target, by shader.hpp.
+// the same bits. Included once per SIMD target, by shader_textures.hpp.
 
 #if defined(TESSERA_TEXEL_OPS_HPP_TARGET_) == defined(HWY_TARGET_TOGGLE)
 #ifdef TESSERA_TEXEL_OPS_HPP_TARGET_
@@ -22,7 +22,7 @@ HWY_BEFORE_NAMESPACE();
 namespace tessera::detail::HWY_NAMESPACE::texel {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// The shader's lane type (shader.hpp's Lanes), and its integer twin.
+// The shader's lane type (shader_lanes.hpp's Lanes), and its integer twin.
 using D = hn::CappedTag<float, 16>;
 using DI = hn::RebindToSigned<D>;
 using VF = hn::Vec<D>;
