@@ -56,6 +56,25 @@ struct BlockLanes {
                                                   1 << 12, 1 << 13, 1 << 14, 1 << 15};
 };
 
+// What one fragment kernel call shaded, dropped and wrote; added to the
+// worker's statistics once, at its end. A local of run(), passed to the
+// steps, so that the compiler holds it in registers.
+struct FragmentCounters {
+  uint64_t shaded = 0, written = 0, alpha_rejected = 0, chroma_rejected = 0;
+  uint64_t tested = 0, blended = 0;
+  DepthStencilTally ds;
+  void add_to(WorkerStats& s) const {
+    s.fragments_shaded += shaded;
+    s.fragments_depth_rejected += ds.rejected;
+    s.fragments_alpha_rejected += alpha_rejected;
+    s.fragments_chroma_rejected += chroma_rejected;
+    s.fragments_stencil_rejected += ds.stencil_rejected;
+    s.fragments_tested += tested;
+    s.fragments_blended += blended;
+    s.pixels_written += written;
+  }
+};
+
 // The interpolants of one triangle as the kernel evaluates them. Every
 // interpolant k is c0 + c1 * P + c2 * Q per lane: with exact barycentrics
 // (contract.hpp) c0 = f0, (c1, c2) = (d1, d2) and (P, Q) the barycentrics
@@ -85,7 +104,7 @@ struct TrianglePlanes {
   Float<Lanes> w_constant;
 
   // vertex_fog: the per-vertex fog factor's interpolant, or null.
-  HWY_INLINE void setup(const TriangleSetup& tri, const Interpolant* vertex_fog) {
+  void setup(const TriangleSetup& tri, const Interpolant* vertex_fog) {
     bary = (tri.flags & kTriangleExactBarycentrics) != 0;
     count = 2 + tri.varying_count;
     interpolants = count + (vertex_fog != nullptr ? 1 : 0);
@@ -116,12 +135,12 @@ struct TrianglePlanes {
     unbias2 = (tri.flags & (kTriangleTopLeftEdge0 << 2)) ? 0 : 1;
   }
 
-  HWY_INLINE const Interpolant& interpolant(const TriangleSetup& tri, uint32_t k) const {
+  const Interpolant& interpolant(const TriangleSetup& tri, uint32_t k) const {
     return k == 0 ? tri.z : k == 1 ? tri.inv_w : k < count ? varyings[k - 2] : fog;
   }
 
   // Plane path: c0 at the origin (rx, ry) of the next region.
-  HWY_INLINE void enter_region(const TriangleSetup& tri, int32_t rx, int32_t ry) {
+  void enter_region(const TriangleSetup& tri, int32_t rx, int32_t ry) {
     region_x = rx, region_y = ry;
     const double ox = double(rx) - tri.x0, oy = double(ry) - tri.y0;
     for (uint32_t k = 0; k < interpolants; ++k) {
@@ -130,7 +149,7 @@ struct TrianglePlanes {
     }
   }
 
-  HWY_INLINE Float<Lanes> value_at(uint32_t k, Float<Lanes> p, Float<Lanes> q) const {
+  Float<Lanes> value_at(uint32_t k, Float<Lanes> p, Float<Lanes> q) const {
     return Float<Lanes>(c0[k]) + Float<Lanes>(c1[k]) * p + Float<Lanes>(c2[k]) * q;
   }
 };
@@ -144,7 +163,7 @@ struct SampleOffsets {
   int32_t de0[kMaxSamples] = {}, de2[kMaxSamples] = {};
   uint32_t centroid_order[kMaxSamples] = {};
 
-  HWY_INLINE void setup(const TriangleSetup& tri, bool bary, uint32_t samples) {
+  void setup(const TriangleSetup& tri, bool bary, uint32_t samples) {
     const SamplePosition* sp = sample_positions(samples);
     for (uint32_t s = 0; s < samples; ++s) {
       const int32_t dx = sp[s].x - kSubpixelStep / 2, dy = sp[s].y - kSubpixelStep / 2;
@@ -172,7 +191,7 @@ struct BlockState {
   float bx = 0.0f, by = 0.0f;     // origin relative to vertex 0 (exact)
   float region_bx = 0.0f, region_by = 0.0f;  // origin in its 128 x 128 region
   int32_t e0_origin = 0, e2_origin = 0;      // exact path: edges at its first sample
-  uint16_t smask[kMaxSamples] = {};          // multisampling: each sample's coverage
+  const uint16_t* smask = nullptr;           // multisampling: each sample's coverage
 };
 
 // N lanes of a block on their way through the steps.
@@ -186,15 +205,24 @@ struct StepLanes {
   Float<Lanes> z;        // window depth
   Float<Lanes> inv_w, w;
   hn::Mask<Lanes> live;  // lanes still in the pipeline
-  // Pixel-rate multisampling: the lanes live in each sample; `live` is their union.
-  hn::Mask<Lanes> slive[kMaxSamples];
+  // Pixel-rate multisampling: the lanes live in each sample; `live` is
+  // their union. An array of run_step's: one inside this struct would
+  // keep all of it in memory.
+  hn::Mask<Lanes>* slive = nullptr;
 };
 
 // The fragment pipeline of one triangle in one tile, built once per call
 // of run_fragment from the triangle's setup and the draw's state, then run
 // block by block, N lanes per step, through interpolate, early tests,
 // shade, late tests and output merge (SwiftShader's PixelRoutine takes the
-// same steps). Every step is inlined into run_fragment.
+// same steps).
+//
+// Every step is inlined into run_fragment by its flatten attribute. The
+// steps are plain inline functions, not HWY_INLINE: GCC does not flatten
+// the calls an always_inline function makes, so the shader, sample() and
+// the language's operators would stay calls. What a step's lambdas read
+// is copied into locals first, and the counters are a local of run():
+// a capture or a member would keep them in memory.
 //
 // The draw's state is read once, here: the tile stores may alias
 // *job.state as far as the compiler knows, so fields read in the loop
@@ -213,7 +241,7 @@ class FragmentRoutine {
   static constexpr bool kLateWrite = kFeatures.writes_depth || kFeatures.discards || kFeatures.writes_sample_mask;
 
  public:
-  HWY_INLINE explicit FragmentRoutine(const FragmentJob& job)
+  explicit FragmentRoutine(const FragmentJob& job)
       : job_(job),
         tri_(*job.tri),
         st_(*job.state),
@@ -246,7 +274,7 @@ class FragmentRoutine {
         stencil_on_(kFixedFunction && DL != DepthLayout::kNone && tile_.stencil != nullptr && st_.stencil.enable),
         early_tests_(!kLateDepth && !(stencil_on_ && late_write_)),
         front_{hn::RebindMask(Lanes(), hn::MaskFromVec(hn::Set(DI(), (tri_.flags & kTriangleFrontFacing) ? -1 : 0)))},
-        ds_(st_, tile_, (tri_.flags & kTriangleFrontFacing) ? st_.stencil.front : st_.stencil.back, n_) {
+        ds_(st_, tile_, (tri_.flags & kTriangleFrontFacing) ? st_.stencil.front : st_.stencil.back) {
     if constexpr (kFixedFunction) {
       for (uint32_t t = 0; t < st_.color_count; ++t)
         blends_ = blends_ || st_.blend[t].enable || st_.blend[t].write_mask != kWriteAll ||
@@ -262,34 +290,36 @@ class FragmentRoutine {
     if (msaa()) so_.setup(tri_, planes_.bary, samples_);
   }
 
-  HWY_INLINE void run() {
+  void run() {
     const uint32_t passes = per_sample() ? samples_ : 1;
+    FragmentCounters n;
     for (uint32_t bi = 0; bi < job_.block_count; ++bi) {
       const Block blk = job_.blocks[bi];
       const BlockState b = begin_block(blk, bi);
+      n.ds.wrote_depth = false;
       for (size_t step = 0; step < 16; step += N)
-        for (uint32_t pass = 0; pass < passes; ++pass) run_step(blk, b, step, pass);
+        for (uint32_t pass = 0; pass < passes; ++pass) run_step(blk, b, step, pass, n);
       if constexpr (DL != DepthLayout::kNone) {
-        if (ds_.wrote_depth && job_.refresh_hiz && tile_.hiz_max != nullptr) ds_.refresh_hiz(b.index);
+        if (n.ds.wrote_depth && job_.refresh_hiz && tile_.hiz_max != nullptr) ds_.refresh_hiz(b.index);
       }
     }
-    n_.add_to(*job_.stats);
+    n.add_to(*job_.stats);
   }
 
  private:
-  HWY_INLINE bool msaa() const { return kFixedFunction && msaa_; }
-  HWY_INLINE bool per_sample() const { return kFixedFunction && per_sample_; }
-  HWY_INLINE bool multi() const { return kFixedFunction && multi_; }  // several samples per shaded lane
-  HWY_INLINE bool stencil_on() const { return kFixedFunction && stencil_on_; }
-  HWY_INLINE bool alpha_on() const { return kFixedFunction && alpha_on_; }
-  HWY_INLINE bool chroma_on() const { return kFixedFunction && chroma_on_; }
-  HWY_INLINE bool a2c() const { return kFixedFunction && a2c_; }
-  HWY_INLINE bool fog_on() const { return kFixedFunction && fog_on_; }
-  HWY_INLINE bool fog_vertex() const { return kFixedFunction && fog_vertex_; }
-  HWY_INLINE bool depth_clamp() const { return kFixedFunction && depth_clamp_; }
-  HWY_INLINE bool blends() const { return kFixedFunction && blends_; }  // any target blending or masking channels
+  bool msaa() const { return kFixedFunction && msaa_; }
+  bool per_sample() const { return kFixedFunction && per_sample_; }
+  bool multi() const { return kFixedFunction && multi_; }  // several samples per shaded lane
+  bool stencil_on() const { return kFixedFunction && stencil_on_; }
+  bool alpha_on() const { return kFixedFunction && alpha_on_; }
+  bool chroma_on() const { return kFixedFunction && chroma_on_; }
+  bool a2c() const { return kFixedFunction && a2c_; }
+  bool fog_on() const { return kFixedFunction && fog_on_; }
+  bool fog_vertex() const { return kFixedFunction && fog_vertex_; }
+  bool depth_clamp() const { return kFixedFunction && depth_clamp_; }
+  bool blends() const { return kFixedFunction && blends_; }  // any target blending or masking channels
 
-  HWY_INLINE BlockState begin_block(const Block& blk, uint32_t bi) {
+  BlockState begin_block(const Block& blk, uint32_t bi) {
     BlockState b;
     b.index = size_t(blk.by) * tile_.blocks_x + blk.bx;
     // The block origin in pixels and relative to vertex 0 (both exact).
@@ -305,26 +335,27 @@ class FragmentRoutine {
       b.e0_origin = int32_t(int64_t(tri_.edge_a[0]) * sx + int64_t(tri_.edge_b[0]) * sy + tri_.edge_c[0] + planes_.unbias0);
       b.e2_origin = int32_t(int64_t(tri_.edge_a[2]) * sx + int64_t(tri_.edge_b[2]) * sy + tri_.edge_c[2] + planes_.unbias2);
     }
-    ds_.wrote_depth = false;
-    if (msaa())
-      for (uint32_t s = 0; s < samples_; ++s) b.smask[s] = job_.sample_masks[size_t(bi) * samples_ + s];
+    if (msaa()) b.smask = job_.sample_masks + size_t(bi) * samples_;
     return b;
   }
 
   // One step of N lanes of a block (with sample shading, of one sample).
-  HWY_INLINE void run_step(const Block& blk, const BlockState& b, size_t step, uint32_t pass) {
+  void run_step(const Block& blk, const BlockState& b, size_t step, uint32_t pass, FragmentCounters& n) {
+    hn::Mask<Lanes> slive[kMaxSamples];
     StepLanes q;
-    if (!interpolate_depth(blk, b, step, pass, q)) return;
-    if (!early_tests(q)) return;
+    q.slive = slive;
+    if (!interpolate_depth(blk, b, step, pass, q, n)) return;
+    if (!early_tests(q, n.ds)) return;
     const typename T::Varyings vars = interpolate_varyings(b, q);
-    auto out = shade(b, q, vars);
-    if (!late_tests(q, out)) return;
-    merge_output(q, out);
+    auto out = shade(b, q, vars, n);
+    if (!late_tests(q, out, n)) return;
+    merge_output(q, out, n);
   }
 
   // Interpolate, first: which lanes the triangle covers, where they lie
   // and their depth. False when it covers none of them.
-  HWY_INLINE bool interpolate_depth(const Block& blk, const BlockState& b, size_t step, uint32_t pass, StepLanes& q) {
+  bool interpolate_depth(const Block& blk, const BlockState& b, size_t step, uint32_t pass, StepLanes& q,
+                         FragmentCounters& n) {
     const Lanes d;
     const DI di;
     using lanes = BlockLanes;
@@ -352,16 +383,16 @@ class FragmentRoutine {
     if (multi()) {
       for (uint32_t s = 0; s < samples_; ++s) {
         q.slive[s] = hn::RebindMask(d, hn::TestBit(hn::Set(di, int32_t(b.smask[s])), hn::Load(di, lanes::bit + step)));
-        n_.tested += hn::CountTrue(d, q.slive[s]);
+        n.tested += hn::CountTrue(d, q.slive[s]);
       }
     } else {
-      n_.tested += hn::CountTrue(d, covered);
+      n.tested += hn::CountTrue(d, covered);
     }
     return true;
   }
 
   // Window depth at (p, q), clamped to [0, 1] as the depth range requires.
-  HWY_INLINE Float<Lanes> depth_at(Float<Lanes> p, Float<Lanes> q) const {
+  Float<Lanes> depth_at(Float<Lanes> p, Float<Lanes> q) const {
     const Lanes d;
     const Float<Lanes> raw = planes_.value_at(0, p, q);
     if (depth_clamp()) {
@@ -373,7 +404,7 @@ class FragmentRoutine {
   }
 
   // Where sample s of each lane lies (pixel-rate multisampling).
-  HWY_INLINE void sample_pq(const StepLanes& q, uint32_t s, Float<Lanes>& Ps, Float<Lanes>& Qs) const {
+  void sample_pq(const StepLanes& q, uint32_t s, Float<Lanes>& Ps, Float<Lanes>& Qs) const {
     const Lanes d;
     const DI di;
     if (planes_.bary) {
@@ -384,12 +415,12 @@ class FragmentRoutine {
       Qs = q.Q + so_.oy[s];
     }
   }
-  HWY_INLINE Float<Lanes> sample_depth(const StepLanes& q, uint32_t s) const {
+  Float<Lanes> sample_depth(const StepLanes& q, uint32_t s) const {
     Float<Lanes> Ps, Qs;
     sample_pq(q, s, Ps, Qs);
     return depth_at(Ps, Qs);
   }
-  HWY_INLINE M union_of_samples(const StepLanes& q) const {
+  M union_of_samples(const StepLanes& q) const {
     auto u = hn::FirstN(Lanes(), 0);
     for (uint32_t s = 0; s < samples_; ++s) u = hn::Or(u, q.slive[s]);
     return u;
@@ -398,7 +429,7 @@ class FragmentRoutine {
   // Early tests: depth, with stencil where it is on, before shading, when
   // nothing the shader does can change their outcome. False when no lane
   // passes.
-  HWY_INLINE bool early_tests(StepLanes& q) {
+  bool early_tests(StepLanes& q, DepthStencilTally& t) {
     if constexpr (DL != DepthLayout::kNone) {
       const Lanes d;
       if (multi() && (stencil_on() ? early_tests_ : ds_.depth_on && !kLateDepth)) {
@@ -406,18 +437,18 @@ class FragmentRoutine {
           if (hn::AllFalse(d, q.slive[s])) continue;
           const Float<Lanes> zs = sample_depth(q, s);
           const size_t at = q.index + s * sstride_;
-          q.slive[s] = stencil_on() ? ds_.stencil_depth(zs, q.slive[s], at)
-                                    : ds_.early_depth(zs, q.slive[s], at, late_write_);
+          q.slive[s] = stencil_on() ? ds_.stencil_depth(zs, q.slive[s], at, t)
+                                    : ds_.early_depth(zs, q.slive[s], at, late_write_, t);
         }
         q.live = union_of_samples(q);
         return !hn::AllFalse(d, q.live);
       }
       if (!multi() && stencil_on() && early_tests_) {
-        q.live = ds_.stencil_depth(q.z, q.live, q.index);
+        q.live = ds_.stencil_depth(q.z, q.live, q.index, t);
         return !hn::AllFalse(d, q.live);
       }
       if (!multi() && !stencil_on() && ds_.depth_on && !kLateDepth) {
-        q.live = ds_.early_depth(q.z, q.live, q.index, late_write_);
+        q.live = ds_.early_depth(q.z, q.live, q.index, late_write_, t);
         return !hn::AllFalse(d, q.live);
       }
     }
@@ -427,7 +458,7 @@ class FragmentRoutine {
   // Interpolate, then: 1/w, w and the varyings, each as its qualifier
   // says, on every lane of the quads (helper lanes included) so that
   // derivatives are defined at triangle edges.
-  HWY_INLINE typename T::Varyings interpolate_varyings(const BlockState& b, StepLanes& q) const {
+  typename T::Varyings interpolate_varyings(const BlockState& b, StepLanes& q) const {
     const Lanes d;
     const DI di;
     using lanes = BlockLanes;
@@ -455,6 +486,9 @@ class FragmentRoutine {
       }
       if (centroid_moved && !planes_.constant_w) wc = Float<Lanes>(1.0f) / planes_.value_at(1, Pc, Qc);
     }
+    // Copies for the lambda (see FragmentRoutine).
+    const Float<Lanes> P = q.P, Q = q.Q, w = q.w;
+    const TrianglePlanes& planes = planes_;
     typename T::Varyings vars;
     uint32_t k = 2;
     for_each_field(vars, [&](auto& field) {
@@ -462,14 +496,14 @@ class FragmentRoutine {
       constexpr Interp mode = interp_of<std::remove_cvref_t<decltype(field)>>();
       for (int c = 0; c < n; ++c, ++k) {
         if constexpr (mode == Interp::kFlat) {
-          field[c] = Float<Lanes>(planes_.varyings[k - 2].f0);
+          field[c] = Float<Lanes>(planes.varyings[k - 2].f0);
         } else if constexpr (mode == Interp::kNoPerspective) {
-          field[c] = planes_.value_at(k, q.P, q.Q);
+          field[c] = planes.value_at(k, P, Q);
         } else if constexpr (mode == Interp::kCentroid) {
-          field[c] = planes_.w_is_one ? planes_.value_at(k, Pc, Qc) : planes_.value_at(k, Pc, Qc) * wc;
+          field[c] = planes.w_is_one ? planes.value_at(k, Pc, Qc) : planes.value_at(k, Pc, Qc) * wc;
         } else {
           // w == 1 (no perspective at all) leaves the value as it is.
-          field[c] = planes_.w_is_one ? planes_.value_at(k, q.P, q.Q) : planes_.value_at(k, q.P, q.Q) * q.w;
+          field[c] = planes.w_is_one ? planes.value_at(k, P, Q) : planes.value_at(k, P, Q) * w;
         }
       }
     });
@@ -477,14 +511,14 @@ class FragmentRoutine {
   }
 
   // Shade: the shader's fragment function on every lane of the quads.
-  HWY_INLINE auto shade(const BlockState& b, const StepLanes& q, const typename T::Varyings& vars) {
+  auto shade(const BlockState& b, const StepLanes& q, const typename T::Varyings& vars, FragmentCounters& n) {
     tessera::HWY_NAMESPACE::FragmentIn<Lanes> in;
     in.frag_coord = Vec4L(q.lx + Float<Lanes>(b.bx + tri_.x0), q.ly + Float<Lanes>(b.by + tri_.y0), q.z, q.inv_w);
     in.front_facing = front_;
     in.textures = job_.textures;
     in.samplers = job_.samplers;
     auto out = S::fragment(in, vars, uniforms_);
-    n_.shaded += hn::CountTrue(Lanes(), q.live);
+    n.shaded += hn::CountTrue(Lanes(), q.live);
     return out;
   }
 
@@ -493,7 +527,7 @@ class FragmentRoutine {
   // order, then depth and stencil where they could not run early. False
   // when no lane is left.
   template <class Out>
-  HWY_INLINE bool late_tests(StepLanes& q, const Out& out) {
+  bool late_tests(StepLanes& q, const Out& out, FragmentCounters& n) {
     const Lanes d;
     const DI di;
     if constexpr (kFeatures.discards) q.live = hn::AndNot(out.discard.m, q.live);
@@ -507,8 +541,8 @@ class FragmentRoutine {
         q.live = hn::And(q.live, hn::RebindMask(d, hn::TestBit(out.sample_mask.v, hn::Set(di, bit))));
       }
     }
-    if (alpha_on()) q.live = alpha_test(st_.alpha_test, out.color[0].w.v, q.live, n_.alpha_rejected);
-    if (chroma_on()) q.live = chroma_key(st_.chroma_key, out.color[0], q.live, n_.chroma_rejected);
+    if (alpha_on()) q.live = alpha_test(st_.alpha_test, out.color[0].w.v, q.live, n.alpha_rejected);
+    if (chroma_on()) q.live = chroma_key(st_.chroma_key, out.color[0], q.live, n.chroma_rejected);
     // Alpha to coverage: the first floor(a * samples + 0.5) samples stay.
     if (a2c()) {
       const auto kept = samples_covered_by_alpha(out.color[0].w.v, samples_);
@@ -523,41 +557,42 @@ class FragmentRoutine {
       for (uint32_t s = 0; s < samples_; ++s) q.slive[s] = hn::And(q.slive[s], q.live);
       q.live = union_of_samples(q);
     }
-    if constexpr (DL != DepthLayout::kNone) late_depth_stencil(q, out);
+    if constexpr (DL != DepthLayout::kNone) late_depth_stencil(q, out, n.ds);
     return !hn::AllFalse(d, q.live);
   }
 
   // The late depth and stencil tests and writes, of every sample plane
   // the lanes are live in.
   template <class Out>
-  HWY_INLINE void late_depth_stencil(StepLanes& q, const Out& out) {
+  void late_depth_stencil(StepLanes& q, const Out& out, DepthStencilTally& t) {
     const Lanes d;
     const bool late = stencil_on() ? !early_tests_ : ds_.depth_on && late_write_;
     if (!late) return;
     // The shader's depth, as the depth range requires, for every sample.
-    auto shader_depth = [&] {
-      Float<Lanes> zf = hn::IfThenZeroElse(hn::IsNaN(out.depth.v), out.depth.v);
-      return Float<Lanes>(hn::Min(hn::Max(zf.v, hn::Zero(d)), hn::Set(d, 1.0f)));
-    };
-    auto test = [&](Float<Lanes> zf, M m, size_t at) {
-      return stencil_on() ? ds_.stencil_depth(zf, m, at) : ds_.template late_depth<kLateDepth>(zf, m, at);
-    };
+    Float<Lanes> shader_z;
+    if constexpr (kLateDepth) {
+      const Float<Lanes> zf = hn::IfThenZeroElse(hn::IsNaN(out.depth.v), out.depth.v);
+      shader_z = Float<Lanes>(hn::Min(hn::Max(zf.v, hn::Zero(d)), hn::Set(d, 1.0f)));
+    }
     if (multi()) {
       for (uint32_t s = 0; s < samples_; ++s) {
         if (hn::AllFalse(d, q.slive[s])) continue;
-        q.slive[s] = test(kLateDepth ? shader_depth() : sample_depth(q, s), q.slive[s], q.index + s * sstride_);
+        q.slive[s] = late_test(kLateDepth ? shader_z : sample_depth(q, s), q.slive[s], q.index + s * sstride_, t);
       }
       q.live = union_of_samples(q);
     } else {
-      q.live = test(kLateDepth ? shader_depth() : q.z, q.live, q.index);
+      q.live = late_test(kLateDepth ? shader_z : q.z, q.live, q.index, t);
     }
+  }
+  M late_test(Float<Lanes> zf, M m, size_t at, DepthStencilTally& t) {
+    return stencil_on() ? ds_.stencil_depth(zf, m, at, t) : ds_.template late_depth<kLateDepth>(zf, m, at, t);
   }
 
   // Output merge: fog on every colour output (the factor of this point, or
   // the vertices' factors interpolated), then the colours into each sample
   // plane their lanes are live in (output_merge-inl.hpp).
   template <class Out>
-  HWY_INLINE void merge_output(const StepLanes& q, Out& out) {
+  void merge_output(const StepLanes& q, Out& out, FragmentCounters& n) {
     const Lanes d;
     if (fog_on()) {
       const uint32_t k = planes_.count;
@@ -572,8 +607,8 @@ class FragmentRoutine {
       if (multi() && hn::AllFalse(d, m)) continue;
       const size_t at = q.index + (multi() ? s * sstride_ : 0);
       write_colors<CL, kFeatures.color_outputs>(tile_, st_, blends(), out.color, at, m);
-      n_.written += hn::CountTrue(d, m);
-      if (blend0_) n_.blended += hn::CountTrue(d, m);
+      n.written += hn::CountTrue(d, m);
+      if (blend0_) n.blended += hn::CountTrue(d, m);
     }
   }
 
@@ -582,7 +617,6 @@ class FragmentRoutine {
   const FragmentState& st_;
   TileBuffers& tile_;
   const typename T::Uniforms& uniforms_;
-  FragmentCounters n_;
   const bool alpha_on_, chroma_on_, fog_on_, fog_vertex_, depth_clamp_, blend0_, a2c_;
   const float z_min_, z_max_;
   const uint32_t samples_;

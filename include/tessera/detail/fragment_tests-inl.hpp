@@ -29,23 +29,6 @@ namespace hn = hwy::HWY_NAMESPACE;
 using tessera::HWY_NAMESPACE::Float;
 using tessera::HWY_NAMESPACE::Lanes;
 
-// What one fragment kernel call shaded, dropped and wrote; added to the
-// worker's statistics once, at its end.
-struct FragmentCounters {
-  uint64_t shaded = 0, rejected = 0, written = 0, alpha_rejected = 0, chroma_rejected = 0, stencil_rejected = 0;
-  uint64_t tested = 0, blended = 0;
-  void add_to(WorkerStats& s) const {
-    s.fragments_shaded += shaded;
-    s.fragments_depth_rejected += rejected;
-    s.fragments_alpha_rejected += alpha_rejected;
-    s.fragments_chroma_rejected += chroma_rejected;
-    s.fragments_stencil_rejected += stencil_rejected;
-    s.fragments_tested += tested;
-    s.fragments_blended += blended;
-    s.pixels_written += written;
-  }
-};
-
 // A stencil operation (types.hpp) on the stored values s.
 HWY_INLINE hn::Vec<hn::RebindToSigned<Lanes>> apply_stencil_op(StencilOp op, hn::Vec<hn::RebindToSigned<Lanes>> s,
                                                                uint8_t reference) {
@@ -63,6 +46,14 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<Lanes>> apply_stencil_op(StencilOp op, hn:
   return s;
 }
 
+// What the depth and stencil tests of one fragment kernel call dropped and
+// wrote. The kernel keeps it in a local of its own, where the compiler
+// holds it in registers; inside the tests' state it would stay in memory.
+struct DepthStencilTally {
+  uint64_t rejected = 0, stencil_rejected = 0;
+  bool wrote_depth = false;  // in the current block: its hi-z bounds need a refresh
+};
+
 // Depth and stencil tests of one triangle's fragments in a tile of layout
 // DL, N lanes at a time at element `at` of the tile's planes. The draw's
 // state is read once, here: the tile stores may alias the FragmentState
@@ -74,13 +65,11 @@ class DepthStencilTests {
   using DI = hn::RebindToSigned<Lanes>;
   using M = hn::Mask<Lanes>;
 
-  HWY_INLINE DepthStencilTests(const FragmentState& st, TileBuffers& tile, const StencilFace& face,
-                               FragmentCounters& counters)
+  HWY_INLINE DepthStencilTests(const FragmentState& st, TileBuffers& tile, const StencilFace& face)
       : depth_on(DL != DepthLayout::kNone && st.depth_test),
         depth_write(depth_on && st.depth_write),
         tile_(tile),
         face_(face),
-        n_(counters),
         unorm_max_(st.depth_unorm_max),
         less_only_(st.depth_less && !st.depth_equal && !st.depth_greater),
         less_equal_(st.depth_less && st.depth_equal && !st.depth_greater),
@@ -115,7 +104,7 @@ class DepthStencilTests {
   }
 
   // Writes zf (D24: the value depth_pass last quantised) on lanes m at `at`.
-  HWY_INLINE void write_depth(Float<Lanes> zf, M m, size_t at) {
+  HWY_INLINE void write_depth(Float<Lanes> zf, M m, size_t at, DepthStencilTally& t) {
     const Lanes d;
     const DI di;
     if constexpr (DL == DepthLayout::kD32F) {
@@ -125,12 +114,12 @@ class DepthStencilTests {
       int32_t* p = reinterpret_cast<int32_t*>(tile_.depth24) + at;
       hn::StoreU(hn::IfThenElse(hn::RebindMask(di, m), zq_, hn::LoadU(di, p)), di, p);
     }
-    wrote_depth = true;
+    t.wrote_depth = true;
   }
 
   // Stencil and depth tests of zf on lanes m at `at`, with their writes:
   // the lanes that pass both.
-  HWY_INLINE M stencil_depth(Float<Lanes> zf, M m, size_t at) {
+  HWY_INLINE M stencil_depth(Float<Lanes> zf, M m, size_t at, DepthStencilTally& t) {
     const Lanes d;
     const DI di;
     constexpr size_t N = hn::MaxLanes(d);
@@ -153,8 +142,8 @@ class DepthStencilTests {
     const auto s_ok = hn::And(mi, s_pass);
     const auto d_fail = hn::AndNot(d_pass, s_ok);
     const auto pass = hn::And(s_ok, d_pass);
-    n_.stencil_rejected += hn::CountTrue(di, s_fail);
-    n_.rejected += hn::CountTrue(di, d_fail);
+    t.stencil_rejected += hn::CountTrue(di, s_fail);
+    t.rejected += hn::CountTrue(di, d_fail);
     auto nv = hn::IfThenElse(s_fail, apply_stencil_op(face_.fail_op, s, face_.reference),
                              hn::IfThenElse(d_fail, apply_stencil_op(face_.depth_fail_op, s, face_.reference),
                                             apply_stencil_op(face_.pass_op, s, face_.reference)));
@@ -162,34 +151,34 @@ class DepthStencilTests {
     nv = hn::IfThenElse(mi, hn::Or(hn::And(nv, wmask), hn::AndNot(wmask, s)), s);
     hn::Store(nv, di, sv);
     for (size_t i = 0; i < N; ++i) sp[i] = uint8_t(sv[i]);
-    if (depth_write) write_depth(zf, hn::RebindMask(d, pass), at);
+    if (depth_write) write_depth(zf, hn::RebindMask(d, pass), at, t);
     return hn::RebindMask(d, pass);
   }
 
   // The depth test alone before shading, on lanes m at `at`, with its
   // write unless something after shading can still drop the fragment.
-  HWY_INLINE M early_depth(Float<Lanes> zf, M m, size_t at, bool late_write) {
+  HWY_INLINE M early_depth(Float<Lanes> zf, M m, size_t at, bool late_write, DepthStencilTally& t) {
     const Lanes d;
     auto pass = depth_pass(zf, at);
-    n_.rejected += hn::CountTrue(d, hn::AndNot(pass, m));
+    t.rejected += hn::CountTrue(d, hn::AndNot(pass, m));
     m = hn::And(m, pass);
-    if (depth_write && !late_write) write_depth(zf, m, at);
+    if (depth_write && !late_write) write_depth(zf, m, at, t);
     return m;
   }
 
   // After shading, without stencil: the depth test of the shader's depth
   // (kTest), or only the write an early test left for later.
   template <bool kTest>
-  HWY_INLINE M late_depth(Float<Lanes> zf, M m, size_t at) {
+  HWY_INLINE M late_depth(Float<Lanes> zf, M m, size_t at, DepthStencilTally& t) {
     const Lanes d;
     if constexpr (kTest) {
       auto pass = depth_pass(zf, at);
-      n_.rejected += hn::CountTrue(d, hn::AndNot(pass, m));
+      t.rejected += hn::CountTrue(d, hn::AndNot(pass, m));
       m = hn::And(m, pass);
     } else if constexpr (DL == DepthLayout::kD24S8) {
       depth_pass(zf, at);  // recomputes the quantised depth for the write
     }
-    if (depth_write) write_depth(zf, m, at);
+    if (depth_write) write_depth(zf, m, at, t);
     return m;
   }
 
@@ -228,7 +217,6 @@ class DepthStencilTests {
   }
 
   const bool depth_on, depth_write;
-  bool wrote_depth = false;  // in the current block; its hi-z bounds need a refresh
 
  private:
   HWY_INLINE static M mask_of(bool on) {
@@ -239,7 +227,6 @@ class DepthStencilTests {
 
   TileBuffers& tile_;
   const StencilFace& face_;
-  FragmentCounters& n_;
   const float unorm_max_;
   const bool less_only_, less_equal_;  // the commonest tests as one compare each
   const M m_less_, m_equal_, m_greater_;
@@ -267,7 +254,7 @@ HWY_INLINE hn::Mask<Lanes> alpha_test(const AlphaTest& test, hn::Vec<Lanes> a, h
 
 // The chroma key (types.hpp's ChromaKey) on colour c: the live lanes whose
 // R, G and B, rounded as store_color rounds them, differ from the key.
-HWY_INLINE hn::Mask<Lanes> chroma_key(const ChromaKey& key, const tessera::HWY_NAMESPACE::Vec4<Lanes>& c,
+inline hn::Mask<Lanes> chroma_key(const ChromaKey& key, const tessera::HWY_NAMESPACE::Vec4<Lanes>& c,
                                       hn::Mask<Lanes> live, uint64_t& rejected) {
   const Lanes d;
   const hn::RebindToSigned<Lanes> di;

@@ -382,7 +382,7 @@ HWY_INLINE void blend_fast_rgba8(void* plane, size_t index, const tessera::HWY_N
 // blend_color. A second output is the second source of dual-source
 // blending (one target only).
 template <ColorLayout CL, uint32_t kOutputs>
-HWY_INLINE void write_colors(const TileBuffers& tile, const FragmentState& st, bool blends,
+inline void write_colors(const TileBuffers& tile, const FragmentState& st, bool blends,
                              const tessera::HWY_NAMESPACE::Vec4<Lanes>* color, size_t at, hn::Mask<Lanes> m) {
   if (!blends) {
     for (uint32_t t = 0; t < st.color_count && t < kOutputs; ++t) store_color<CL>(tile.color[t], at, color[t], m);
@@ -404,7 +404,7 @@ HWY_INLINE void write_colors(const TileBuffers& tile, const FragmentState& st, b
 
 // The fog factor at distance c = w_clip, or window depth zz for the
 // table; unclamped.
-HWY_INLINE Float<Lanes> fog_factor(const Fog& fog, Float<Lanes> c, Float<Lanes> zz) {
+inline Float<Lanes> fog_factor(const Fog& fog, Float<Lanes> c, Float<Lanes> zz) {
   const Lanes d;
   const hn::RebindToSigned<Lanes> di;
   if (fog.mode == FogMode::kTable) {
@@ -423,7 +423,7 @@ HWY_INLINE Float<Lanes> fog_factor(const Fog& fog, Float<Lanes> c, Float<Lanes> 
 
 // Per-vertex fog: the factor at each vertex (clamped), over w, as one more
 // perspective-correct interpolant after the varyings.
-HWY_INLINE Interpolant vertex_fog(const Fog& fog, const TriangleSetup& tri) {
+inline Interpolant vertex_fog(const Fog& fog, const TriangleSetup& tri) {
   const Lanes d;
   HWY_ALIGN float vc[hn::MaxLanes(d)] = {}, vz[hn::MaxLanes(d)] = {}, vf[hn::MaxLanes(d)];
   const float iw[3] = {tri.inv_w.f0, tri.inv_w.f0 + tri.inv_w.d1, tri.inv_w.f0 + tri.inv_w.d2};
@@ -442,7 +442,7 @@ HWY_INLINE Interpolant vertex_fog(const Fog& fog, const TriangleSetup& tri) {
 // rgb = f * rgb + (1 - f) * fog colour on every output, f clamped to
 // [0, 1] (NaN as 0); alpha kept.
 template <uint32_t kOutputs>
-HWY_INLINE void apply_fog(const Fog& fog, Float<Lanes> f, tessera::HWY_NAMESPACE::Vec4<Lanes>* color) {
+inline void apply_fog(const Fog& fog, Float<Lanes> f, tessera::HWY_NAMESPACE::Vec4<Lanes>* color) {
   const Lanes d;
   f = hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(f.v), f.v), hn::Zero(d)), hn::Set(d, 1.0f));
   const Float<Lanes> g = Float<Lanes>(1.0f) - f;
