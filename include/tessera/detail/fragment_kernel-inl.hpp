@@ -1,13 +1,9 @@
 // The fragment kernel (stages 9 to 12 for one triangle in one tile), in
-// the steps every 2 x 2 quad takes: interpolate (coverage, position and
-// depth; after the early tests, the varyings), early tests (depth and
-// stencil before shading, where the shader allows), shade (the shader's
-// fragment function), late tests (discard, sample mask, alpha test, chroma
-// key, alpha to coverage, then depth and stencil where they could not run
-// early; fragment_tests-inl.hpp) and output merge (fog and the colour
-// write; output_merge-inl.hpp). Compiled with the shader, once per SIMD
-// target; the back end (src/device) calls run_fragment through the kernel
-// table.
+// the steps every 2 x 2 quad takes: interpolate, early tests (depth and
+// stencil before shading), shade, late tests (fragment_tests-inl.hpp) and
+// output merge (output_merge-inl.hpp). Compiled with the shader, once per
+// SIMD target; the back end (src/device) calls run_fragment through the
+// kernel table.
 
 #if defined(TESSERA_DETAIL_FRAGMENT_KERNEL_INL_HPP_TARGET_) == defined(HWY_TARGET_TOGGLE)
 #ifdef TESSERA_DETAIL_FRAGMENT_KERNEL_INL_HPP_TARGET_
