@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Image quality of the four landscape_* scenes (docs/bench-scenes.md) at
+# Image quality of the four landscape_* scenes (docs/benchmarks.md) at
 # 1920 x 1080: renders each with `tessera bench --png-dir` and scores it
 # against the ground truth bench/gt_landscape.png with landscape_bands.py
 # (whole image, near half, far band), printing its Markdown table. Measures,

@@ -39,7 +39,7 @@ namespace {
 using namespace tessera;
 using namespace tessera::detail;
 
-// The benchmark scenes' target (docs/bench-scenes.md) and the tile size a pass with
+// The benchmark scenes' target (docs/benchmarks.md) and the tile size a pass with
 // RGBA8 colour and D32F depth gets (front_end.cpp: 8 bytes a pixel in 64 KiB).
 constexpr uint32_t kWidth = 1920, kHeight = 1080;
 constexpr uint32_t kTileSize = 64;
@@ -53,7 +53,7 @@ struct Vertex {
   float r, g, b, a;
 };
 
-// Vertex (i, j) of many_tris' 1001 x 501 grid (docs/bench-scenes.md), in world space.
+// Vertex (i, j) of many_tris' 1001 x 501 grid (docs/benchmarks.md), in world space.
 Vertex many_tris_vertex(int i, int j) {
   const double x = -1.6 + 3.2 * i / 1000.0, y = -0.9 + 1.8 * j / 500.0;
   const double z = -2.0 + 0.05 * tessera::sin(10 * x) * tessera::cos(10 * y);

@@ -1,4 +1,4 @@
-// The landscape_* benchmark scenes (docs/bench-scenes.md) at 320 x 180
+// The landscape_* benchmark scenes (docs/benchmarks.md) at 320 x 180
 // (same camera, 16:9, near 0.1, far 3000): the crate floor to the horizon
 // through each of the four filters. Each image is checked against what its filter must give,
 // then against tests/golden/landscape_FILTER.png (max channel difference 1,

@@ -1,4 +1,4 @@
-# tessera-gl-reference: renders the benchmark scenes (docs/bench-scenes.md)
+# tessera-gl-reference: renders the benchmark scenes (docs/benchmarks.md)
 # through OpenGL on Mesa's llvmpipe (headless EGL), so Tessera's figures and images have a
 # reference. A standalone project, not part of the main build or ctest:
 #   cmake -S bench/reference -B build/gl-reference -G Ninja -DCMAKE_BUILD_TYPE=Release

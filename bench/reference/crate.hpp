@@ -1,4 +1,4 @@
-// The "crate" texture of docs/bench-scenes.md and its mip chain, computed
+// The "crate" texture of docs/benchmarks.md and its mip chain, computed
 // on the CPU exactly as defined there (integer formulas, integer 2 x 2 box
 // filter rounding half up), so OpenGL samples the same texels Tessera does. Used by
 // gl_reference.cpp, which uploads every level itself instead of trusting

@@ -1,4 +1,4 @@
-// tessera-gl-reference: renders the benchmark scenes (docs/bench-scenes.md)
+// tessera-gl-reference: renders the benchmark scenes (docs/benchmarks.md)
 // through OpenGL on Mesa's llvmpipe, headless, and times them by their rules
 // (2 warm-up frames, then at least N frames and S seconds; median ms), so
 // Tessera's `bench` figures and images can be compared frame for frame.
@@ -29,7 +29,7 @@ constexpr const char* kUsage =
     "usage: tessera-gl-reference [--scene NAME[,NAME...]] [--frames N] [--min-seconds S]\n"
     "                            [--png-dir DIR] [--csv] [--list]\n"
     "\n"
-    "Renders the benchmark scenes (docs/bench-scenes.md) with OpenGL on Mesa's\n"
+    "Renders the benchmark scenes (docs/benchmarks.md) with OpenGL on Mesa's\n"
     "llvmpipe through headless EGL and prints the median time per frame.\n"
     "Set the rasterizer threads with LP_NUM_THREADS=N.\n"
     "\n"

@@ -1,4 +1,4 @@
-// The benchmark scenes (docs/bench-scenes.md) as data: each scene's
+// The benchmark scenes (docs/benchmarks.md) as data: each scene's
 // vertices, indices, camera and pipeline state, built on the CPU from their
 // formulas and with no OpenGL in them. gl_reference.cpp turns a SceneDesc into buffers, a program
 // and state, and times it.

@@ -1,5 +1,5 @@
 // The benchmark scenes (bench_scenes.hpp), each generated exactly as
-// docs/bench-scenes.md defines it.
+// docs/benchmarks.md defines it.
 #include "bench_scenes.hpp"
 
 #include <cmath>

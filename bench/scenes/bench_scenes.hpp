@@ -1,4 +1,4 @@
-// The reference benchmark scenes of docs/bench-scenes.md, built from their
+// The reference benchmark scenes of docs/benchmarks.md, built from their
 // formulas, so the same frames can be rendered by Tessera and by any other
 // renderer and compared. A scene whose stage does
 // not exist yet is listed as unavailable, never approximated.

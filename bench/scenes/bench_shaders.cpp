@@ -72,7 +72,7 @@ struct TexturedColor {
 };
 
 // Colour = the texel at uv: the landscape scenes' fragment, as
-// docs/bench-scenes.md defines it (no vertex colour to interpolate or multiply by).
+// docs/benchmarks.md defines it (no vertex colour to interpolate or multiply by).
 struct Textured {
   using Uniforms = BenchUniforms;
   static constexpr ShaderFeatures kFeatures = kBenchFeatures;
