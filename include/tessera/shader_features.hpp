@@ -16,6 +16,16 @@
 #define TESSERA_KERNEL_FLATTEN __attribute__((flatten))
 #endif
 
+// A hot kernel starts on a 64-byte line, so that its loops sit the same
+// way in the instruction fetch whatever code the linker puts before it:
+// its speed then depends on its own code alone, and a change elsewhere in
+// the program does not move it by a few percent.
+#if defined(__GNUC__) || defined(__clang__)
+#define TESSERA_KERNEL_ALIGN __attribute__((aligned(64)))
+#else
+#define TESSERA_KERNEL_ALIGN
+#endif
+
 namespace tessera {
 
 // What a fragment shader does besides writing colours; a shader declares

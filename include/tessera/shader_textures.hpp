@@ -22,6 +22,7 @@
 #include "tessera/detail/contract.hpp"
 #include "tessera/detail/texel_ops.hpp"
 #include "tessera/shader_builtins.hpp"
+#include "tessera/shader_features.hpp"
 #include "tessera/shader_lanes.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -162,7 +163,7 @@ HWY_INLINE void mix_levels(tx::Rgba& r, const tx::Rgba& lo, tx::VF delta) {
 // target and translation unit instead of one per kernel kept the shader
 // builds about 20% shorter, at no measured cost (its arguments and result
 // stay in registers).
-inline HWY_NOINLINE tx::Rgba sample_trilinear(const TextureRef& t, const SamplerDesc& s, tx::VF u, tx::VF v,
+inline HWY_NOINLINE TESSERA_KERNEL_ALIGN tx::Rgba sample_trilinear(const TextureRef& t, const SamplerDesc& s, tx::VF u, tx::VF v,
                                             uint64_t& texels) {
   const tx::D d;
   const tx::VF dudx = dFdx(Float<tx::D>(u)).v, dvdx = dFdx(Float<tx::D>(v)).v;

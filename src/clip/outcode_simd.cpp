@@ -11,12 +11,13 @@
 #include <algorithm>
 
 #include "clip/outcode_simd.hpp"
+#include "tessera/shader_features.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace tessera::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-void ComputeOutcodes(const float* pos, size_t stride, uint32_t count, const ClipPlanes& planes, uint32_t* codes) {
+TESSERA_KERNEL_ALIGN void ComputeOutcodes(const float* pos, size_t stride, uint32_t count, const ClipPlanes& planes, uint32_t* codes) {
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
   constexpr size_t N = hn::MaxLanes(d);

@@ -10,6 +10,7 @@
 #include <hwy/highway.h>
 
 #include "output/tile_store_simd.hpp"
+#include "tessera/shader_features.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace tessera::detail::HWY_NAMESPACE {
@@ -49,7 +50,7 @@ HWY_INLINE void store_four_blocks(const uint32_t* b, uint32_t* row0, size_t pitc
 }
 #endif
 
-void StoreBlocks32(const uint32_t* tile, uint32_t blocks_x, uint32_t blocks_w, uint32_t blocks_h, uint32_t* rows,
+TESSERA_KERNEL_ALIGN void StoreBlocks32(const uint32_t* tile, uint32_t blocks_x, uint32_t blocks_w, uint32_t blocks_h, uint32_t* rows,
                    size_t pitch, bool swap_rb, bool stream) {
 #if HWY_TARGET <= HWY_AVX3
   // Whole groups of four blocks a vector per row; streamed only where
@@ -108,7 +109,7 @@ void StoreBlocks32(const uint32_t* tile, uint32_t blocks_x, uint32_t blocks_w, u
   if (streamed) hwy::FlushStream();
 }
 
-void Fill32(uint32_t* dst, uint32_t value, size_t count) {
+TESSERA_KERNEL_ALIGN void Fill32(uint32_t* dst, uint32_t value, size_t count) {
   const hn::ScalableTag<uint32_t> d;
   const size_t n = hn::Lanes(d);
   const auto v = hn::Set(d, value);

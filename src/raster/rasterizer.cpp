@@ -21,6 +21,7 @@
 #include <cstdlib>
 
 #include "setup/triangle_setup.hpp"
+#include "tessera/shader_features.hpp"
 
 #ifndef TESSERA_RASTER_RASTERIZER_SHARED_
 #define TESSERA_RASTER_RASTERIZER_SHARED_
@@ -176,7 +177,7 @@ HWY_INLINE uint32_t RasterizeSmall(const TriangleSetup& tri, const TileRect& til
   return n;
 }
 
-uint32_t RasterizeTile(const TriangleSetup& tri, const TileRect& tile, const HizView& hiz, Block* out,
+TESSERA_KERNEL_ALIGN uint32_t RasterizeTile(const TriangleSetup& tri, const TileRect& tile, const HizView& hiz, Block* out,
                        RasterCounters* counters) {
   const int32_t tile_x1 = tile.x0 + int32_t(tile.blocks_x) * kBlockSize;
   const int32_t tile_y1 = tile.y0 + int32_t(tile.blocks_y) * kBlockSize;

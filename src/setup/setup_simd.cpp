@@ -10,12 +10,13 @@
 #include <algorithm>
 
 #include "setup/setup_simd.hpp"
+#include "tessera/shader_features.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace tessera::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-void SetupTriangles(const SetupGroup& g, const SetupParams& params, std::byte* out, size_t record_bytes,
+TESSERA_KERNEL_ALIGN void SetupTriangles(const SetupGroup& g, const SetupParams& params, std::byte* out, size_t record_bytes,
                     SetupResult* results) {
   const hn::CappedTag<float, kSetupGroup> d;
   const hn::RebindToSigned<decltype(d)> di;

@@ -25,6 +25,7 @@
 #include "tessera/detail/shader_reflection.hpp"
 #include "tessera/detail/texel_ops.hpp"
 #include "tessera/shader_builtins.hpp"
+#include "tessera/shader_features.hpp"
 #include "tessera/shader_interface.hpp"
 #include "tessera/shader_lanes.hpp"
 
@@ -76,7 +77,7 @@ struct BlockLanes {
 // depth clamp); without it that state must be off (the device picks the
 // kernel per draw), so the common path carries none of its code.
 template <class S, ColorLayout CL, DepthLayout DL, bool kFixedFunction>
-TESSERA_KERNEL_FLATTEN void run_fragment(const FragmentJob& job) {
+TESSERA_KERNEL_FLATTEN TESSERA_KERNEL_ALIGN void run_fragment(const FragmentJob& job) {
   using T = ShaderTypes<S, Lanes>;
   using tessera::HWY_NAMESPACE::FragmentIn;
   using tessera::HWY_NAMESPACE::Vec4;

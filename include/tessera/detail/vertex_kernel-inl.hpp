@@ -24,6 +24,7 @@
 
 #include "tessera/detail/contract.hpp"
 #include "tessera/detail/shader_reflection.hpp"
+#include "tessera/shader_features.hpp"
 #include "tessera/shader_lanes.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -81,7 +82,7 @@ inline Float<Lanes> fetch_component(const AttributeSource& src, uint32_t first, 
 // Vertex kernel: attributes in, posClip and varyings out (SoA), N vertices
 // per step; lanes past the end compute duplicates that land in padding.
 template <class S>
-void run_vertex(const VertexJob& job) {
+TESSERA_KERNEL_ALIGN void run_vertex(const VertexJob& job) {
   using T = ShaderTypes<S, Lanes>;
   const Lanes d;
   constexpr size_t N = hn::MaxLanes(d);
