@@ -28,9 +28,9 @@
 //   shader_registration.hpp  TESSERA_REGISTER_SHADER
 // and the kernels the shader compiles into, per SIMD target, in detail/:
 //   vertex_kernel-inl.hpp    the vertex kernel
-//   fragment_kernel-inl.hpp  the fragment kernel: interpolation, early
-//                            tests, shading, late tests
-//   output_merge-inl.hpp     the colour write: blending, logic ops, masks
+//   fragment_kernel-inl.hpp  the fragment kernel's steps, interpolate to merge
+//   fragment_tests-inl.hpp   depth, stencil, alpha test, chroma key
+//   output_merge-inl.hpp     fog and the colour write: blending, logic ops
 //   kernel_table-inl.hpp     the kernels of one target, as the device takes them
 // No include guard: each part has its own per-target guard, and the
 // registration macro is redefined on every pass.

@@ -1,10 +1,10 @@
-// The output merger's colour write (stage 12) for N lanes of a tile:
-// store_color (the plain write), blend_color (blending, logic ops, write
-// masks and the target encodings: sRGB, RGB565 and its dither, RG8,
-// RGBA16F), blend_fast_rgba8 (the common blends as straight-line code).
-// Compiled with the shader, once per SIMD target; called by the fragment
-// kernel (fragment_kernel-inl.hpp). src/output/blend.cpp is the scalar
-// reference.
+// The output merger (stage 12) for N lanes of a tile: fog, then the
+// colour write: store_color (the plain write), blend_color (blending,
+// logic ops, write masks and the target encodings: sRGB, RGB565 and its
+// dither, RG8, RGBA16F), blend_fast_rgba8 (the common blends as
+// straight-line code), write_colors (every target of one step). Compiled
+// with the shader, once per SIMD target; called by the fragment kernel
+// (fragment_kernel-inl.hpp). src/output/blend.cpp is the scalar reference.
 
 #if defined(TESSERA_DETAIL_OUTPUT_MERGE_INL_HPP_TARGET_) == defined(HWY_TARGET_TOGGLE)
 #ifdef TESSERA_DETAIL_OUTPUT_MERGE_INL_HPP_TARGET_
@@ -13,6 +13,7 @@
 #define TESSERA_DETAIL_OUTPUT_MERGE_INL_HPP_TARGET_
 #endif
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -20,6 +21,7 @@
 
 #include "tessera/detail/contract.hpp"
 #include "tessera/detail/texel_ops.hpp"
+#include "tessera/shader_builtins.hpp"
 #include "tessera/shader_lanes.hpp"
 
 HWY_BEFORE_NAMESPACE();
@@ -372,6 +374,86 @@ HWY_INLINE void blend_fast_rgba8(void* plane, size_t index, const tessera::HWY_N
                     place(c, texel::to_int_in_range(di, hn::Add(hn::Mul(r, hn::Set(d, 255.0f)), hn::Set(d, 0.5f)))));
   }
   hn::StoreU(hn::IfThenElse(hn::RebindMask(di, live), packed, old), di, p);
+}
+
+// The colour outputs of one step into the tile's targets at element `at`,
+// on lanes m: stored as they are, or (`blends`: some target blends, masks
+// channels, encodes or takes a logic op) through blend_fast_rgba8 or
+// blend_color. A second output is the second source of dual-source
+// blending (one target only).
+template <ColorLayout CL, uint32_t kOutputs>
+inline void write_colors(const TileBuffers& tile, const FragmentState& st, bool blends,
+                         const tessera::HWY_NAMESPACE::Vec4<Lanes>* color, size_t at, hn::Mask<Lanes> m) {
+  // A pass has a target for each output as a rule: telling the compiler
+  // so keeps the stores on the step's straight path.
+  if (!blends) {
+    for (uint32_t t = 0; t < kOutputs; ++t) {
+      if (HWY_UNLIKELY(t >= st.color_count)) break;
+      store_color<CL>(tile.color[t], at, color[t], m);
+    }
+    return;
+  }
+  for (uint32_t t = 0; t < kOutputs; ++t) {
+    if (HWY_UNLIKELY(t >= st.color_count)) break;
+    if constexpr (CL == ColorLayout::kRGBA8) {
+      if (HWY_LIKELY(st.blend_fast[t] != 0)) {
+        blend_fast_rgba8(tile.color[t], at, color[t], m, st.blend_fast[t]);
+        continue;
+      }
+    }
+    blend_color<CL>(tile.color[t], at, color[t], color[kOutputs > 1 ? 1 : 0], m, st.blend[t], st.blend_constant,
+                    st.logic_op_enable, st.logic_op, st.encoding[t]);
+  }
+}
+
+// ---- Fog (types.hpp's formulas), mixed into the colours before the write ----
+
+// The fog factor at distance c = w_clip, or window depth zz for the
+// table; unclamped.
+inline Float<Lanes> fog_factor(const Fog& fog, Float<Lanes> c, Float<Lanes> zz) {
+  const Lanes d;
+  const hn::RebindToSigned<Lanes> di;
+  if (fog.mode == FogMode::kTable) {
+    const auto pos = hn::Mul(zz.v, hn::Set(d, 63.0f));
+    const auto i = hn::Min(hn::ConvertTo(di, hn::Floor(pos)), hn::Set(di, 62));
+    const auto t = hn::Sub(pos, hn::ConvertTo(d, i));
+    const auto a = hn::GatherIndex(d, fog.table.data(), i);
+    const auto b = hn::GatherIndex(d, fog.table.data(), hn::Add(i, hn::Set(di, 1)));
+    return Float<Lanes>(hn::Add(a, hn::Mul(hn::Sub(b, a), t)));
+  }
+  if (fog.mode == FogMode::kLinear) return (Float<Lanes>(fog.end) - c) * Float<Lanes>(1.0f / (fog.end - fog.start));
+  Float<Lanes> x = Float<Lanes>(fog.density) * c;
+  if (fog.mode == FogMode::kExp2) x = x * x;
+  return tessera::HWY_NAMESPACE::exp(-x);
+}
+
+// Per-vertex fog: the factor at each vertex (clamped), over w, as one more
+// perspective-correct interpolant after the varyings.
+inline Interpolant vertex_fog(const Fog& fog, const TriangleSetup& tri) {
+  const Lanes d;
+  HWY_ALIGN float vc[hn::MaxLanes(d)] = {}, vz[hn::MaxLanes(d)] = {}, vf[hn::MaxLanes(d)];
+  const float iw[3] = {tri.inv_w.f0, tri.inv_w.f0 + tri.inv_w.d1, tri.inv_w.f0 + tri.inv_w.d2};
+  const float zv[3] = {tri.z.f0, tri.z.f0 + tri.z.d1, tri.z.f0 + tri.z.d2};
+  for (int i = 0; i < 3; ++i) {
+    vc[i] = 1.0f / iw[i];
+    vz[i] = std::fmin(std::fmax(zv[i], 0.0f), 1.0f);
+  }
+  auto f = fog_factor(fog, Float<Lanes>(hn::Load(d, vc)), Float<Lanes>(hn::Load(d, vz))).v;
+  f = hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(f), f), hn::Zero(d)), hn::Set(d, 1.0f));
+  hn::Store(f, d, vf);
+  const float g0 = vf[0] * iw[0];
+  return Interpolant{g0, vf[1] * iw[1] - g0, vf[2] * iw[2] - g0};
+}
+
+// rgb = f * rgb + (1 - f) * fog colour on every output, f clamped to
+// [0, 1] (NaN as 0); alpha kept.
+template <uint32_t kOutputs>
+inline void apply_fog(const Fog& fog, Float<Lanes> f, tessera::HWY_NAMESPACE::Vec4<Lanes>* color) {
+  const Lanes d;
+  f = hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(f.v), f.v), hn::Zero(d)), hn::Set(d, 1.0f));
+  const Float<Lanes> g = Float<Lanes>(1.0f) - f;
+  for (uint32_t t = 0; t < kOutputs; ++t)
+    for (int c = 0; c < 3; ++c) color[t][c] = f * color[t][c] + g * Float<Lanes>(fog.color[size_t(c)]);
 }
 
 }  // namespace tessera::detail::HWY_NAMESPACE
