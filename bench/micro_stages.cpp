@@ -1,9 +1,10 @@
 // Google Benchmark micro-benchmarks of the pipeline's hot stages: vertex
 // shading, triangle setup (scalar and SIMD), binning, tile rasterization and
 // fragment shading, each called directly on a fixed batch shaped like the
-// reference scenes' work, and a whole small frame through the Device. Each
-// group has a do-nothing baseline: the same loop over the same input with an
-// empty body, so the harness's own cost is visible. texel_order compares
+// reference scenes' work, a whole small frame through the Device, and the
+// MSAA resolve. Each stage group has a do-nothing baseline: the same loop
+// over the same input with an empty body, so the harness's own cost is
+// visible. texel_order compares
 // linear and tiled texel storage (micro_texel_order.cpp). Run by hand
 // (tessera_micro), never by ctest; whole scenes are `tessera bench`'s job.
 #include <benchmark/benchmark.h>
@@ -699,6 +700,32 @@ void BM_Frame(benchmark::State& state, FrameScene (*make)(), int64_t target) {
   state.SetLabel(scene.unit);
 }
 
+// ---- Resolve ----------------------------------------------------------------------
+
+// Device::resolve of a 1920 x 1080 texture of `samples` samples in format
+// f (what the scene renderer resolves at the end of a multisampled frame),
+// on `threads` threads; items are pixels.
+void BM_Resolve(benchmark::State& state, Format f, uint32_t samples, uint32_t threads, int64_t target) {
+  auto device = Device::create({.threads = threads, .simd = simd_target_of(target)});
+  if (!require(state, device.ok(), "cannot create the device")) return;
+  Device& dev = *device;
+  auto ms = dev.create_texture({.width = 1920, .height = 1080, .format = f, .samples = samples});
+  auto one = dev.create_texture({.width = 1920, .height = 1080, .format = f});
+  if (!require(state, ms.ok() && one.ok(), "cannot create the textures")) return;
+  std::vector<uint8_t> data(size_t(1920) * 1080 * bytes_per_pixel(f) * samples);
+  for (size_t i = 0; i < data.size(); ++i) data[i] = uint8_t(i * 2654435761u >> 24) & 0x3F;  // finite halves
+  if (!require(state, dev.write_texture(*ms, std::as_bytes(std::span(data))).ok(), "cannot fill the texture"))
+    return;
+  for (auto _ : state) {
+    if (!dev.resolve(*ms, *one)) {
+      state.SkipWithError("the resolve failed");
+      break;
+    }
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * 1920 * 1080);
+  state.SetLabel("pixels");
+}
+
 // ---- Texel order ------------------------------------------------------------------
 
 // micro_texel_order.cpp: a frame of nearest reads, linear against 4 x 4
@@ -768,6 +795,14 @@ void register_all() {
     RegisterBenchmark(("frame/fill_8_quads/" + target_name(t)).c_str(), BM_Frame, fill_frame, t);
   }
   RegisterBenchmark("frame/baseline_empty", BM_Frame, empty_frame, ts.front());
+
+  for (uint32_t threads : {1u, 2u}) {
+    for (int64_t t : ts)
+      RegisterBenchmark(("resolve/rgba16f_4x/" + target_name(t) + "/threads:" + std::to_string(threads)).c_str(),
+                        BM_Resolve, Format::kRGBA16_FLOAT, 4u, threads, t);
+    RegisterBenchmark(("resolve/rgba8_4x/" + target_name(ts.front()) + "/threads:" + std::to_string(threads)).c_str(),
+                      BM_Resolve, Format::kRGBA8_UNORM, 4u, threads, ts.front());
+  }
 
   for (int32_t size : {256, 2048})
     for (float scale : {1.0f, 2.0f, 4.0f, 8.0f})

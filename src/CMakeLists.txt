@@ -18,7 +18,7 @@ tessera_stage(bin bin/binner.cpp)
 tessera_stage(raster raster/rasterizer.cpp)
 tessera_stage(output output/tile_buffer.cpp output/tile_store_simd.cpp output/blend.cpp)
 tessera_stage(texture texture/sampler.cpp)
-tessera_stage(blit blit/texel_copy.cpp blit/mipmaps.cpp blit/resolve.cpp blit/accumulate.cpp)
+tessera_stage(blit blit/texel_copy.cpp blit/mipmaps.cpp blit/resolve.cpp blit/resolve_simd.cpp blit/accumulate.cpp)
 tessera_stage(device device/device.cpp device/draw_validation.cpp device/front_end.cpp device/back_end.cpp)
 
 add_library(tessera STATIC

@@ -58,6 +58,7 @@ tessera_test(accum_test "unit;badinput" accum_test.cpp)
 tessera_test(clear_test unit clear_test.cpp)
 tessera_test(depth_clamp_test unit depth_clamp_test.cpp)
 tessera_test(msaa_test unit msaa_test.cpp)
+tessera_test(resolve_test "unit;property" resolve_test.cpp)
 tessera_test(formats_test "unit;badinput" formats_storage_test.cpp formats_colour_test.cpp formats_depth_test.cpp)
 # The output transform pass (src/post): against double-precision curves,
 # every source and target format, bad arguments, threads and SIMD targets.

@@ -15,6 +15,8 @@
 
 namespace tessera::detail {
 
+class ThreadPool;
+
 // Texels in read_texture's layout (types.hpp): the whole texture, every
 // sample of it, or one region of one level and layer.
 Status read_texels(const TextureStorage& t, std::span<std::byte> out);
@@ -37,7 +39,8 @@ Status generate_mipmaps(TextureStorage& t);
 Status accumulate(AccumOp op, TextureStorage& accum, TextureStorage& color, float value);
 
 // The mean of each pixel's samples into a one-sample texture of the same
-// format and size (resolve.cpp).
-Status resolve(const TextureStorage& src, TextureStorage& dst);
+// format and size (resolve.cpp), on the pool's threads with the kernels of
+// Highway target `target`; the same bytes for any thread count and target.
+Status resolve(const TextureStorage& src, TextureStorage& dst, ThreadPool& pool, int64_t target);
 
 }  // namespace tessera::detail

@@ -1,18 +1,61 @@
 // Stage 13, blit: the MSAA resolve. Each pixel of a one-sample texture
 // becomes the mean of the same pixel's samples in a multisampled texture of
-// its format and size, per format as the comments below give it. Called by
-// Device::resolve (src/device/device.cpp).
-#include <cstring>
+// its format and size: floats summed in sample order times 1 / samples
+// (RGBA16F: the halves widened, the mean rounded to the nearest half),
+// UNORM bytes rounded half up, sRGB and RGB565 as the comments below give
+// them. The floats and bytes go through resolve_simd.cpp's kernels, the
+// rest through the scalar rules here; runs of elements are spread over the
+// device's threads. Called by Device::resolve (src/device/device.cpp).
+#include <algorithm>
+#include <cstdint>
 #include <string>
 
 #include "blit/blitter.hpp"
+#include "blit/resolve_simd.hpp"
 #include "core/errors.hpp"
+#include "core/thread_pool.hpp"
 #include "output/blend.hpp"
-#include "tessera/math.hpp"
 
 namespace tessera::detail {
 
-Status resolve(const TextureStorage& src, TextureStorage& dst) {
+namespace {
+
+uint16_t load_u16(const uint8_t* p) { return uint16_t(p[0] | p[1] << 8); }
+
+// sRGB: colour averaged in linear (sum in sample order times 1 / samples)
+// and encoded again; alpha as UNORM. Elements are bytes.
+void resolve_srgb8(const uint8_t* in, uint8_t* out, size_t first, size_t count, size_t plane, uint32_t n) {
+  const float scale = 1.0f / float(n);
+  for (size_t i = first; i < first + count; ++i) {
+    if (i % 4 == 3) {
+      uint32_t sum = 0;
+      for (uint32_t s = 0; s < n; ++s) sum += in[s * plane + i];
+      out[i] = uint8_t((sum + n / 2) / n);
+      continue;
+    }
+    float sum = 0.0f;
+    for (uint32_t s = 0; s < n; ++s) sum += detail::srgb8_to_linear(in[s * plane + i]);
+    out[i] = detail::linear_to_srgb8(sum * scale);
+  }
+}
+
+// RGB565: each 5- or 6-bit field the rounded mean of the samples' values.
+// Elements are pixels.
+void resolve_rgb565(const uint8_t* in, uint8_t* out, size_t first, size_t count, size_t plane, uint32_t n) {
+  for (size_t i = first; i < first + count; ++i) {
+    uint32_t r = 0, g = 0, bl = 0;
+    for (uint32_t s = 0; s < n; ++s) {
+      const uint16_t v = load_u16(in + (s * plane + i) * 2);
+      r += v >> 11, g += (v >> 5) & 63, bl += v & 31;
+    }
+    const uint16_t v = uint16_t(((r + n / 2) / n) << 11 | ((g + n / 2) / n) << 5 | ((bl + n / 2) / n));
+    out[2 * i] = uint8_t(v), out[2 * i + 1] = uint8_t(v >> 8);
+  }
+}
+
+}  // namespace
+
+Status resolve(const TextureStorage& src, TextureStorage& dst, ThreadPool& pool, int64_t target) {
   if (src.desc.format != dst.desc.format || src.desc.width != dst.desc.width || src.desc.height != dst.desc.height)
     return invalid(ErrorCode::kInvalidArgument, std::string("resolve: the textures differ (") +
                                                     to_string(src.desc.format) + " " +
@@ -30,66 +73,30 @@ Status resolve(const TextureStorage& src, TextureStorage& dst) {
   const size_t bytes = pixels * bytes_per_pixel(f);
   const uint8_t* in = src.plane.data();
   uint8_t* out = dst.plane.data();
-  auto u16 = [](const uint8_t* p) { return uint16_t(p[0] | p[1] << 8); };
+  // The runs of elements (channels; RGB565: pixels) one job resolves: a
+  // fixed size, so that which elements share a vector never depends on
+  // the thread count.
+  constexpr size_t kRun = size_t(1) << 15;
+  const ResolveSimd simd = resolve_simd_for(target);
+  ResolveRunFn run = nullptr;
+  size_t elements = bytes, plane = bytes;
   if (f == Format::kRGBA32_FLOAT || f == Format::kRGBA16_FLOAT) {
-    // Floats: the sum in sample order times 1 / samples (RGBA16F: of the
-    // halves widened, rounded back to the nearest half).
-    const bool half = f == Format::kRGBA16_FLOAT;
-    const float scale = 1.0f / float(n);
-    for (size_t i = 0; i < pixels * 4; ++i) {
-      float sum = 0.0f;
-      for (uint32_t s = 0; s < n; ++s) {
-        float v;
-        if (half) {
-          v = half_to_float(u16(in + (s * pixels * 4 + i) * 2));
-        } else {
-          std::memcpy(&v, in + (s * pixels * 4 + i) * 4, 4);
-        }
-        sum += v;
-      }
-      const float mean = sum * scale;
-      if (half) {
-        const uint16_t h = float_to_half(mean);
-        out[2 * i] = uint8_t(h), out[2 * i + 1] = uint8_t(h >> 8);
-      } else {
-        std::memcpy(out + 4 * i, &mean, 4);
-      }
-    }
+    run = f == Format::kRGBA16_FLOAT ? simd.halves : simd.floats;
+    elements = plane = pixels * 4;
   } else if (f == Format::kRGBA8_SRGB) {
-    // sRGB: colour averaged in linear (sum in sample order times 1 /
-    // samples) and encoded again; alpha as UNORM.
-    const float scale = 1.0f / float(n);
-    for (size_t i = 0; i < bytes; ++i) {
-      if (i % 4 == 3) {
-        uint32_t sum = 0;
-        for (uint32_t s = 0; s < n; ++s) sum += in[s * bytes + i];
-        out[i] = uint8_t((sum + n / 2) / n);
-        continue;
-      }
-      float sum = 0.0f;
-      for (uint32_t s = 0; s < n; ++s) sum += detail::srgb8_to_linear(in[s * bytes + i]);
-      out[i] = detail::linear_to_srgb8(sum * scale);
-    }
+    run = &resolve_srgb8;
   } else if (f == Format::kRGB565_UNORM) {
-    // Each 5- or 6-bit field: the rounded mean of the samples' values.
-    for (size_t i = 0; i < pixels; ++i) {
-      uint32_t r = 0, g = 0, bl = 0;
-      for (uint32_t s = 0; s < n; ++s) {
-        const uint16_t v = u16(in + (s * pixels + i) * 2);
-        r += v >> 11, g += (v >> 5) & 63, bl += v & 31;
-      }
-      const uint16_t v = uint16_t(((r + n / 2) / n) << 11 | ((g + n / 2) / n) << 5 | ((bl + n / 2) / n));
-      out[2 * i] = uint8_t(v), out[2 * i + 1] = uint8_t(v >> 8);
-    }
+    run = &resolve_rgb565;
+    elements = plane = pixels;
   } else {
-    // UNORM bytes (R8, RG8, RGBA8, BGRA8): the mean of the stored values,
-    // rounded half up.
-    for (size_t i = 0; i < bytes; ++i) {
-      uint32_t sum = 0;
-      for (uint32_t s = 0; s < n; ++s) sum += in[s * bytes + i];
-      out[i] = uint8_t((sum + n / 2) / n);
-    }
+    run = simd.bytes;
   }
+  if (run == nullptr) return invalid(ErrorCode::kUnsupported, "resolve: no kernel for the device's SIMD target");
+  const uint32_t jobs = uint32_t((elements + kRun - 1) / kRun);
+  pool.run(jobs, [&](uint32_t job, uint32_t) {
+    const size_t first = size_t(job) * kRun;
+    run(in, out, first, std::min(kRun, elements - first), plane, n);
+  });
   return {};
 }
 

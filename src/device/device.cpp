@@ -494,7 +494,7 @@ Status Device::resolve(Texture src, Texture dst) {
   const auto* a = impl_->textures.get(src);
   auto* b = impl_->textures.get(dst);
   if (a == nullptr || b == nullptr) return invalid(ErrorCode::kInvalidHandle, "resolve: stale or unknown texture");
-  return detail::resolve(*a, *b);
+  return detail::resolve(*a, *b, impl_->pool, impl_->target);
 }
 
 Result<TextureDesc> Device::texture_desc(Texture texture) const {
