@@ -6,6 +6,7 @@
 // thread count and SIMD target, and the errors for unsupported state.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -418,7 +419,7 @@ TEST(Msaa, SameBytesForAnyThreadCountAndSimdTarget) {
   }
 }
 
-TEST(Msaa, TilesShrinkAsSamplesGrow) {
+TEST(Msaa, TilesNeverGrowWithTheSampleCount) {
   uint32_t last = 0;
   for (uint32_t samples : {1u, 2u, 4u, 8u}) {
     auto dev = Device::create({.threads = 1});
@@ -427,8 +428,14 @@ TEST(Msaa, TilesShrinkAsSamplesGrow) {
     (void)render(*dev, {.width = 256, .height = 256, .depth = Format::kD24_UNORM_S8_UINT, .samples = samples},
                  draws);
     const uint32_t tile = dev->last_tile_size();
-    // Colour and depth of a tile stay within 64 KiB (9 bytes a sample).
-    EXPECT_LE(size_t(tile) * tile * 9 * samples, size_t(64) << 10) << samples;
+    // Colour and depth of a tile (9 bytes a sample) stay within 64 KiB
+    // times the sample count, up to four; and the tile is the largest
+    // size that does.
+    const size_t budget = (size_t(64) << 10) * std::min(samples, 4u);
+    EXPECT_LE(size_t(tile) * tile * 9 * samples, budget) << samples;
+    if (tile < 128) {
+      EXPECT_GT(size_t(2 * tile) * (2 * tile) * 9 * samples, budget) << samples;
+    }
     if (last != 0) {
       EXPECT_LE(tile, last);
     }

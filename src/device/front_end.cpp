@@ -28,9 +28,14 @@ uint32_t choose_tile_size(const PassState& pass, uint32_t requested) {
   for (uint32_t i = 0; i < pass.desc.color_count; ++i)
     bytes += pass.color_layout == ColorLayout::kR8 ? 1 : pass.color_layout == ColorLayout::kRGBA32F ? 16 : 4;
   if (pass.depth != nullptr) bytes += pass.depth->has_stencil_plane() ? 5 : 4;
-  bytes *= pass.samples;  // so that a tile of 8 samples fits the budget too
+  bytes *= pass.samples;
+  // A multisampled tile may take up to four times the budget: its samples
+  // are touched together, and tiles of a quarter of the side would cost
+  // more in binning and per-tile work than the cache they save (16-pixel
+  // tiles at 4x made DamagedHelmet's frame 5% slower than 32-pixel ones).
+  const uint32_t budget = kTileCacheBudget * std::min<uint32_t>(pass.samples, 4);
   uint32_t size = 128;
-  while (size > 16 && size * size * bytes > kTileCacheBudget) size /= 2;
+  while (size > 16 && size * size * bytes > budget) size /= 2;
   return size;
 }
 
