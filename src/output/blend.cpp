@@ -1,6 +1,7 @@
 // Scalar blending reference (blend.hpp).
 #include "output/blend.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -100,11 +101,12 @@ uint32_t logic_op_reference(LogicOp op, uint32_t s, uint32_t d) {
 
 float srgb8_to_linear(uint8_t b) { return kSrgbDecode[b]; }
 
+// The count of the first 255 thresholds at or below v, by binary search
+// (they ascend; v is never NaN): 8 steps where a scan took up to 255, and
+// mip generation of sRGB textures spent most of its time scanning.
 uint8_t linear_to_srgb8(float x) {
   const float v = clamp_unit(x);
-  int n = 0;
-  while (n < 255 && v >= kSrgbThreshold[n]) ++n;
-  return uint8_t(n);
+  return uint8_t(std::upper_bound(kSrgbThreshold, kSrgbThreshold + 255, v) - kSrgbThreshold);
 }
 
 float round_to_half(float x) {
