@@ -1,7 +1,8 @@
 // The MSAA resolve's kernels (resolve_simd.hpp), compiled for every target
-// through foreach_target. Halves are widened and narrowed with integer
-// operations that give exactly tessera::half_to_float and float_to_half
-// (math.cpp), specials and subnormals included. A run's last partial vector
+// through foreach_target. Halves are widened (texel_ops.hpp, as the texel
+// reads widen them) and narrowed with integer operations that give exactly
+// tessera::half_to_float and float_to_half (math.cpp), specials and
+// subnormals included. A run's last partial vector
 // goes through the same vector code on a padded copy, so every element
 // takes the same arithmetic whatever the run's length or the target's width.
 #undef HWY_TARGET_INCLUDE
@@ -13,36 +14,20 @@
 #include <hwy/highway.h>
 
 #include "blit/resolve_simd.hpp"
+#include "tessera/detail/texel_ops.hpp"
 #include "tessera/shader_features.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace tessera::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-using DF = hn::ScalableTag<float>;
-using DI = hn::RebindToSigned<DF>;
+using DF = texel::D;  // texel_ops.hpp's lanes, for its half_to_float
+using DI = texel::DI;
 using DU = hn::RebindToUnsigned<DF>;
 using VF = hn::Vec<DF>;
 using VI = hn::Vec<DI>;
 
 constexpr uint32_t kMaxSamples = 8;
-
-// Half bits (in the low 16 bits of each lane) to float, as half_to_float.
-HWY_INLINE VF widen_half(VI h) {
-  const DF d;
-  const DI di;
-  const auto sign = hn::ShiftLeft<16>(hn::And(h, hn::Set(di, 0x8000)));
-  const auto e = hn::And(hn::ShiftRight<10>(h), hn::Set(di, 31));
-  const auto m = hn::And(h, hn::Set(di, 0x3FF));
-  const auto m13 = hn::ShiftLeft<13>(m);
-  const auto inf_nan = hn::Or(hn::Set(di, 0x7F800000), m13);
-  const auto normal = hn::Or(hn::ShiftLeft<23>(hn::Add(e, hn::Set(di, 112))), m13);
-  // Subnormal (and zero): m * 2^-24, exact in float.
-  const auto sub = hn::BitCast(di, hn::Mul(hn::ConvertTo(d, m), hn::Set(d, 5.9604644775390625e-8f)));
-  const auto mag = hn::IfThenElse(hn::Eq(e, hn::Set(di, 31)), inf_nan,
-                                  hn::IfThenElse(hn::Eq(e, hn::Zero(di)), sub, normal));
-  return hn::BitCast(d, hn::Or(mag, sign));
-}
 
 // Float to half bits, rounded to nearest even, as float_to_half: NaN keeps
 // the top of its payload and the quiet bit, 65520 and up become infinity.
@@ -92,7 +77,7 @@ struct Halves {
     const hn::Rebind<uint16_t, DF> d16;
     auto sum = hn::Zero(d);  // in sample order, from +0 as the scalar sum
     for (uint32_t s = 0; s < samples; ++s)
-      sum = hn::Add(sum, widen_half(hn::BitCast(di, hn::PromoteTo(DU(), hn::LoadU(d16, src + s * plane + i)))));
+      sum = hn::Add(sum, texel::half_to_float(hn::BitCast(di, hn::PromoteTo(DU(), hn::LoadU(d16, src + s * plane + i)))));
     const auto mean = hn::Mul(sum, hn::Set(d, 1.0f / float(samples)));
     hn::StoreU(hn::DemoteTo(d16, narrow_half(mean)), d16, dst + i);
   }

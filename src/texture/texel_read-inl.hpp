@@ -31,6 +31,7 @@ using texel::VF;
 using texel::VI;
 using texel::apply_key;
 using texel::coherent_words;
+using texel::half_to_float;
 using texel::unorm_bits;
 static_assert(std::is_same_v<D, sl::Lanes>);
 
@@ -47,21 +48,6 @@ constexpr bool kUnormDepth = F == Format::kD16_UNORM || F == Format::kD24_UNORM_
 template <Format F>
 constexpr bool kKeyable = F == Format::kRGBA8_UNORM || F == Format::kBGRA8_UNORM || F == Format::kRGBA8_SRGB;
 
-// A half (the low 16 bits) widened to float, exactly, with integer
-// operations: every target gives the same bits.
-HWY_INLINE VF half_to_float(VI h) {
-  const D d;
-  const DI di;
-  const VI sign = hn::ShiftLeft<16>(hn::And(h, hn::Set(di, 0x8000)));
-  const VI e = hn::And(hn::ShiftRight<10>(h), hn::Set(di, 31));
-  const VI m = hn::And(h, hn::Set(di, 0x3FF));
-  const VI normal = hn::Or(hn::ShiftLeft<23>(hn::Add(e, hn::Set(di, 112))), hn::ShiftLeft<13>(m));
-  const VI special = hn::Or(hn::Set(di, 0x7F800000), hn::ShiftLeft<13>(m));
-  const VI bits = hn::IfThenElse(hn::Eq(e, hn::Set(di, 31)), special, normal);
-  const VF sub = hn::Mul(hn::ConvertTo(d, m), hn::Set(d, 5.9604644775390625e-8f));  // m * 2^-24
-  const VF mag = hn::IfThenElse(hn::RebindMask(d, hn::Eq(e, hn::Zero(di))), sub, hn::BitCast(d, bits));
-  return hn::Or(mag, hn::BitCast(d, sign));
-}
 float half_to_float_scalar(uint32_t h) {
   const uint32_t sign = (h & 0x8000u) << 16, e = (h >> 10) & 31, m = h & 0x3FF;
   float mag;

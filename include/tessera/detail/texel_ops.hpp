@@ -51,6 +51,23 @@ HWY_INLINE hn::Vec<DIn> to_int_in_range(DIn di, V v) {
   return hn::ConvertTo(di, v);
 }
 
+// A half (the low 16 bits of each lane) widened to float, exactly, with
+// integer operations: every target gives the same bits, those of
+// tessera::half_to_float. Used by the RGBA16F texel reads and the resolve.
+HWY_INLINE VF half_to_float(VI h) {
+  const D d;
+  const DI di;
+  const VI sign = hn::ShiftLeft<16>(hn::And(h, hn::Set(di, 0x8000)));
+  const VI e = hn::And(hn::ShiftRight<10>(h), hn::Set(di, 31));
+  const VI m = hn::And(h, hn::Set(di, 0x3FF));
+  const VI normal = hn::Or(hn::ShiftLeft<23>(hn::Add(e, hn::Set(di, 112))), hn::ShiftLeft<13>(m));
+  const VI special = hn::Or(hn::Set(di, 0x7F800000), hn::ShiftLeft<13>(m));
+  const VI bits = hn::IfThenElse(hn::Eq(e, hn::Set(di, 31)), special, normal);
+  const VF sub = hn::Mul(hn::ConvertTo(d, m), hn::Set(d, 5.9604644775390625e-8f));  // m * 2^-24
+  const VF mag = hn::IfThenElse(hn::RebindMask(d, hn::Eq(e, hn::Zero(di))), sub, hn::BitCast(d, bits));
+  return hn::Or(mag, hn::BitCast(d, sign));
+}
+
 HWY_INLINE VF unorm_bits(VI w, int32_t mask, float scale) {
   const D d;
   const DI di;
