@@ -1,8 +1,8 @@
 // The MSAA resolve's kernels (resolve_simd.hpp), compiled for every target
-// through foreach_target. Halves are widened (texel_ops.hpp, as the texel
-// reads widen them) and narrowed with integer operations that give exactly
-// tessera::half_to_float and float_to_half (math.cpp), specials and
-// subnormals included. A run's last partial vector
+// through foreach_target. Halves are widened and rounded with
+// texel_ops.hpp's operations (those of the texel reads and the RGBA16F
+// colour write), which give exactly tessera::half_to_float and
+// float_to_half (math.cpp), specials and subnormals included. A run's last partial vector
 // goes through the same vector code on a padded copy, so every element
 // takes the same arithmetic whatever the run's length or the target's width.
 #undef HWY_TARGET_INCLUDE
@@ -21,7 +21,7 @@ HWY_BEFORE_NAMESPACE();
 namespace tessera::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-using DF = texel::D;  // texel_ops.hpp's lanes, for its half_to_float
+using DF = texel::D;  // texel_ops.hpp's lanes, for its half conversions
 using DI = texel::DI;
 using DU = hn::RebindToUnsigned<DF>;
 using VF = hn::Vec<DF>;
@@ -29,41 +29,23 @@ using VI = hn::Vec<DI>;
 
 constexpr uint32_t kMaxSamples = 8;
 
-// Float to half bits, rounded to nearest even, as float_to_half: NaN keeps
-// the top of its payload and the quiet bit, 65520 and up become infinity.
+// Float to half bits, as float_to_half: texel_ops.hpp's round_to_half
+// (nearest even; 65520 and up to infinity), then the exact half's bits.
+// NaN keeps the top of its payload and gets the quiet bit.
 HWY_INLINE VI narrow_half(VF x) {
+  const DF d;
   const DI di;
-  const DU du;
-  const auto bits = hn::BitCast(di, x);
-  const auto sign = hn::And(hn::ShiftRight<16>(bits), hn::Set(di, 0x8000));
-  // |x|'s bits: below 2^31, so signed compares order them (a >= k as a > k - 1).
-  const auto a = hn::And(bits, hn::Set(di, 0x7FFFFFFF));
+  const auto r = hn::BitCast(di, texel::round_to_half(x));
+  const auto sign = hn::And(hn::ShiftRight<16>(r), hn::Set(di, 0x8000));
+  const auto a = hn::And(r, hn::Set(di, 0x7FFFFFFF));  // below 2^31: signed compares order it
   const auto payload = hn::And(hn::ShiftRight<13>(a), hn::Set(di, 0x3FF));
-  const auto inf_nan =
-      hn::IfThenElse(hn::Gt(a, hn::Set(di, 0x7F800000)), hn::Or(hn::Set(di, 0x7E00), payload), hn::Set(di, 0x7C00));
-  // Normal: round the mantissa to 10 bits (a carry moves into the
-  // exponent), rebias 127 -> 15.
-  const auto r = hn::Add(hn::Add(a, hn::Set(di, 0xFFF)), hn::And(hn::ShiftRight<13>(a), hn::Set(di, 1)));
-  const auto normal = hn::ShiftRight<13>(hn::Sub(r, hn::Set(di, 0x38000000)));
-  // Subnormal: mant >> (126 - e), rounded to nearest even; zero where the
-  // exponent is 0 or the shift passes 24.
-  const auto e = hn::ShiftRight<23>(a);
-  const auto shift = hn::Sub(hn::Set(di, 126), e);
-  const auto sh = hn::BitCast(du, hn::Min(hn::Max(shift, hn::Set(di, 1)), hn::Set(di, 31)));
-  const auto mant = hn::BitCast(du, hn::Or(hn::And(a, hn::Set(di, 0x7FFFFF)), hn::Set(di, 0x800000)));
-  const auto q = hn::BitCast(di, mant >> sh);
-  const auto one = hn::Set(du, 1);
-  const auto rem = hn::BitCast(di, hn::And(mant, hn::Sub(one << sh, one)));
-  const auto half = hn::BitCast(di, one << hn::Sub(sh, one));
-  const auto up = hn::Or(hn::Gt(rem, half),
-                         hn::And(hn::Eq(rem, half), hn::Eq(hn::And(q, hn::Set(di, 1)), hn::Set(di, 1))));
-  const auto rounded = hn::IfThenElse(up, hn::Add(q, hn::Set(di, 1)), q);
-  const auto flushed = hn::Or(hn::Eq(e, hn::Zero(di)), hn::Gt(shift, hn::Set(di, 24)));
-  const auto sub = hn::IfThenZeroElse(flushed, rounded);
-  const auto mag = hn::IfThenElse(
-      hn::Gt(a, hn::Set(di, 0x7F7FFFFF)), inf_nan,
-      hn::IfThenElse(hn::Gt(a, hn::Set(di, 0x477FEFFF)), hn::Set(di, 0x7C00),
-                     hn::IfThenElse(hn::Gt(a, hn::Set(di, 0x387FFFFF)), normal, sub)));
+  const auto quiet = hn::IfThenElseZero(hn::Gt(a, hn::Set(di, 0x7F800000)), hn::Set(di, 0x200));
+  const auto inf_nan = hn::Or(hn::Set(di, 0x7C00), hn::Or(payload, quiet));
+  const auto normal = hn::ShiftRight<13>(hn::Sub(a, hn::Set(di, 0x38000000)));
+  // Below 2^-14 the rounded value is a whole number of 2^-24 steps.
+  const auto sub = hn::ConvertTo(di, hn::Mul(hn::BitCast(d, a), hn::Set(d, 16777216.0f)));
+  const auto mag = hn::IfThenElse(hn::Gt(a, hn::Set(di, 0x7F7FFFFF)), inf_nan,
+                                  hn::IfThenElse(hn::Lt(a, hn::Set(di, 0x38800000)), sub, normal));
   return hn::Or(mag, sign);
 }
 

@@ -103,29 +103,6 @@ HWY_INLINE V apply_logic_op(LogicOp op, V s, V d) {
   return s;
 }
 
-// A channel rounded to the nearest half float and widened back (types.hpp's
-// RGBA16_FLOAT), with integer operations, so every target gives the same
-// bits as float_to_half (math.hpp): normal halves round the mantissa to 10
-// bits, ties to even (a carry moves into the exponent); magnitudes from
-// 65520 up become infinity; below 2^-14 the step is 2^-24, and adding 0.5
-// (whose float step is 2^-24) rounds to it in IEEE arithmetic; infinities
-// and NaN pass; the sign is kept, so tiny negatives give -0.
-HWY_INLINE hn::Vec<Lanes> round_to_half(hn::Vec<Lanes> x) {
-  const Lanes d;
-  const hn::RebindToSigned<Lanes> di;
-  const auto bits = hn::BitCast(di, x);
-  const auto sign = hn::And(bits, hn::Set(di, int32_t(0x80000000u)));
-  const auto a = hn::And(bits, hn::Set(di, 0x7FFFFFFF));
-  auto normal = hn::Add(a, hn::Add(hn::Set(di, 0xFFF), hn::And(hn::ShiftRight<13>(a), hn::Set(di, 1))));
-  normal = hn::And(normal, hn::Set(di, ~0x1FFF));
-  normal = hn::IfThenElse(hn::Gt(normal, hn::Set(di, 0x477FE000)), hn::Set(di, 0x7F800000), normal);
-  const auto tiny = hn::BitCast(
-      di, hn::Sub(hn::Add(hn::BitCast(d, a), hn::Set(d, 0.5f)), hn::Set(d, 0.5f)));
-  auto r = hn::IfThenElse(hn::Lt(a, hn::Set(di, 0x38800000)), tiny, normal);
-  r = hn::IfThenElse(hn::Gt(a, hn::Set(di, 0x7F7FFFFF)), a, r);
-  return hn::BitCast(d, hn::Or(r, sign));
-}
-
 // Linear [0, 1] (clamped, NaN as 0) to the sRGB byte round(255 *
 // encode(v)): the count of kSrgbThreshold entries <= v (srgb_tables.hpp),
 // which is v's bucket's count plus one if v reaches the next threshold (a
@@ -274,7 +251,7 @@ HWY_NOINLINE void blend_color(void* plane, size_t index, const tessera::HWY_NAME
     for (int c = 0; c < 4; ++c) {
       if (!(bs.write_mask & (1u << c))) continue;
       float* p = fplanes + c * 16;
-      hn::StoreU(hn::IfThenElse(live, half ? round_to_half(r[c]) : r[c], dst[c]), d, p);
+      hn::StoreU(hn::IfThenElse(live, half ? texel::round_to_half(r[c]) : r[c], dst[c]), d, p);
     }
   } else {
     // As store_color: clamp (NaN to 0), scale by 255, add 0.5, truncate.

@@ -68,6 +68,30 @@ HWY_INLINE VF half_to_float(VI h) {
   return hn::Or(mag, hn::BitCast(d, sign));
 }
 
+// A channel rounded to the nearest half float and widened back (types.hpp's
+// RGBA16_FLOAT), with integer operations, so every target gives the same
+// bits as float_to_half (math.hpp): normal halves round the mantissa to 10
+// bits, ties to even (a carry moves into the exponent); magnitudes from
+// 65520 up become infinity; below 2^-14 the step is 2^-24, and adding 0.5
+// (whose float step is 2^-24) rounds to it in IEEE arithmetic; infinities
+// and NaN pass; the sign is kept, so tiny negatives give -0. Used by the
+// RGBA16F colour write (output_merge-inl.hpp) and the resolve.
+HWY_INLINE VF round_to_half(VF x) {
+  const D d;
+  const DI di;
+  const auto bits = hn::BitCast(di, x);
+  const auto sign = hn::And(bits, hn::Set(di, int32_t(0x80000000u)));
+  const auto a = hn::And(bits, hn::Set(di, 0x7FFFFFFF));
+  auto normal = hn::Add(a, hn::Add(hn::Set(di, 0xFFF), hn::And(hn::ShiftRight<13>(a), hn::Set(di, 1))));
+  normal = hn::And(normal, hn::Set(di, ~0x1FFF));
+  normal = hn::IfThenElse(hn::Gt(normal, hn::Set(di, 0x477FE000)), hn::Set(di, 0x7F800000), normal);
+  const auto tiny = hn::BitCast(
+      di, hn::Sub(hn::Add(hn::BitCast(d, a), hn::Set(d, 0.5f)), hn::Set(d, 0.5f)));
+  auto r = hn::IfThenElse(hn::Lt(a, hn::Set(di, 0x38800000)), tiny, normal);
+  r = hn::IfThenElse(hn::Gt(a, hn::Set(di, 0x7F7FFFFF)), a, r);
+  return hn::BitCast(d, hn::Or(r, sign));
+}
+
 HWY_INLINE VF unorm_bits(VI w, int32_t mask, float scale) {
   const D d;
   const DI di;
