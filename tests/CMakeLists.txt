@@ -64,6 +64,8 @@ tessera_test(formats_test "unit;badinput" formats_storage_test.cpp formats_colou
 # every source and target format, bad arguments, threads and SIMD targets.
 tessera_test(tone_map_test unit tone_map_test.cpp)
 target_link_libraries(tone_map_test PRIVATE tessera_post)
+tessera_test(tile_output_test "unit;property" tile_output_test.cpp)
+target_link_libraries(tile_output_test PRIVATE tessera_post)
 # The glTF metallic-roughness BRDF and Blinn-Phong (brdf.hpp) against
 # double-precision references, white-furnace integrals and edge inputs.
 tessera_test(brdf_test unit brdf_test.cpp)

@@ -480,6 +480,41 @@ TEST(SceneMaterials, BlendDrawsFarToNearWhateverTheFileOrder) {
   EXPECT_EQ(pixel(*kept, 64, 64)[3], 255);  // MASK writes opaque alpha
 }
 
+// The frame goes from the tiles straight into the image through the
+// output transform (ColorAttachment::output); keep_linear stores the HDR
+// frame, resolves it and tone-maps it in a pass of its own. Both give the
+// same bytes, with every sample count, shading rung and the sky behind.
+TEST(SceneOutput, TheImageIsTheSameWithTheHdrFrameKept) {
+  for (const char* file : {"Duck/glTF-Binary/Duck.glb", "BoxTextured/glTF-Binary/BoxTextured.glb"}) {
+    auto model = load_scene(kAssets + file);
+    ASSERT_TRUE(model) << model.error().message;
+    auto device = Device::create({.threads = 2});
+    ASSERT_TRUE(device);
+    for (uint32_t samples : {1u, 2u, 4u, 8u})
+      for (Shading shading : {Shading::kUnlit, Shading::kPbr, Shading::kPhong}) {
+        RenderOptions o{.width = 97, .height = 75, .samples = samples, .shading = shading};
+        o.background = samples == 2 ? std::array<float, 4>{0.2f, 0.3f, 0.9f, 0.5f} : std::array<float, 4>{0.5f, 0.5f, 0.5f, 1};
+        o.environment_background = samples == 8;
+        o.exposure = samples == 4 ? 1.7f : 1.0f;
+        Image images[2];
+        for (int kept = 0; kept < 2; ++kept) {
+          o.keep_linear = kept == 1;
+          auto r = SceneRenderer::create(*device, *model, o);
+          ASSERT_TRUE(r) << r.error().message;
+          ASSERT_TRUE(r->render({.yaw = 30.0f, .pitch = 20.0f}));
+          images[kept] = r->image().value();
+          const auto linear = r->linear();
+          EXPECT_EQ(linear.ok(), o.keep_linear);
+          if (!linear.ok()) {
+            EXPECT_EQ(linear.error().code, ErrorCode::kInvalidState);
+          }
+        }
+        EXPECT_GT(covered(images[0]), size_t(97 * 75 / 50)) << file;
+        EXPECT_TRUE(images[0].pixels == images[1].pixels) << file << ", " << samples << " samples, " << to_string(shading);
+      }
+  }
+}
+
 // What `tessera view` changes while it runs: configure() takes new
 // options, remaking only their parts, and a frame afterwards is the same,
 // byte for byte, as from a renderer made with those options.

@@ -200,6 +200,7 @@ TEST(ShadingShadows, SpotLightShadowsItsCone) {
   auto device = Device::create({.threads = 2});
   ASSERT_TRUE(device.ok());
   RenderOptions options = lit_only(256, 256, Shading::kPhong);
+  options.keep_linear = true;
   auto r = SceneRenderer::create(*device, m, options);
   ASSERT_TRUE(r.ok()) << r.error().message;
   ASSERT_TRUE(r->render({.animation = -1, .pitch = 89.0f}).ok());

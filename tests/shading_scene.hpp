@@ -226,7 +226,9 @@ inline Result<std::vector<Frame>> render_frames(const Model& m, const RenderOpti
                                                 const std::vector<FrameOptions>& frames, uint32_t threads = 2) {
   auto device = Device::create({.threads = threads});
   if (!device) return device.error();
-  auto r = SceneRenderer::create(*device, m, options);
+  RenderOptions kept = options;
+  kept.keep_linear = true;  // for linear()
+  auto r = SceneRenderer::create(*device, m, kept);
   if (!r) return r.error();
   std::vector<Frame> out;
   for (const FrameOptions& f : frames) {

@@ -15,39 +15,10 @@
 
 namespace tessera::post {
 
-// The curve from scene-referred linear colour (any value >= 0) to
-// display-referred linear colour in [0, 1]; the target's format (or the
-// pass, on RGBA8_UNORM) then encodes it to sRGB.
-enum class ToneMap : uint8_t {
-  // Stephen Hill's fit of the ACES reference rendering and sRGB output
-  // transforms (RRT + ODT): the colour in an ACES-like working space, a
-  // rational curve per channel there, back to linear sRGB primaries, clamped
-  // to [0, 1]. A filmic toe and shoulder, and very bright colours desaturate
-  // towards white.
-  kAces,
-  kReinhard,  // x / (1 + x) per channel: no toe, a long shoulder that rounds to 1 only past 2^24
-  kNone,      // clamp to [0, 1]
-};
-
-struct ToneMapDesc {
-  // A linear multiplier applied before the curve (callers turn EV stops into
-  // 2^EV); must be finite and > 0.
-  float exposure = 1.0f;
-  ToneMap curve = ToneMap::kAces;
-  // Compositing over a background colour in display space, as a browser
-  // lays a canvas over its page: when set, the source holds colour
-  // premultiplied by its alpha (a frame cleared to transparent, then
-  // resolved), each pixel's colour is divided by its alpha before the
-  // exposure and the curve, and the result is laid over `background`, the
-  // colour the output shows where the source is empty (display-referred
-  // linear RGBA, straight alpha, each in [0, 1]):
-  //   a' = bg.a + a (1 - bg.a),  rgb' = (curve(rgb / a) a + bg.rgb bg.a (1 - a)) / a'
-  // (rgb' = 0 where a' = 0; with an opaque background a' = 1 exactly and an
-  // empty pixel is bg.rgb exactly). Without it, the colour is taken as it
-  // is and alpha copied.
-  bool composite = false;
-  std::array<float, 4> background{0, 0, 0, 0};
-};
+// The curves and the description live with the device's types, which a
+// colour attachment's output shares (types.hpp).
+using tessera::ToneMap;
+using tessera::ToneMapDesc;
 
 // The output transform pass. Created once per device (it holds the pipeline
 // and the full-screen triangle's buffer), then applied any number of times.

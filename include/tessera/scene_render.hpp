@@ -83,11 +83,15 @@ struct RenderOptions {
   // scene's bounds.
   bool shadows = true;
   uint32_t shadow_map_size = 2048;  // 16..8192
-  // The output transform: the scene renders into linear RGBA16F (and
-  // resolves there), then exposure (a linear factor), the curve and sRGB
-  // encoding make the image.
+  // The output transform: the scene renders into linear RGBA16F, then
+  // exposure (a linear factor), the curve and sRGB encoding make the image.
+  // Each tile is resolved, tone mapped and encoded as the pass stores it,
+  // so the HDR frame stays in the tiles; keep_linear also stores it (and
+  // resolves it) for linear(), with a separate tone-map pass over it: the
+  // same image, slower.
   float exposure = 1.0f;
   post::ToneMap tone_map = post::ToneMap::kAces;
+  bool keep_linear = false;
   // Every triangle's edges drawn over the shaded scene, one pixel wide in
   // wireframe_color (linear RGB, through the output transform like the
   // scene), hidden where a surface is in front of them and on culled back
@@ -176,7 +180,7 @@ class SceneRenderer {
   // The frame before the output transform: linear RGBA floats, rows top
   // to bottom (resolved when multisampled), as the RGBA16F target holds it:
   // colour premultiplied by coverage, (0, 0, 0, 0) where the scene leaves
-  // the background colour.
+  // the background colour. Only with RenderOptions::keep_linear.
   Result<std::vector<float>> linear() const;
   const CameraState& camera() const;
   uint64_t triangles() const;  // drawn by the last frame (triangle primitives)

@@ -493,6 +493,42 @@ struct PipelineDesc {
   bool alpha_to_coverage = false;
 };
 
+// The output transform: the curve from scene-referred linear colour (any
+// value >= 0) to display-referred linear colour in [0, 1]; the target's
+// format (or the pass, on RGBA8_UNORM) then encodes it to sRGB.
+enum class ToneMap : uint8_t {
+  // Stephen Hill's fit of the ACES reference rendering and sRGB output
+  // transforms (RRT + ODT): the colour in an ACES-like working space, a
+  // rational curve per channel there, back to linear sRGB primaries, clamped
+  // to [0, 1]. A filmic toe and shoulder, and very bright colours desaturate
+  // towards white.
+  kAces,
+  kReinhard,  // x / (1 + x) per channel: no toe, a long shoulder that rounds to 1 only past 2^24
+  kNone,      // clamp to [0, 1]
+};
+
+// The output transform of an HDR frame (post::ToneMapper, and a colour
+// attachment's output).
+struct ToneMapDesc {
+  // A linear multiplier applied before the curve (callers turn EV stops into
+  // 2^EV); must be finite and > 0.
+  float exposure = 1.0f;
+  ToneMap curve = ToneMap::kAces;
+  // Compositing over a background colour in display space, as a browser
+  // lays a canvas over its page: when set, the source holds colour
+  // premultiplied by its alpha (a frame cleared to transparent, then
+  // resolved), each pixel's colour is divided by its alpha before the
+  // exposure and the curve, and the result is laid over `background`, the
+  // colour the output shows where the source is empty (display-referred
+  // linear RGBA, straight alpha, each in [0, 1]):
+  //   a' = bg.a + a (1 - bg.a),  rgb' = (curve(rgb / a) a + bg.rgb bg.a (1 - a)) / a'
+  // (rgb' = 0 where a' = 0; with an opaque background a' = 1 exactly and an
+  // empty pixel is bg.rgb exactly). Without it, the colour is taken as it
+  // is and alpha copied.
+  bool composite = false;
+  std::array<float, 4> background{0, 0, 0, 0};
+};
+
 // An attachment renders into one level of one layer (a cube face) of its
 // texture.
 //
@@ -502,6 +538,18 @@ struct PipelineDesc {
 // (the old values, the pass's, or a mix; the same for any thread count).
 // For a depth buffer only the pass itself reads, that saves writing the
 // whole buffer to memory once per pass.
+//
+// A colour attachment may also name an output: a single-sample RGBA8_SRGB
+// or RGBA8_UNORM texture the size of the attachment (not an attachment
+// itself, not sampled by the pass). The attachment must then be
+// RGBA16_FLOAT or RGBA32_FLOAT. As each tile is stored for the last time,
+// its samples are averaged and taken through the output transform (the
+// exposure, the curve and the compositing of `output_transform`), and the
+// sRGB bytes are written to the output: a tiling GPU's resolve and tone map
+// on store, so the HDR frame need not go through memory (with store =
+// false it does not). The bytes are exactly those of storing the
+// attachment, Device::resolve when it is multisampled, then
+// post::ToneMapper::apply with the same description.
 struct ColorAttachment {
   Texture texture;
   uint32_t level = 0;
@@ -509,6 +557,8 @@ struct ColorAttachment {
   bool clear = true;
   std::array<float, 4> clear_color{0, 0, 0, 1};
   bool store = true;
+  Texture output{};
+  ToneMapDesc output_transform{};
 };
 
 struct DepthAttachment {

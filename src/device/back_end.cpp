@@ -1,7 +1,9 @@
 // The back end of a pass: one job per screen tile. The worker that takes a
 // tile clears or loads its buffers, replays the tile's bins batch by batch
 // in submission order (rasterize, then the draw's fragment kernel on the
-// covered blocks), and stores the tile back. No locks: a tile has one owner.
+// covered blocks), and stores the tile back: the last chunk also writes the
+// colour attachments' outputs (resolved, tone mapped, encoded) from the
+// tile. No locks: a tile has one owner.
 #include <algorithm>
 
 #include "device/device_impl.hpp"
@@ -46,10 +48,17 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
     for (uint32_t i = 0; i < p.desc.color_count; ++i) clears = clears || p.desc.color[i].clear;
     clears = clears || (p.depth != nullptr && p.desc.depth.clear);
   }
-  if (!has_work && !clears) return;
+  // A last chunk writes every tile's outputs, from what earlier chunks
+  // stored when this one brings nothing.
+  if (!has_work && !clears && !(last_chunk && p.any_output)) return;
 
   TileStore& ts = tile_stores_[worker];
   ts.begin_tile(x0, y0);
+  if (!has_work && clear_all && first_chunk && last_chunk && p.outputs_only) {
+    // Only the clear colours: what the outputs hold is known already.
+    for (uint32_t i = 0; i < p.desc.color_count; ++i) ts.fill_output(p.output_plane[i], p.output_clear[i], true);
+    return;
+  }
   const auto rx0 = uint32_t(cx0 - x0), ry0 = uint32_t(cy0 - y0), rx1 = uint32_t(cx1 - x0), ry1 = uint32_t(cy1 - y0);
   for (uint32_t s = 0; s < p.samples; ++s) {
     ts.select_sample(s);
@@ -122,6 +131,9 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
   // The last chunk's stores bypass the caches: nothing reads the tile again
   // this pass, while an earlier chunk's tile is loaded again by the next
   // (so it is stored even for a transient attachment, store == false).
+  if (last_chunk && p.any_output)
+    for (uint32_t i = 0; i < p.desc.color_count; ++i)
+      if (p.output[i] != nullptr) ts.store_output(i, p.output_plane[i], p.output_uniforms[i], true);
   for (uint32_t s = 0; s < p.samples; ++s) {
     ts.select_sample(s);
     for (uint32_t i = 0; i < p.desc.color_count; ++i)

@@ -52,7 +52,8 @@ detail::DeviceImpl::DeviceImpl(const DeviceDesc& d, uint32_t threads, int64_t t)
       setup_group_(setup_group_for(t)),
       rasterize_tile_(rasterize_tile_for(t)),
       outcodes_(outcodes_for(t)),
-      tile_simd_(tile_simd_for(t)) {
+      tile_simd_(tile_simd_for(t)),
+      tone_map_tile_(tone_map_tile_for(t)) {
   tile_stores_.resize(threads);
   block_scratch_.resize(threads);
   sample_scratch_.resize(threads);
@@ -299,6 +300,55 @@ Status Device::destroy(Pipeline pipeline) {
   return {};
 }
 
+namespace {
+
+// The colour attachments' outputs (types.hpp's ColorAttachment) of a pass
+// whose attachments are checked, into pass.
+Status check_outputs(detail::DeviceImpl& impl, detail::PassState* pass) {
+  const PassDesc& desc = pass->desc;
+  bool outputs_only = desc.color_count > 0;
+  for (uint32_t i = 0; i < desc.color_count; ++i) {
+    const ColorAttachment& a = desc.color[i];
+    if (!a.output.valid()) {
+      outputs_only = false;
+      continue;
+    }
+    const std::string what = "colour attachment " + std::to_string(i) + "'s output";
+    auto* t = impl.textures.get(a.output);
+    if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, what + " is not a live texture");
+    const Format src = pass->color[i]->desc.format;
+    if (src != Format::kRGBA16_FLOAT && src != Format::kRGBA32_FLOAT)
+      return invalid(ErrorCode::kUnsupported, what + ": the attachment is " + to_string(src) +
+                                                  "; an output takes an RGBA16_FLOAT or RGBA32_FLOAT attachment");
+    if (t->desc.format != Format::kRGBA8_SRGB && t->desc.format != Format::kRGBA8_UNORM)
+      return invalid(ErrorCode::kUnsupported,
+                     what + " is " + to_string(t->desc.format) + "; it must be RGBA8_SRGB or RGBA8_UNORM");
+    if (t->desc.samples != 1) return invalid(ErrorCode::kInvalidArgument, what + " is multisampled");
+    if (t->desc.type != TextureType::k2D)
+      return invalid(ErrorCode::kUnsupported, what + " is a cube; it must be 2D");
+    if (t->desc.width != pass->width || t->desc.height != pass->height)
+      return invalid(ErrorCode::kInvalidSize, what + " is " + std::to_string(t->desc.width) + "x" +
+                                                  std::to_string(t->desc.height) + ", the attachments " +
+                                                  std::to_string(pass->width) + "x" + std::to_string(pass->height));
+    // 8-bit, so not an attachment of this pass, whose colour ones are float.
+    for (uint32_t j = 0; j < i; ++j)
+      if (pass->output[j] == t)
+        return invalid(ErrorCode::kInvalidArgument, what + " is colour attachment " + std::to_string(j) + "'s too");
+    if (const std::string why = detail::tone_map_problem(a.output_transform); !why.empty())
+      return invalid(ErrorCode::kInvalidArgument, what + ": " + why);
+    pass->output[i] = t;
+    pass->output_plane[i] = t->target_plane();
+    pass->output_uniforms[i] = detail::tone_map_uniforms(a.output_transform, false);
+    pass->any_output = true;
+    outputs_only = outputs_only && a.clear && !a.store;
+  }
+  if (pass->depth != nullptr) outputs_only = outputs_only && desc.depth.clear && !desc.depth.store;
+  pass->outputs_only = outputs_only;
+  return {};
+}
+
+}  // namespace
+
 Status Device::begin_pass(const PassDesc& desc) {
   if (impl_->pass) return invalid(ErrorCode::kInvalidState, "begin_pass: a pass is already open");
   if (desc.color_count > kMaxColorTargets)
@@ -375,6 +425,7 @@ Status Device::begin_pass(const PassDesc& desc) {
   }
   if (w == 0) return invalid(ErrorCode::kInvalidArgument, "a pass needs at least one attachment");
   pass.width = w, pass.height = h;
+  if (Status s = check_outputs(*impl_, &pass); !s) return s;
 
   Viewport vp = desc.viewport;
   if (vp.width == 0 && vp.height == 0) vp.width = float(w), vp.height = float(h);

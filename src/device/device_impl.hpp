@@ -139,6 +139,18 @@ struct PassState {
   TextureResource* depth = nullptr;
   // The level and layer of each attachment the pass renders into.
   TargetPlane color_plane[kMaxColorTargets] = {};
+  // Colour attachments' outputs (types.hpp): the texture, its plane, the
+  // transform's uniforms, and the output of a tile that holds only the
+  // attachment's clear colour.
+  TextureResource* output[kMaxColorTargets] = {};
+  TargetPlane output_plane[kMaxColorTargets] = {};
+  ToneMapUniforms output_uniforms[kMaxColorTargets] = {};
+  uint32_t output_clear[kMaxColorTargets] = {};
+  bool any_output = false;
+  // Every colour attachment has an output and is cleared and not stored,
+  // and any depth attachment is cleared and not stored: a tile no draw
+  // touches is its outputs' clear values alone.
+  bool outputs_only = false;
   TargetPlane depth_plane{}, stencil_plane{};
   ViewportTransform viewport;
   ClipPlanes clip_base;  // without user planes
@@ -186,6 +198,7 @@ class DeviceImpl {
 
  private:
   Status shade_vertices(PassState& pass);
+  void prepare_outputs(PassState& pass);
   void run_front_end(PassState& pass, const TileGrid& grid, const std::vector<BatchRange>& batches,
                      size_t first, size_t count);
   void process_batch(PassState& pass, const TileGrid& grid, const BatchRange& range, BinBatch& out,
@@ -200,6 +213,7 @@ class DeviceImpl {
   RasterizeTileFn rasterize_tile_ = nullptr;  // and its rasterizer
   OutcodesFn outcodes_ = nullptr;             // and its clip outcodes
   TileSimd tile_simd_;  // and its tile stores and clears
+  ToneMapTileFn tone_map_tile_ = nullptr;  // and its colour attachments' outputs
   std::vector<VertexBatch> vertex_batches_;
   std::vector<BatchRange> batch_ranges_;
   std::vector<float> vertex_outputs_;

@@ -123,6 +123,10 @@ Status bind_draw_resources(DeviceImpl& impl, PassState& pass, const DrawDesc& de
                                                           " of the open pass; sample it in a later pass");
       if (pass.depth == t)
         return invalid(ErrorCode::kInvalidArgument, which + " is the depth attachment of the open pass");
+      for (uint32_t a = 0; a < pass.desc.color_count; ++a)
+        if (pass.output[a] == t)
+          return invalid(ErrorCode::kInvalidArgument, which + " is colour attachment " + std::to_string(a) +
+                                                          "'s output in the open pass; sample it in a later pass");
       if (t->plane.size() > kMaxSampledBytes)
         return invalid(ErrorCode::kUnsupported, which + " holds " + std::to_string(t->plane.size() >> 20) +
                                                     " MiB; sampled textures are limited to 2 GiB");

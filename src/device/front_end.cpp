@@ -9,6 +9,7 @@
 #include <cstring>
 
 #include "device/device_impl.hpp"
+#include "output/blend.hpp"
 
 namespace tessera::detail {
 
@@ -41,6 +42,25 @@ uint32_t choose_tile_size(const PassState& pass, uint32_t requested) {
 
 }  // namespace
 
+// What an output holds where its tile holds only the attachment's clear
+// colour: the kernel's result on one block of it, as the tile holds it
+// (RGBA16F rounds the colour to halves), in every sample plane.
+void DeviceImpl::prepare_outputs(PassState& p) {
+  for (uint32_t i = 0; i < p.desc.color_count; ++i) {
+    if (p.output[i] == nullptr || !p.desc.color[i].clear) continue;
+    const bool half = p.color[i]->desc.format == Format::kRGBA16_FLOAT;
+    alignas(64) float block[kMaxSamples * 64];
+    for (uint32_t s = 0; s < p.samples; ++s)
+      for (int c = 0; c < 4; ++c) {
+        const float v = p.desc.color[i].clear_color[size_t(c)];
+        std::fill_n(block + s * 64 + c * 16, 16, half ? round_to_half(v) : v);
+      }
+    alignas(64) uint32_t out[kBlockPixels];
+    tone_map_tile_(block, 64, p.samples, 1, half, p.output_uniforms[i], out);
+    p.output_clear[i] = out[0];
+  }
+}
+
 Status DeviceImpl::execute_pass() {
   PassState& p = *pass;
   const auto t_start = std::chrono::steady_clock::now();
@@ -64,7 +84,9 @@ Status DeviceImpl::execute_pass() {
   layout.samples = p.samples;
   layout.store_blocks32 = tile_simd_.store_blocks32;
   layout.fill32 = tile_simd_.fill32;
+  if (p.any_output) layout.tone_map_tile = tone_map_tile_;
   for (auto& ts : tile_stores_) ts.prepare(layout);
+  prepare_outputs(p);
   const size_t tile_blocks = size_t(tile_size / kBlockSize) * (tile_size / kBlockSize);
   for (auto& b : block_scratch_) b.resize(tile_blocks);
   if (p.samples > 1) {

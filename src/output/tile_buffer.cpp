@@ -229,6 +229,7 @@ void TileStore::prepare(const TileLayout& layout) {
                                                            : has_stencil(layout.depth_format));
   depth_max_ = layout.depth_format == Format::kD16_UNORM ? 65535u : 16777215u;
   if (stencil_on_ && stencil_.size() < pixels) stencil_.resize(pixels);
+  if (layout.tone_map_tile != nullptr && output_.size() < plane_pixels) output_.resize(plane_pixels);
   buffers_ = TileBuffers{};
   buffers_.blocks_x = buffers_.blocks_y = layout.tile_size / kBlockSize;
   buffers_.samples = layout.samples;
@@ -391,6 +392,22 @@ void TileStore::store_color(uint32_t target, const TargetPlane& plane, bool stre
     copy_tile<uint8_t, true>(reinterpret_cast<uint8_t*>(color_plane(target)),
                              plane, buffers_.x0, buffers_.y0, layout_.tile_size);
   }
+}
+
+void TileStore::store_output(uint32_t target, const TargetPlane& out, const ToneMapUniforms& u, bool stream) const {
+  assert(layout_.color_bytes == 16 && layout_.tone_map_tile != nullptr);
+  const size_t plane_pixels = size_t(layout_.tile_size) * layout_.tile_size;
+  layout_.tone_map_tile(reinterpret_cast<const float*>(color_[target].data()), plane_pixels * 4, layout_.samples,
+                        plane_pixels / kBlockPixels, layout_.color_format[target] == Format::kRGBA16_FLOAT, u,
+                        output_.data());
+  copy_tile<uint32_t, true>(output_.data(), out, buffers_.x0, buffers_.y0, layout_.tile_size, layout_.store_blocks32,
+                            stream);
+}
+
+void TileStore::fill_output(const TargetPlane& out, uint32_t value, bool stream) const {
+  fill32(output_.data(), value, size_t(layout_.tile_size) * layout_.tile_size);
+  copy_tile<uint32_t, true>(output_.data(), out, buffers_.x0, buffers_.y0, layout_.tile_size, layout_.store_blocks32,
+                            stream);
 }
 
 void TileStore::load_depth(const TargetPlane& depth, const TargetPlane* stencil) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/cache_aligned.hpp"
+#include "output/tile_output_simd.hpp"
 #include "output/tile_store_simd.hpp"
 #include "tessera/detail/contract.hpp"
 
@@ -38,6 +39,8 @@ struct TileLayout {
   StoreBlocks32Fn store_blocks32 = nullptr;
   // The clears of 32-bit planes go through this (SIMD) when set.
   Fill32Fn fill32 = nullptr;
+  // The outputs of float colour targets (store_output); needed for them.
+  ToneMapTileFn tone_map_tile = nullptr;
 };
 
 class alignas(kCacheLine) TileStore {
@@ -62,6 +65,13 @@ class alignas(kCacheLine) TileStore {
   // `stream`: the tile is final for the pass, so the store may bypass the
   // caches (tile_store_simd.hpp).
   void store_color(uint32_t target, const TargetPlane& plane, bool stream = false) const;
+  // A colour attachment's output (types.hpp): every sample of float target
+  // `target` resolved, tone mapped by `u` and encoded to sRGB bytes
+  // (layout_.tone_map_tile), into the RGBA8 plane `out`.
+  void store_output(uint32_t target, const TargetPlane& out, const ToneMapUniforms& u, bool stream) const;
+  // The tile's part of the RGBA8 plane `out` set to `value`: the output of
+  // a tile that holds only the clear colour.
+  void fill_output(const TargetPlane& out, uint32_t value, bool stream) const;
   void load_depth(const TargetPlane& depth, const TargetPlane* stencil);
   void store_depth(const TargetPlane& depth, const TargetPlane* stencil, bool stream = false) const;
 
@@ -85,6 +95,9 @@ class alignas(kCacheLine) TileStore {
   CacheAlignedVector<uint32_t> depth_;
   CacheAlignedVector<uint8_t> stencil_;
   CacheAlignedVector<float> hiz_max_, hiz_min_;
+  // The RGBA8 pixels store_output and fill_output write out, in the block
+  // layout (mutable: the stores are const, this is their scratch).
+  mutable CacheAlignedVector<uint32_t> output_;
   TileBuffers buffers_;
 };
 

@@ -116,15 +116,8 @@ Status ToneMapper::apply(Texture src, Texture dst, const ToneMapDesc& desc) {
     return make_error(code, std::string(kWhat) + ": " + why);
   };
   if (device_ == nullptr) return fail(ErrorCode::kInvalidState, "the tone mapper was moved from");
-  if (!(std::isfinite(desc.exposure) && desc.exposure > 0.0f))
-    return fail(ErrorCode::kInvalidArgument,
-                "exposure must be finite and above 0, not " + std::to_string(desc.exposure));
-  if (uint8_t(desc.curve) > uint8_t(ToneMap::kNone))
-    return fail(ErrorCode::kInvalidArgument, "the curve holds an unknown value " + std::to_string(int(desc.curve)));
-  for (float v : desc.background)
-    if (desc.composite && !(v >= 0.0f && v <= 1.0f))
-      return fail(ErrorCode::kInvalidArgument,
-                  "the background's channels must be within 0..1 (display-referred), not " + std::to_string(v));
+  if (const std::string why = tessera::detail::tone_map_problem(desc); !why.empty())
+    return fail(ErrorCode::kInvalidArgument, why);
   const Result<TextureDesc> src_desc = describe(*device_, src, kWhat, "source");
   if (!src_desc) return src_desc.error();
   const Result<TextureDesc> dst_desc = describe(*device_, dst, kWhat, "destination");
@@ -151,12 +144,7 @@ Status ToneMapper::apply(Texture src, Texture dst, const ToneMapDesc& desc) {
   PassDesc pass{};
   pass.color[0] = {.texture = dst, .clear = true, .clear_color = {0, 0, 0, 0}};
   if (Status st = device_->begin_pass(pass); !st) return fail(st.error().code, st.error().message);
-  const detail::ToneMapUniforms u{.exposure = desc.exposure,
-                                  .curve = uint32_t(desc.curve),
-                                  .encode_srgb = d->format == Format::kRGBA8_UNORM ? 1u : 0u,
-                                  .composite = desc.composite ? 1u : 0u,
-                                  .background = {desc.background[0], desc.background[1], desc.background[2],
-                                                 desc.background[3]}};
+  const detail::ToneMapUniforms u = tessera::detail::tone_map_uniforms(desc, d->format == Format::kRGBA8_UNORM);
   DrawDesc draw{};
   draw.vertex_buffers[0] = {.buffer = triangle_};
   draw.count = 3;

@@ -185,7 +185,8 @@ Status SceneRenderer::configure(const RenderOptions& options) {
   auto scene = scene_index(*st.model, options);
   if (!scene) return scene.error();
   const RenderOptions& old = st.options;
-  const bool targets = options.width != old.width || options.height != old.height || options.samples != old.samples;
+  const bool targets = options.width != old.width || options.height != old.height ||
+                       options.samples != old.samples || options.keep_linear != old.keep_linear;
   const auto filter_key = [](const RenderOptions& o) {
     return std::make_tuple(o.override_filter, o.filter.mag_filter, o.filter.min_filter, o.filter.mipmap_mode,
                            o.filter.max_anisotropy);
@@ -409,12 +410,30 @@ Status SceneRenderer::State::bind_maps(const Material& mat, const Primitive& pri
   return {};
 }
 
+// The output transform of the options: exposure and the curve, composited
+// over the background colour; unlit shading shows the base colours as they
+// are.
+ToneMapDesc SceneRenderer::State::tone_map_desc() const {
+  const bool unlit = options.shading == Shading::kUnlit;
+  return {.exposure = unlit ? 1.0f : options.exposure,
+          .curve = unlit ? post::ToneMap::kNone : options.tone_map,
+          .composite = true,
+          .background = options.background};
+}
+
 // One pass into the HDR target: the background, the draws, the overlay.
+// Without keep_linear the target's tiles go straight into the image
+// through the output transform, and the target itself is never stored.
 Status SceneRenderer::State::render_main_pass(Frame* f) {
   PassDesc pass{};
-  // Cleared to transparent: output_transform lays the background colour
-  // under the tone-mapped scene.
+  // Cleared to transparent: the output transform lays the background
+  // colour under the tone-mapped scene.
   pass.color[0] = ColorAttachment{.texture = color, .clear = true, .clear_color = {0, 0, 0, 0}};
+  if (!options.keep_linear) {
+    pass.color[0].store = false;
+    pass.color[0].output = final_image;
+    pass.color[0].output_transform = tone_map_desc();
+  }
   pass.depth = DepthAttachment{.texture = depth, .clear = true, .clear_depth = 1.0f, .store = false};
   if (Status s = device->begin_pass(pass); !s) return s;
   triangles = 0;
@@ -492,18 +511,13 @@ Status SceneRenderer::State::draw_wireframe(const Frame& f) {
   return {};
 }
 
-// The HDR target (resolved when multisampled) through exposure and the
-// tone curve, over the background colour, into the image; unlit shading
-// shows the base colours as they are.
+// With keep_linear: the HDR target, resolved when multisampled, through
+// the output transform into the image (without it the pass did that).
 Status SceneRenderer::State::output_transform() {
+  if (!options.keep_linear) return {};
   if (options.samples > 1)
     if (Status s = device->resolve(color, resolved); !s) return s;
-  const bool unlit = options.shading == Shading::kUnlit;
-  return tone_mapper->apply(options.samples > 1 ? resolved : color, final_image,
-                            {.exposure = unlit ? 1.0f : options.exposure,
-                             .curve = unlit ? post::ToneMap::kNone : options.tone_map,
-                             .composite = true,
-                             .background = options.background});
+  return tone_mapper->apply(options.samples > 1 ? resolved : color, final_image, tone_map_desc());
 }
 
 Result<Image> SceneRenderer::image() const { return state_->device->read_image(state_->final_image); }
@@ -530,6 +544,9 @@ Result<CameraState> SceneRenderer::frame_camera(const FrameOptions& frame) {
 
 Result<std::vector<float>> SceneRenderer::linear() const {
   const State& st = *state_;
+  if (!st.options.keep_linear)
+    return error(ErrorCode::kInvalidState,
+                 "linear: the frame stays in the tiles; set RenderOptions::keep_linear to keep it");
   const size_t n = size_t(st.options.width) * st.options.height * 4;
   std::vector<std::byte> halves(n * 2);
   if (Status s = st.device->read_texture(st.options.samples > 1 ? st.resolved : st.color, halves); !s)

@@ -207,6 +207,7 @@ struct SceneRenderer::State {
   Status draw_background(const detail::Frame& f);
   Status draw_scene(detail::Frame* f);
   Status draw_wireframe(const detail::Frame& f);
+  ToneMapDesc tone_map_desc() const;
   Status output_transform();
 };
 

@@ -49,7 +49,7 @@ Status SceneRenderer::State::make_targets(const RenderOptions& o) {
   };
   Status s = make(Format::kRGBA16_FLOAT, o.samples, &color);
   if (s) s = make(Format::kD32_FLOAT, o.samples, &depth);
-  if (s && o.samples > 1) s = make(Format::kRGBA16_FLOAT, 1, &resolved);
+  if (s && o.samples > 1 && o.keep_linear) s = make(Format::kRGBA16_FLOAT, 1, &resolved);
   if (s) s = make(Format::kRGBA8_SRGB, 1, &final_image);
   return s;
 }
