@@ -27,6 +27,7 @@ struct BenchRequest {
   uint32_t frames = 10;
   double min_seconds = 1.0;
   std::string png_dir;
+  std::string models_dir = bench::default_models_dir();
   bool csv = false, json = false, list = false;
 };
 
@@ -84,7 +85,7 @@ const bench::BenchSceneInfo* find_scene(const std::string& name) {
 // --json, which prints every scene's timing at the end).
 Timing time_scene(Device& device, const bench::BenchSceneInfo& info, const BenchRequest& request) {
   const std::string n = info.name;
-  auto scene = bench::make_bench_scene(n);
+  auto scene = bench::make_bench_scene(n, request.models_dir);
   if (Status s = scene->prepare(device); !s) fail(n + ": " + s.error().message);
   for (int w = 0; w < 2; ++w)
     if (Status s = scene->frame(device); !s) fail(n + ": " + s.error().message);
@@ -121,7 +122,7 @@ Timing time_scene(Device& device, const bench::BenchSceneInfo& info, const Bench
   }
   std::fflush(stdout);
   if (!request.png_dir.empty()) {
-    auto image = device.read_image(scene->color());
+    auto image = scene->image(device);
     if (!image) fail(n + ": " + image.error().message);
     const std::string path = request.png_dir + "/" + n + ".png";
     if (Status s = save_png(*image, path); !s) fail(s.error().message);
@@ -189,7 +190,9 @@ Command add_bench_command(CLI::App& app) {
       "Renders the reference scenes (defined exactly so other renderers can draw the\n"
       "same frames): 2 warm-up frames, then at least --frames frames and --min-seconds\n"
       "seconds; prints the median time per frame and the rate: Mpixels/s for fill\n"
-      "scenes, Mtriangles/s for many_tris, frames/s for the others.");
+      "scenes, Mtriangles/s for many_tris, frames/s for the others. The scene_*\n"
+      "scenes render glTF models and the built-in scene as `tessera render` does,\n"
+      "at 1 and 4 samples (loading is not timed).");
   add_checked<std::vector<std::string>>(
       *cmd, "--scene", "NAME[,NAME...]", "the scenes to time (default: every available one)", "scene names",
       parse_scene_list, [request](const std::vector<std::string>& v) { request->names = v; })
@@ -211,6 +214,10 @@ Command add_bench_command(CLI::App& app) {
   add_checked<std::string>(
       *cmd, "--png-dir", "DIR", "write each scene's last frame to DIR/<scene>.png", "a directory",
       [](const std::string& v, std::string* out) { return *out = v, true; }, &request->png_dir);
+  add_checked<std::string>(
+      *cmd, "--models", "DIR",
+      "where the scene_* scenes read the glTF sample models (default: the source tree's tests/assets/gltf)",
+      "a directory", [](const std::string& v, std::string* out) { return *out = v, true; }, &request->models_dir);
   CLI::Option* csv = cmd->add_flag("--csv", request->csv, "print scene,threads,ms_per_frame,rate,unit only");
   cmd->add_flag("--json", request->json,
                 "print only a JSON object: the threads, and per scene its\n"

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "bench_shaders.hpp"
+#include "model_scenes.hpp"
 #include "crate.hpp"
 
 namespace tessera::bench {
@@ -89,7 +90,7 @@ class GeometryScene : public BenchScene {
     return device.end_pass();
   }
 
-  Texture color() const override { return targets_.color; }
+  Result<Image> image(Device& device) const override { return device.read_image(targets_.color); }
 
  protected:
   std::vector<Vertex> vertices_;
@@ -249,7 +250,7 @@ class TexturedScene : public BenchScene {
     return device.end_pass();
   }
 
-  Texture color() const override { return targets_.color; }
+  Result<Image> image(Device& device) const override { return device.read_image(targets_.color); }
 
  protected:
   void add_vertex(const TexVertex& v) { vertices_.push_back(v); }
@@ -330,10 +331,17 @@ const std::vector<BenchSceneInfo>& bench_scenes() {
       {"landscape_aniso16", RateUnit::kFrames, true, "", 0},
       {"many_tris", RateUnit::kMtriangles, true, "", 1e6},
   };
-  return scenes;
+  static const std::vector<BenchSceneInfo> all = [] {
+    std::vector<BenchSceneInfo> v = scenes;
+    for (const ModelSceneSpec& m : model_scene_specs()) v.push_back({m.name, RateUnit::kFrames, true, "", 0});
+    return v;
+  }();
+  return all;
 }
 
-std::unique_ptr<BenchScene> make_bench_scene(const std::string& name) {
+std::unique_ptr<BenchScene> make_bench_scene(const std::string& name, const std::string& models_dir) {
+  for (const ModelSceneSpec& m : model_scene_specs())
+    if (name == m.name) return make_model_scene(m, models_dir);
   if (name == "fill_flat") return std::make_unique<FillFlat>();
   if (name == "fill_gouraud") return std::make_unique<FillGouraud>();
   if (name == "fill_blend_flat") return std::make_unique<FillBlendFlat>();
