@@ -32,9 +32,26 @@ using tessera::HWY_NAMESPACE::Float;
 using tessera::HWY_NAMESPACE::Lanes;
 using tessera::HWY_NAMESPACE::Mask;
 
+// Linear [0, 1] (clamped, NaN as 0) to the sRGB byte round(255 *
+// encode(v)): the count of kSrgbThreshold entries <= v (srgb_tables.hpp),
+// which is v's bucket's count plus one if v reaches the next threshold (a
+// bucket holds at most one): two gathers, the same bits on every target.
+HWY_INLINE hn::Vec<hn::RebindToSigned<Lanes>> linear_to_srgb8(hn::Vec<Lanes> v) {
+  const Lanes d;
+  const hn::RebindToSigned<Lanes> di;
+  auto k = hn::Sub(hn::ShiftRight<15>(hn::BitCast(di, v)), hn::Set(di, kSrgbBucketBase));
+  k = hn::Max(k, hn::Zero(di));  // below 2^-14: bucket 0, whose count is 0 and v below its threshold
+  const auto n = hn::GatherIndex(di, kSrgbBucket.data(), k);
+  const auto t = hn::GatherIndex(d, kSrgbThreshold, n);  // n <= 255: the padding entry is above 1
+  return hn::Sub(n, hn::VecFromMask(di, hn::RebindMask(di, hn::Ge(v, t))));
+}
+
+// The plain write: what blend_color stores without blending, masks or
+// logic ops, for the encodings the fast kernels take (kNone, kSRGB on
+// 8-bit RGBA, kRGBA16F on float tiles).
 template <ColorLayout CL>
 inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE::Vec4<Lanes>& c,
-                        hn::Mask<Lanes> live) {
+                        hn::Mask<Lanes> live, TargetEncoding encoding) {
   const Lanes d;
   const hn::RebindToSigned<Lanes> di;
   // Round to nearest: clamp to [0, 1] (NaN to 0), scale by 255, add 0.5,
@@ -54,13 +71,24 @@ inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE:
   if constexpr (CL == ColorLayout::kRGBA32F) {
     // index = block * 16 + step; the block's planes start at block * 64.
     float* base = static_cast<float*>(plane) + (index & ~size_t(15)) * 4 + (index & 15);
+    const bool half = encoding == TargetEncoding::kRGBA16F;
     for (int ch = 0; ch < 4; ++ch) {
       float* p = base + ch * 16;
-      hn::StoreU(hn::IfThenElse(live, c[ch].v, hn::LoadU(d, p)), d, p);
+      const auto v = half ? texel::round_to_half(c[ch].v) : c[ch].v;
+      hn::StoreU(hn::IfThenElse(live, v, hn::LoadU(d, p)), d, p);
     }
   } else if constexpr (CL == ColorLayout::kRGBA8) {
-    auto packed = hn::Or(hn::Or(to_u8(c.x), hn::ShiftLeft<8>(to_u8(c.y))),
-                         hn::Or(hn::ShiftLeft<16>(to_u8(c.z)), hn::ShiftLeft<24>(to_u8(c.w))));
+    hn::Vec<decltype(di)> q[3];
+    if (encoding == TargetEncoding::kSRGB) {
+      // As blend_color: NaN to 0, clamped, then the encoder.
+      for (int ch = 0; ch < 3; ++ch) {
+        const auto x = hn::IfThenZeroElse(hn::IsNaN(c[ch].v), c[ch].v);
+        q[ch] = linear_to_srgb8(hn::Min(hn::Max(x, hn::Zero(d)), hn::Set(d, 1.0f)));
+      }
+    } else {
+      for (int ch = 0; ch < 3; ++ch) q[ch] = to_u8(c[ch]);
+    }
+    auto packed = hn::Or(hn::Or(q[0], hn::ShiftLeft<8>(q[1])), hn::Or(hn::ShiftLeft<16>(q[2]), hn::ShiftLeft<24>(to_u8(c.w))));
     int32_t* p = static_cast<int32_t*>(plane) + index;
     if (hn::AllTrue(d, live)) {
       hn::StoreU(packed, di, p);
@@ -103,19 +131,6 @@ HWY_INLINE V apply_logic_op(LogicOp op, V s, V d) {
   return s;
 }
 
-// Linear [0, 1] (clamped, NaN as 0) to the sRGB byte round(255 *
-// encode(v)): the count of kSrgbThreshold entries <= v (srgb_tables.hpp),
-// which is v's bucket's count plus one if v reaches the next threshold (a
-// bucket holds at most one): two gathers, the same bits on every target.
-HWY_INLINE hn::Vec<hn::RebindToSigned<Lanes>> linear_to_srgb8(hn::Vec<Lanes> v) {
-  const Lanes d;
-  const hn::RebindToSigned<Lanes> di;
-  auto k = hn::Sub(hn::ShiftRight<15>(hn::BitCast(di, v)), hn::Set(di, kSrgbBucketBase));
-  k = hn::Max(k, hn::Zero(di));  // below 2^-14: bucket 0, whose count is 0 and v below its threshold
-  const auto n = hn::GatherIndex(di, kSrgbBucket.data(), k);
-  const auto t = hn::GatherIndex(d, kSrgbThreshold, n);  // n <= 255: the padding entry is above 1
-  return hn::Sub(n, hn::VecFromMask(di, hn::RebindMask(di, hn::Ge(v, t))));
-}
 
 // Blending and colour write masks (types.hpp's BlendState) for N lanes of
 // a target: the target's colour is read (UNORM bytes as b * kInv255), the
@@ -366,7 +381,7 @@ inline void write_colors(const TileBuffers& tile, const FragmentState& st, bool 
   if (!blends) {
     for (uint32_t t = 0; t < kOutputs; ++t) {
       if (HWY_UNLIKELY(t >= st.color_count)) break;
-      store_color<CL>(tile.color[t], at, color[t], m);
+      store_color<CL>(tile.color[t], at, color[t], m, st.encoding[t]);
     }
     return;
   }
