@@ -25,8 +25,9 @@ inline uint32_t plane_bytes_per_pixel(Format f) {
 struct TextureStorage {
   TextureDesc desc;  // mip_levels resolved: never 0
   // Cache-aligned, so that a tile row of 16 pixels is whole cache lines.
-  CacheAlignedVector<uint8_t> plane;    // colour as read back, or depth (float, 24-bit in uint32, uint16)
-  CacheAlignedVector<uint8_t> stencil;  // formats with stencil only
+  // Zero until written (cache_aligned.hpp's ZeroedAllocator).
+  ZeroedVector<uint8_t> plane;    // colour as read back, or depth (float, 24-bit in uint32, uint16)
+  ZeroedVector<uint8_t> stencil;  // formats with stencil only
   size_t level_offset[kMaxMipLevels] = {};  // in pixels from the start of a layer
   size_t layer_pixels = 0;
   uint32_t level_width(uint32_t level) const { return mip_extent(desc.width, level); }

@@ -154,16 +154,16 @@ Result<Texture> Device::create_texture(const TextureDesc& desc) {
   t.layer_pixels = layer_pixels;
   const size_t pixels = layer_pixels * d.layers;
   const size_t bytes = pixels * detail::plane_bytes_per_pixel(d.format);
-  // Beyond this a texture is taken for a mistake rather than attempted: the
-  // zero fill would touch every page of it.
+  // Beyond this a texture is taken for a mistake rather than attempted.
   if (bytes > (size_t(1) << 34))
     return invalid(ErrorCode::kInvalidSize, "a " + size_text(d.width, d.height) + " texture of " +
                                                 std::to_string(d.layers) + " layers and " +
                                                 std::to_string(d.mip_levels) + " levels needs " +
                                                 std::to_string(bytes >> 20) + " MiB, over the 16 GiB limit");
   try {
-    t.plane.assign(bytes + detail::kTexelPadding, 0);  // see kTexelPadding
-    if (has_stencil(d.format)) t.stencil.assign(pixels, 0);
+    // Zeros, written only where something writes them (ZeroedAllocator).
+    t.plane.resize(bytes + detail::kTexelPadding);  // see kTexelPadding
+    if (has_stencil(d.format)) t.stencil.resize(pixels);
   } catch (const std::bad_alloc&) {
     return invalid(ErrorCode::kOutOfMemory, "not enough memory for a " + size_text(desc.width, desc.height) +
                                                 " " + to_string(desc.format) + " texture");
@@ -526,7 +526,7 @@ Status Device::generate_mipmaps(Texture texture) {
   if (impl_->pass) return invalid(ErrorCode::kInvalidState, "generate_mipmaps: a pass is open");
   auto* t = impl_->textures.get(texture);
   if (t == nullptr) return invalid(ErrorCode::kInvalidHandle, "generate_mipmaps: stale or unknown texture");
-  return detail::generate_mipmaps(*t);
+  return detail::generate_mipmaps(*t, &impl_->pool);
 }
 
 Status Device::accumulate(AccumOp op, Texture accum, Texture color, float value) {

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cache_aligned.hpp"
 #include "present/image_decode.hpp"
 #include "present/whole_file.hpp"
 #include "tessera/image.hpp"
@@ -210,7 +211,7 @@ Result<Image> decode(std::span<const uint8_t> bytes, const std::string& name, ui
   image.height = cinfo.image_height;
   image.channels = 4;
   try {
-    image.pixels.resize(decoded_bytes);
+    detail::resize_huge(image.pixels, decoded_bytes);
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kOutOfMemory, "cannot allocate " + std::to_string(decoded_bytes) +
                                                    " bytes to decode '" + name + "'");

@@ -17,6 +17,7 @@
 #include <span>
 #include <string>
 
+#include "core/cache_aligned.hpp"
 #include "present/image_decode.hpp"
 #include "present/whole_file.hpp"
 #include "tessera/image.hpp"
@@ -236,7 +237,7 @@ Status decode(std::span<const uint8_t> bytes, const std::string& name, spng_form
   *width = ihdr.width;
   *height = ihdr.height;
   try {
-    pixels->resize(decoded_bytes / sizeof(T));
+    detail::resize_huge(*pixels, decoded_bytes / sizeof(T));
   } catch (const std::bad_alloc&) {
     return make_error(ErrorCode::kOutOfMemory, "cannot allocate " + std::to_string(decoded_bytes) +
                                                    " bytes to decode '" + name + "'");
