@@ -30,8 +30,9 @@ Status write_texels(TextureStorage& t, const TextureRegion& region, std::span<co
 // for R8 (texel_copy.cpp, as the texel read-backs are).
 Result<Image> read_image(const TextureStorage& t);
 
-// Every level below 0 of every layer, each from the one above (mipmaps.cpp).
-Status generate_mipmaps(TextureStorage& t);
+// Every level below 0 of every layer, each from the one above (mipmaps.cpp),
+// on the pool's threads when given.
+Status generate_mipmaps(TextureStorage& t, ThreadPool* pool = nullptr);
 
 // One accumulation-buffer operation of OpenGL's glAccum on an RGBA32F
 // texture and a colour texture of its size (accumulate.cpp). The operation

@@ -101,12 +101,17 @@ uint32_t logic_op_reference(LogicOp op, uint32_t s, uint32_t d) {
 
 float srgb8_to_linear(uint8_t b) { return kSrgbDecode[b]; }
 
-// The count of the first 255 thresholds at or below v, by binary search
-// (they ascend; v is never NaN): 8 steps where a scan took up to 255, and
-// mip generation of sRGB textures spent most of its time scanning.
+// The count of the first 255 thresholds at or below v: v's bucket's count,
+// plus one where v reaches the next threshold (srgb_tables.hpp), as the
+// SIMD encoder finds it. Mip generation of sRGB textures calls this for
+// every texel.
 uint8_t linear_to_srgb8(float x) {
   const float v = clamp_unit(x);
-  return uint8_t(std::upper_bound(kSrgbThreshold, kSrgbThreshold + 255, v) - kSrgbThreshold);
+  uint32_t bits;
+  std::memcpy(&bits, &v, 4);
+  const int32_t k = std::max(int32_t(bits >> 15) - kSrgbBucketBase, 0);  // below 2^-14: bucket 0, count 0
+  const int32_t n = kSrgbBucket[size_t(k)];
+  return uint8_t(n + (v >= kSrgbThreshold[n] ? 1 : 0));
 }
 
 float round_to_half(float x) {
