@@ -16,12 +16,13 @@ namespace tessera::scene::detail::HWY_NAMESPACE {
 struct Pbr {
   using Uniforms = SceneUniforms;
   // glTF's MASK mode discards; the pipeline's alpha test would leave the
-  // stored alpha at the texel's instead of opaque. One fragment kernel per
-  // tile layout (BLEND draws need the one that reads blending anyway), and
-  // only for the layouts it draws with: the HDR target and depth-only
-  // shadow passes (whose pass has the 8-bit layout), both over D32F depth.
+  // stored alpha at the texel's instead of opaque. Kernels only for the
+  // layouts it draws with: the HDR target and depth-only shadow passes
+  // (whose pass has the 8-bit layout), both over D32F depth; and for each
+  // the fast one too, which opaque draws into the HDR target take (2% of a
+  // Duck frame), beside the one that reads blending for BLEND draws.
   static constexpr ShaderFeatures kFeatures{.discards = true,
-                                            .one_kernel_per_layout = true,
+                                            .one_kernel_per_layout = false,
                                             .color_tiles = kColorTiles8Bit | kColorTilesFloat,
                                             .depth_tiles = kDepthTilesD32F};
   template <class D>
