@@ -281,6 +281,20 @@ HWY_INLINE bool coherent_words(const uint8_t* base, VI level_off, VI row, VI i, 
   return true;
 }
 
+// The two 4-byte words at each byte offset o from base (o and o + 4),
+// as one 8-byte element each: a gather of half as many elements (vectors
+// of 8 lanes or more).
+HWY_INLINE void gather_pairs(const uint8_t* base, VI o, VI* first, VI* second) {
+  const DI di;
+  const hn::Half<DI> dh;
+  const hn::Repartition<int64_t, DI> d64;
+  const int64_t* qbase = reinterpret_cast<const int64_t*>(base);
+  const VI lo = hn::BitCast(di, hn::GatherOffset(d64, qbase, hn::PromoteTo(d64, hn::LowerHalf(dh, o))));
+  const VI hi = hn::BitCast(di, hn::GatherOffset(d64, qbase, hn::PromoteTo(d64, hn::UpperHalf(dh, o))));
+  *first = hn::ConcatEven(di, hi, lo);
+  *second = hn::ConcatOdd(di, hi, lo);
+}
+
 // The 4-byte words at byte offsets o0 and o1 from base. Where every o1 is
 // o0 + 4 (the texel and its right neighbour, the common case of bilinear
 // filtering), each pair is one 8-byte element of a half-width gather:
@@ -290,16 +304,7 @@ HWY_INLINE void gather_pair(const uint8_t* base, VI o0, VI o1, VI* w0, VI* w1) {
   const DI di;
   const int32_t* ibase = reinterpret_cast<const int32_t*>(base);
   if constexpr (hn::MaxLanes(di) >= 8) {
-    if (hn::AllTrue(di, hn::Eq(o1, hn::Add(o0, hn::Set(di, 4))))) {
-      const hn::Half<DI> dh;
-      const hn::Repartition<int64_t, DI> d64;  // a pair per element
-      const int64_t* qbase = reinterpret_cast<const int64_t*>(base);
-      const VI lo = hn::BitCast(di, hn::GatherOffset(d64, qbase, hn::PromoteTo(d64, hn::LowerHalf(dh, o0))));
-      const VI hi = hn::BitCast(di, hn::GatherOffset(d64, qbase, hn::PromoteTo(d64, hn::UpperHalf(dh, o0))));
-      *w0 = hn::ConcatEven(di, hi, lo);
-      *w1 = hn::ConcatOdd(di, hi, lo);
-      return;
-    }
+    if (hn::AllTrue(di, hn::Eq(o1, hn::Add(o0, hn::Set(di, 4))))) return gather_pairs(base, o0, w0, w1);
   }
   *w0 = hn::GatherOffset(di, ibase, o0);
   *w1 = hn::GatherOffset(di, ibase, o1);
