@@ -133,7 +133,9 @@ void DeviceImpl::process_tile(PassState& p, const TileGrid& grid, uint32_t tile,
   // (so it is stored even for a transient attachment, store == false).
   if (last_chunk && p.any_output)
     for (uint32_t i = 0; i < p.desc.color_count; ++i)
-      if (p.output[i] != nullptr) ts.store_output(i, p.output_plane[i], p.output_uniforms[i], true);
+      if (p.output[i] != nullptr)
+        ts.store_output(i, p.output_plane[i], p.output_uniforms[i], p.desc.color[i].clear ? p.tile_clear[i] : nullptr,
+                        p.output_clear[i], true);
   for (uint32_t s = 0; s < p.samples; ++s) {
     ts.select_sample(s);
     for (uint32_t i = 0; i < p.desc.color_count; ++i)

@@ -146,6 +146,7 @@ struct PassState {
   TargetPlane output_plane[kMaxColorTargets] = {};
   ToneMapUniforms output_uniforms[kMaxColorTargets] = {};
   uint32_t output_clear[kMaxColorTargets] = {};
+  float tile_clear[kMaxColorTargets][4] = {};  // the clear colour as the tile holds it
   bool any_output = false;
   // Every colour attachment has an output and is cleared and not stored,
   // and any depth attachment is cleared and not stored: a tile no draw

@@ -49,14 +49,15 @@ void DeviceImpl::prepare_outputs(PassState& p) {
   for (uint32_t i = 0; i < p.desc.color_count; ++i) {
     if (p.output[i] == nullptr || !p.desc.color[i].clear) continue;
     const bool half = p.color[i]->desc.format == Format::kRGBA16_FLOAT;
+    for (int c = 0; c < 4; ++c) {
+      const float v = p.desc.color[i].clear_color[size_t(c)];
+      p.tile_clear[i][c] = half ? round_to_half(v) : v;
+    }
     alignas(64) float block[kMaxSamples * 64];
     for (uint32_t s = 0; s < p.samples; ++s)
-      for (int c = 0; c < 4; ++c) {
-        const float v = p.desc.color[i].clear_color[size_t(c)];
-        std::fill_n(block + s * 64 + c * 16, 16, half ? round_to_half(v) : v);
-      }
+      for (int c = 0; c < 4; ++c) std::fill_n(block + s * 64 + c * 16, 16, p.tile_clear[i][c]);
     alignas(64) uint32_t out[kBlockPixels];
-    tone_map_tile_(block, 64, p.samples, 1, half, p.output_uniforms[i], out);
+    tone_map_tile_(block, 64, p.samples, 1, half, p.output_uniforms[i], nullptr, 0, out);
     p.output_clear[i] = out[0];
   }
 }

@@ -394,12 +394,13 @@ void TileStore::store_color(uint32_t target, const TargetPlane& plane, bool stre
   }
 }
 
-void TileStore::store_output(uint32_t target, const TargetPlane& out, const ToneMapUniforms& u, bool stream) const {
+void TileStore::store_output(uint32_t target, const TargetPlane& out, const ToneMapUniforms& u, const float* clear,
+                             uint32_t clear_out, bool stream) const {
   assert(layout_.color_bytes == 16 && layout_.tone_map_tile != nullptr);
   const size_t plane_pixels = size_t(layout_.tile_size) * layout_.tile_size;
   layout_.tone_map_tile(reinterpret_cast<const float*>(color_[target].data()), plane_pixels * 4, layout_.samples,
-                        plane_pixels / kBlockPixels, layout_.color_format[target] == Format::kRGBA16_FLOAT, u,
-                        output_.data());
+                        plane_pixels / kBlockPixels, layout_.color_format[target] == Format::kRGBA16_FLOAT, u, clear,
+                        clear_out, output_.data());
   copy_tile<uint32_t, true>(output_.data(), out, buffers_.x0, buffers_.y0, layout_.tile_size, layout_.store_blocks32,
                             stream);
 }

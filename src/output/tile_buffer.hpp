@@ -68,7 +68,10 @@ class alignas(kCacheLine) TileStore {
   // A colour attachment's output (types.hpp): every sample of float target
   // `target` resolved, tone mapped by `u` and encoded to sRGB bytes
   // (layout_.tone_map_tile), into the RGBA8 plane `out`.
-  void store_output(uint32_t target, const TargetPlane& out, const ToneMapUniforms& u, bool stream) const;
+  // clear: the attachment's clear colour as the tile holds it and its
+  // output clear_out, or nullptr (tile_output_simd.hpp).
+  void store_output(uint32_t target, const TargetPlane& out, const ToneMapUniforms& u, const float* clear,
+                    uint32_t clear_out, bool stream) const;
   // The tile's part of the RGBA8 plane `out` set to `value`: the output of
   // a tile that holds only the clear colour.
   void fill_output(const TargetPlane& out, uint32_t value, bool stream) const;

@@ -9,6 +9,8 @@
 #define HWY_TARGET_INCLUDE "output/tile_output_simd.cpp"
 #include <hwy/foreach_target.h>
 
+#include <cstring>
+
 #include <hwy/highway.h>
 
 #include "output/tile_output_simd.hpp"
@@ -21,8 +23,25 @@ HWY_BEFORE_NAMESPACE();
 namespace tessera::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// Every sample of block b holds the bits of clear[0..3].
+HWY_INLINE bool block_is(const float* block, size_t sample_floats, uint32_t samples, const float* clear) {
+  const hn::ScalableTag<uint32_t> du;
+  const size_t n = hn::Lanes(du);
+  auto same = hn::Set(du, 0u);  // lanes where some bit differs
+  for (uint32_t s = 0; s < samples; ++s)
+    for (int c = 0; c < 4; ++c) {
+      uint32_t bits;
+      std::memcpy(&bits, clear + c, 4);
+      const auto v = hn::Set(du, bits);
+      const uint32_t* p = reinterpret_cast<const uint32_t*>(block + s * sample_floats + c * 16);
+      for (size_t k = 0; k < size_t(kBlockPixels); k += n) same = hn::Or(same, hn::Xor(hn::LoadU(du, p + k), v));
+    }
+  return hn::AllTrue(du, hn::Eq(same, hn::Zero(du)));
+}
+
 TESSERA_KERNEL_ALIGN void ToneMapTile(const float* tile, size_t sample_floats, uint32_t samples, size_t blocks,
-                                      bool half, const ToneMapUniforms& u, uint32_t* out) {
+                                      bool half, const ToneMapUniforms& u, const float* clear, uint32_t clear_out,
+                                      uint32_t* out) {
   using tessera::HWY_NAMESPACE::Float;
   using tessera::HWY_NAMESPACE::Lanes;
   using tessera::HWY_NAMESPACE::Vec4;
@@ -34,6 +53,12 @@ TESSERA_KERNEL_ALIGN void ToneMapTile(const float* tile, size_t sample_floats, u
   // As the colour write: NaN to 0, then [0, 1].
   auto clamp01 = [&](hn::Vec<Lanes> x) { return hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(x), x), zero), one); };
   for (size_t b = 0; b < blocks; ++b) {
+    if (clear != nullptr && block_is(tile + b * 64, sample_floats, samples, clear)) {
+      hn::StoreU(hn::Set(di, int32_t(clear_out)), di, reinterpret_cast<int32_t*>(out + b * kBlockPixels));
+      for (size_t k = n; k < size_t(kBlockPixels); k += n)
+        hn::StoreU(hn::Set(di, int32_t(clear_out)), di, reinterpret_cast<int32_t*>(out + b * kBlockPixels + k));
+      continue;
+    }
     for (size_t k = 0; k < size_t(kBlockPixels); k += n) {
       const float* p = tile + b * 64 + k;
       Vec4<Lanes> hdr;

@@ -19,9 +19,12 @@ namespace tessera::detail {
 // layout holds it: sRGB bytes of the colour, alpha as UNORM. With several
 // samples each channel is their sum in sample order from +0 times
 // 1 / samples, rounded to a half with `half` (an RGBA16F attachment):
-// what storing the samples and resolving them gives, bit for bit.
+// what storing the samples and resolving them gives, bit for bit. With
+// `clear` (the four channels as the tile holds the attachment's clear
+// colour), a block whose every sample holds exactly those bits is
+// clear_out, the kernel's own result for them, without the arithmetic.
 using ToneMapTileFn = void (*)(const float* tile, size_t sample_floats, uint32_t samples, size_t blocks, bool half,
-                               const ToneMapUniforms& u, uint32_t* out);
+                               const ToneMapUniforms& u, const float* clear, uint32_t clear_out, uint32_t* out);
 
 // The kernel compiled for a Highway target bit (nullptr if none).
 ToneMapTileFn tone_map_tile_for(int64_t target);
