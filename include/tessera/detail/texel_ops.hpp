@@ -54,7 +54,7 @@ HWY_INLINE hn::Vec<DIn> to_int_in_range(DIn di, V v) {
 // A half (the low 16 bits of each lane) widened to float, exactly, with
 // integer operations: every target gives the same bits, those of
 // tessera::half_to_float. Used by the RGBA16F texel reads and the resolve.
-HWY_INLINE VF half_to_float(VI h) {
+HWY_INLINE VF half_to_float_bits(VI h) {
   const D d;
   const DI di;
   const VI sign = hn::ShiftLeft<16>(hn::And(h, hn::Set(di, 0x8000)));
@@ -66,6 +66,30 @@ HWY_INLINE VF half_to_float(VI h) {
   const VF sub = hn::Mul(hn::ConvertTo(d, m), hn::Set(d, 5.9604644775390625e-8f));  // m * 2^-24
   const VF mag = hn::IfThenElse(hn::RebindMask(d, hn::Eq(e, hn::Zero(di))), sub, hn::BitCast(d, bits));
   return hn::Or(mag, hn::BitCast(d, sign));
+}
+
+// The same, by the x86 conversion instruction where the target has it
+// (F16C with AVX2 and AVX-512): it gives those bits for every half but a
+// signalling NaN, which it makes quiet, so a vector holding any NaN takes
+// the integer path instead.
+HWY_INLINE VF half_to_float(VI h) {
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX2 && HWY_TARGET != HWY_EMU128
+  const D d;
+#if HWY_TARGET <= HWY_AVX3
+  static_assert(hn::MaxLanes(D()) == 16);
+  const VF f{_mm512_cvtph_ps(_mm512_cvtepi32_epi16(h.raw))};
+#else
+  static_assert(hn::MaxLanes(D()) == 8);
+  // The low halves of the eight 32-bit lanes, packed into 8 x 16 bits.
+  const __m256i low = _mm256_and_si256(h.raw, _mm256_set1_epi32(0xFFFF));
+  const __m256i packed = _mm256_permute4x64_epi64(_mm256_packus_epi32(low, low), 0x08);
+  const VF f{_mm256_cvtph_ps(_mm256_castsi256_si128(packed))};
+#endif
+  if (HWY_UNLIKELY(!hn::AllFalse(d, hn::IsNaN(f)))) return half_to_float_bits(h);
+  return f;
+#else
+  return half_to_float_bits(h);
+#endif
 }
 
 // A channel rounded to the nearest half float and widened back (types.hpp's
