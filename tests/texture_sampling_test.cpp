@@ -259,7 +259,8 @@ TEST_F(TextureTest, ColourKeyedTexelsAreTransparentAndDropWithTheAlphaTest) {
 
 // The landscape scenes' floor (bench_scenes.cpp) at 192 x 108 with the
 // crate's generated chain, trilinear and 16x anisotropic: the same bytes
-// with 1 and 2 threads on every SIMD target this CPU runs.
+// with 1 and 2 threads on every SIMD target this CPU runs; the crate as
+// RGBA8 and as RGBA8_SRGB (whose trilinear is inline too).
 TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
   constexpr uint32_t kW = 192, kH = 108;
   const std::vector<glref::TextureLevel> chain = glref::make_crate_mip_chain();
@@ -291,14 +292,15 @@ TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
           << "the crate holds the key colour; pick another";
 
   // Every sampler's image from one device configuration; empty on an error.
-  auto render_on = [&](SimdTarget simd, uint32_t threads) -> std::vector<Bytes> {
+  auto render_on = [&](SimdTarget simd, uint32_t threads, Format format) -> std::vector<Bytes> {
     auto created = Device::create({.threads = threads, .simd = simd});
     if (!created) {
       ADD_FAILURE() << created.error().message;
       return {};
     }
     Device& dev = *created;
-    const Texture crate = must(dev.create_texture({.width = glref::kCrateSize, .height = glref::kCrateSize, .mip_levels = 0}));
+    const Texture crate = must(dev.create_texture(
+        {.width = glref::kCrateSize, .height = glref::kCrateSize, .format = format, .mip_levels = 0}));
     const Texture color = must(dev.create_texture({.width = kW, .height = kH}));
     const Texture depth = must(dev.create_texture({.width = kW, .height = kH, .format = Format::kD32_FLOAT}));
     const Buffer vb = must(dev.create_buffer({std::as_bytes(std::span(floor_quad))}));
@@ -330,35 +332,38 @@ TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
 
   const std::vector<SimdTarget> targets = device_targets();
   ASSERT_FALSE(targets.empty());
-  const std::vector<Bytes> reference = render_on(targets[0], 1);
-  ASSERT_EQ(reference.size(), std::size(samplers));
-  // The floor fills the lower part of the frame with many distinct colours
-  // (a blank or flat image would match itself trivially).
-  // Nearest gives only the crate's own colours, a few dozen.
-  for (size_t k = 0; k < reference.size(); ++k) {
-    std::set<uint32_t> colors;
-    for (size_t i = 0; i < reference[k].size(); i += 4) {
-      uint32_t c;
-      std::memcpy(&c, reference[k].data() + i, 4);
-      colors.insert(c);
+  for (Format format : {Format::kRGBA8_UNORM, Format::kRGBA8_SRGB}) {
+    SCOPED_TRACE(to_string(format));
+    const std::vector<Bytes> reference = render_on(targets[0], 1, format);
+    ASSERT_EQ(reference.size(), std::size(samplers));
+    // The floor fills the lower part of the frame with many distinct colours
+    // (a blank or flat image would match itself trivially).
+    // Nearest gives only the crate's own colours, a few dozen.
+    for (size_t k = 0; k < reference.size(); ++k) {
+      std::set<uint32_t> colors;
+      for (size_t i = 0; i < reference[k].size(); i += 4) {
+        uint32_t c;
+        std::memcpy(&c, reference[k].data() + i, 4);
+        colors.insert(c);
+      }
+      EXPECT_GT(colors.size(), k == 2 ? 20u : 100u) << k;
     }
-    EXPECT_GT(colors.size(), k == 2 ? 20u : 100u) << k;
-  }
-  EXPECT_NE(reference[0], reference[1]) << "anisotropic filtering changed nothing";
-  const auto inline_diff = std::mismatch(reference[0].begin(), reference[0].end(), reference[4].begin());
-  EXPECT_TRUE(inline_diff.first == reference[0].end())
-      << "inline trilinear differs from the kernel's at pixel " << (inline_diff.first - reference[0].begin()) / 4;
-  for (SimdTarget simd : targets) {
-    for (uint32_t threads : {1u, 2u}) {
-      const std::vector<Bytes> images = render_on(simd, threads);
-      ASSERT_EQ(images.size(), std::size(samplers));
-      static constexpr const char* kNames[] = {"trilinear", "aniso16", "nearest", "bilinear", "trilinear keyed"};
-      static_assert(std::size(kNames) == std::size(samplers));
-      for (size_t k = 0; k < images.size(); ++k) {
-        const auto diff = std::mismatch(images[k].begin(), images[k].end(), reference[k].begin());
-        EXPECT_TRUE(diff.first == images[k].end())
-            << to_string(simd) << ", " << threads << " threads, " << kNames[k]
-            << ": first difference at pixel " << (diff.first - images[k].begin()) / 4;
+    EXPECT_NE(reference[0], reference[1]) << "anisotropic filtering changed nothing";
+    const auto inline_diff = std::mismatch(reference[0].begin(), reference[0].end(), reference[4].begin());
+    EXPECT_TRUE(inline_diff.first == reference[0].end())
+        << "inline trilinear differs from the kernel's at pixel " << (inline_diff.first - reference[0].begin()) / 4;
+    for (SimdTarget simd : targets) {
+      for (uint32_t threads : {1u, 2u}) {
+        const std::vector<Bytes> images = render_on(simd, threads, format);
+        ASSERT_EQ(images.size(), std::size(samplers));
+        static constexpr const char* kNames[] = {"trilinear", "aniso16", "nearest", "bilinear", "trilinear keyed"};
+        static_assert(std::size(kNames) == std::size(samplers));
+        for (size_t k = 0; k < images.size(); ++k) {
+          const auto diff = std::mismatch(images[k].begin(), images[k].end(), reference[k].begin());
+          EXPECT_TRUE(diff.first == images[k].end())
+              << to_string(simd) << ", " << threads << " threads, " << kNames[k]
+              << ": first difference at pixel " << (diff.first - images[k].begin()) / 4;
+        }
       }
     }
   }

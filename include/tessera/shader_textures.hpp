@@ -157,14 +157,15 @@ HWY_INLINE void mix_levels(tx::Rgba& r, const tx::Rgba& lo, tx::VF delta) {
 
 // Trilinear filtering without the kernel (SamplerBinding::direct's
 // kDirectTrilinear: both filters linear, mipmaps linear, no anisotropy,
-// border or key) on a mipmapped 2D texture of 8-bit RGBA words: the
-// kernel's implicit-LOD path for that case, operation for operation
-// (sampler.cpp). Not inlined into the fragment kernels: one copy per
+// border or key) on a mipmapped 2D texture of 8-bit RGBA words (kSrgb:
+// RGBA8_SRGB, decoded before filtering): the kernel's implicit-LOD path
+// for that case, operation for operation (sampler.cpp). Not inlined into the fragment kernels: one copy per
 // target and translation unit instead of one per kernel kept the shader
 // builds about 20% shorter, at no measured cost (its arguments and result
 // stay in registers).
-inline HWY_NOINLINE TESSERA_KERNEL_ALIGN tx::Rgba sample_trilinear(const TextureRef& t, const SamplerDesc& s, tx::VF u, tx::VF v,
-                                            uint64_t& texels) {
+template <bool kSrgb>
+HWY_NOINLINE TESSERA_KERNEL_ALIGN tx::Rgba sample_trilinear(const TextureRef& t, const SamplerDesc& s, tx::VF u,
+                                                            tx::VF v, uint64_t& texels) {
   const tx::D d;
   const tx::VF dudx = dFdx(Float<tx::D>(u)).v, dvdx = dFdx(Float<tx::D>(v)).v;
   const tx::VF dudy = dFdy(Float<tx::D>(u)).v, dvdy = dFdy(Float<tx::D>(v)).v;
@@ -175,7 +176,11 @@ inline HWY_NOINLINE TESSERA_KERNEL_ALIGN tx::Rgba sample_trilinear(const Texture
   auto level = [&](tx::VI lv, bool uniform, int32_t lv0) {
     tx::VI w, h, off;
     tx::level_sizes(t.level_width, t.level_height, t.level_offset, lv, uniform, lv0, &w, &h, &off);
-    return tx::bilinear_level<false>(t.level[0].data, s.address_u, s.address_v, t.pow2, u, v, w, h, off, texels);
+    if constexpr (kSrgb) {
+      return tx::bilinear_level_srgb(t.level[0].data, s.address_u, s.address_v, t.pow2, u, v, w, h, off, texels);
+    } else {
+      return tx::bilinear_level<false>(t.level[0].data, s.address_u, s.address_v, t.pow2, u, v, w, h, off, texels);
+    }
   };
   tx::Rgba r = level(ch.hi, ch.hi_uniform, ch.hi0);
   if (ch.blend) mix_levels(r, level(ch.lo, ch.lo_uniform, ch.lo0), ch.delta);
@@ -218,12 +223,13 @@ Vec4<D> sample_impl(const TextureRef& t, const SamplerRef& s, const V& coord, te
 template <class D>
 Vec4<D> sample(const TextureRef& t, const SamplerRef& s, const Vec2<D>& uv) {
   // 8-bit RGBA at level 0 with one filter, or trilinear on its mipmaps
-  // (SamplerBinding::direct), is read here inline, without the kernel's
-  // call: the same operations, so the same bits.
+  // (SamplerBinding::direct; sRGB trilinear too), is read here inline,
+  // without the kernel's call: the same operations, so the same bits.
   if constexpr (std::is_same_v<D, Lanes>) {
     namespace tx = tessera::detail::HWY_NAMESPACE::texel;
     const uint8_t sd = s.direct;
-    if (t.direct != 0 && (sd & (tessera::detail::kDirectNearest | tessera::detail::kDirectLinear)) != 0 &&
+    if (t.direct != 0 && t.direct != 3 &&
+        (sd & (tessera::detail::kDirectNearest | tessera::detail::kDirectLinear)) != 0 &&
         (t.levels == 1 || (sd & tessera::detail::kDirectAnyLevels) != 0)) {
       const auto au = s.desc.address_u, av = s.desc.address_v;
       uint64_t& texels = tessera::detail::t_texels_sampled;
@@ -234,7 +240,9 @@ Vec4<D> sample(const TextureRef& t, const SamplerRef& s, const Vec2<D>& uv) {
       return Vec4<D>(Float<D>(r.c[0]), Float<D>(r.c[1]), Float<D>(r.c[2]), Float<D>(r.c[3]));
     }
     if (t.direct != 0 && (sd & tessera::detail::kDirectTrilinear) != 0) {
-      tx::Rgba r = detail_tex::sample_trilinear(t, s.desc, uv.x.v, uv.y.v, tessera::detail::t_texels_sampled);
+      tx::Rgba r = t.direct == 3
+                       ? detail_tex::sample_trilinear<true>(t, s.desc, uv.x.v, uv.y.v, tessera::detail::t_texels_sampled)
+                       : detail_tex::sample_trilinear<false>(t, s.desc, uv.x.v, uv.y.v, tessera::detail::t_texels_sampled);
       if (t.direct == 2) std::swap(r.c[0], r.c[2]);  // BGRA8
       return Vec4<D>(Float<D>(r.c[0]), Float<D>(r.c[1]), Float<D>(r.c[2]), Float<D>(r.c[3]));
     }

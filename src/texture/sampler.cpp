@@ -150,6 +150,7 @@ void fill_level_tables(TextureBinding& b) {
   b.direct = !plain                                ? 0
              : b.format == Format::kRGBA8_UNORM ? 1
              : b.format == Format::kBGRA8_UNORM ? 2
+             : b.format == Format::kRGBA8_SRGB  ? 3
                                                 : 0;
 }
 

@@ -81,10 +81,7 @@ HWY_INLINE Rgba decode_word(VI w, bool keyed, int32_t key) {
     if constexpr (F == Format::kRGBA8_UNORM || F == Format::kBGRA8_UNORM) {
       r = texel::decode_rgba8<F == Format::kBGRA8_UNORM>(w);
     } else if constexpr (F == Format::kRGBA8_SRGB) {
-      r.c[0] = hn::GatherIndex(d, kSrgbDecode, hn::And(w, hn::Set(di, 255)));
-      r.c[1] = hn::GatherIndex(d, kSrgbDecode, hn::And(hn::ShiftRight<8>(w), hn::Set(di, 255)));
-      r.c[2] = hn::GatherIndex(d, kSrgbDecode, hn::And(hn::ShiftRight<16>(w), hn::Set(di, 255)));
-      r.c[3] = unorm_bits(hn::ShiftRight<24>(w), 255, k);
+      r = texel::decode_srgb8(w);
     } else if constexpr (F == Format::kR8_UNORM) {
       r.c[0] = unorm_bits(w, 255, k);
     } else if constexpr (F == Format::kRG8_UNORM) {

@@ -17,6 +17,7 @@
 #include <cstdint>
 
 #include "tessera/detail/contract.hpp"
+#include "tessera/detail/srgb_tables.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace tessera::detail::HWY_NAMESPACE::texel {
@@ -138,6 +139,18 @@ HWY_INLINE Rgba decode_rgba8(VI w) {
   r.c[0] = kBgra ? c2 : c0;
   r.c[1] = unorm_bits(hn::ShiftRight<8>(w), 255, kInv255);
   r.c[2] = kBgra ? c0 : c2;
+  r.c[3] = unorm_bits(hn::ShiftRight<24>(w), 255, kInv255);
+  return r;
+}
+
+// An RGBA8_SRGB word: R, G, B through the decode table, alpha linear.
+HWY_INLINE Rgba decode_srgb8(VI w) {
+  const D d;
+  const DI di;
+  Rgba r;
+  r.c[0] = hn::GatherIndex(d, kSrgbDecode, hn::And(w, hn::Set(di, 255)));
+  r.c[1] = hn::GatherIndex(d, kSrgbDecode, hn::And(hn::ShiftRight<8>(w), hn::Set(di, 255)));
+  r.c[2] = hn::GatherIndex(d, kSrgbDecode, hn::And(hn::ShiftRight<16>(w), hn::Set(di, 255)));
   r.c[3] = unorm_bits(hn::ShiftRight<24>(w), 255, kInv255);
   return r;
 }
@@ -415,6 +428,49 @@ HWY_INLINE Rgba bilinear_level(const uint8_t* base, AddressMode au, AddressMode 
   const VI xa = hn::ShiftLeft<2>(ia), xb = hn::ShiftLeft<2>(ib);
   return bilinear_rgba8<kBgra>(base, hn::Add(ra, xa), hn::Add(ra, xb), hn::Add(rb, xa), hn::Add(rb, xb), a, b, false,
                                0);
+}
+
+// The same for RGBA8_SRGB words: each texel decoded, then filtered in
+// float as sampler.cpp's filter_at filters every format but RGBA8 and
+// BGRA8, operation for operation (the four words read in two half-width
+// gathers where each pair is adjacent, which reads the same words).
+HWY_INLINE Rgba bilinear_level_srgb(const uint8_t* base, AddressMode au, AddressMode av, bool pow2, VF u, VF v, VI w,
+                                    VI h, VI level_off, uint64_t& texels) {
+  const D d;
+  const DI di;
+  const VI row = hn::ShiftLeft<2>(w);
+  const VF half = hn::Set(d, 0.5f);
+  const VF wf = hn::ConvertTo(d, w), hf = hn::ConvertTo(d, h);
+  MI unused = hn::FirstN(di, 0);
+  VI ia, ib, ja, jb;
+  VF a, b;
+  axis<true>(au, pow2, u, w, wf, half, &ia, &ib, &a, &unused, &unused);
+  axis<true>(av, pow2, v, h, hf, half, &ja, &jb, &b, &unused, &unused);
+  if (hn::AllTrue(d, hn::And(hn::Eq(a, hn::Zero(d)), hn::Eq(b, hn::Zero(d))))) {
+    texels += hn::Lanes(d);
+    VI words;
+    if (!coherent_words(base, level_off, row, ia, ja, &words)) {
+      const VI off = hn::Add(hn::Add(level_off, hn::Mul(ja, row)), hn::ShiftLeft<2>(ia));
+      words = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(base), off);
+    }
+    return decode_srgb8(words);
+  }
+  texels += 4 * hn::Lanes(d);
+  const VI ra = hn::Add(level_off, hn::Mul(ja, row)), rb = hn::Add(level_off, hn::Mul(jb, row));
+  const VI xa = hn::ShiftLeft<2>(ia), xb = hn::ShiftLeft<2>(ib);
+  VI w00, w10, w01, w11;
+  gather_pair(base, hn::Add(ra, xa), hn::Add(ra, xb), &w00, &w10);
+  gather_pair(base, hn::Add(rb, xa), hn::Add(rb, xb), &w01, &w11);
+  const Rgba t00 = decode_srgb8(w00), t10 = decode_srgb8(w10), t01 = decode_srgb8(w01), t11 = decode_srgb8(w11);
+  const VF one = hn::Set(d, 1.0f);
+  const VF na = hn::Sub(one, a), nb = hn::Sub(one, b);
+  Rgba r;
+  for (int k = 0; k < 4; ++k) {
+    const VF top = hn::Add(hn::Mul(t00.c[k], na), hn::Mul(t10.c[k], a));
+    const VF bottom = hn::Add(hn::Mul(t01.c[k], na), hn::Mul(t11.c[k], a));
+    r.c[k] = hn::Add(hn::Mul(top, nb), hn::Mul(bottom, b));
+  }
+  return r;
 }
 
 // Each lane's level size and byte offset from the 16-entry tables
