@@ -285,6 +285,21 @@ TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
        .mipmap_mode = MipmapMode::kLinear,
        .color_key_enable = true,
        .color_key = {1, 2, 3}},
+      // Different min and mag filters (lambda picks per lane, as glTF's
+      // NEAREST_MIPMAP_LINEAR with a LINEAR mag filter does), inline and
+      // through the kernel.
+      {.mag_filter = Filter::kLinear, .min_filter = Filter::kNearest, .mipmap_mode = MipmapMode::kLinear},
+      {.mag_filter = Filter::kLinear,
+       .min_filter = Filter::kNearest,
+       .mipmap_mode = MipmapMode::kLinear,
+       .color_key_enable = true,
+       .color_key = {1, 2, 3}},
+      {.mag_filter = Filter::kNearest, .min_filter = Filter::kLinear, .mipmap_mode = MipmapMode::kNearest},
+      {.mag_filter = Filter::kNearest,
+       .min_filter = Filter::kLinear,
+       .mipmap_mode = MipmapMode::kNearest,
+       .color_key_enable = true,
+       .color_key = {1, 2, 3}},
   };
   for (const glref::TextureLevel& level : chain)
     for (size_t i = 0; i < level.rgba.size(); i += 4)
@@ -349,14 +364,20 @@ TEST(TextureDeterminism, LandscapeIsBitIdenticalAcrossThreadsAndTargets) {
       EXPECT_GT(colors.size(), k == 2 ? 20u : 100u) << k;
     }
     EXPECT_NE(reference[0], reference[1]) << "anisotropic filtering changed nothing";
-    const auto inline_diff = std::mismatch(reference[0].begin(), reference[0].end(), reference[4].begin());
-    EXPECT_TRUE(inline_diff.first == reference[0].end())
-        << "inline trilinear differs from the kernel's at pixel " << (inline_diff.first - reference[0].begin()) / 4;
+    for (auto [inline_k, kernel_k] : {std::pair<size_t, size_t>{0, 4}, {5, 6}, {7, 8}}) {
+      const auto inline_diff =
+          std::mismatch(reference[inline_k].begin(), reference[inline_k].end(), reference[kernel_k].begin());
+      EXPECT_TRUE(inline_diff.first == reference[inline_k].end())
+          << "sampler " << inline_k << " inline differs from the kernel's at pixel "
+          << (inline_diff.first - reference[inline_k].begin()) / 4;
+    }
     for (SimdTarget simd : targets) {
       for (uint32_t threads : {1u, 2u}) {
         const std::vector<Bytes> images = render_on(simd, threads, format);
         ASSERT_EQ(images.size(), std::size(samplers));
-        static constexpr const char* kNames[] = {"trilinear", "aniso16", "nearest", "bilinear", "trilinear keyed"};
+        static constexpr const char* kNames[] = {"trilinear", "aniso16",        "nearest",
+                                                 "bilinear",  "trilinear keyed", "mag linear",
+                                                 "mag linear keyed", "min linear", "min linear keyed"};
         static_assert(std::size(kNames) == std::size(samplers));
         for (size_t k = 0; k < images.size(); ++k) {
           const auto diff = std::mismatch(images[k].begin(), images[k].end(), reference[k].begin());

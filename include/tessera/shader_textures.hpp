@@ -155,11 +155,11 @@ HWY_INLINE void mix_levels(tx::Rgba& r, const tx::Rgba& lo, tx::VF delta) {
   for (int k = 0; k < 4; ++k) r.c[k] = hn::Add(hn::Mul(r.c[k], nd), hn::Mul(lo.c[k], delta));
 }
 
-// Trilinear filtering without the kernel (SamplerBinding::direct's
-// kDirectTrilinear: both filters linear, mipmaps linear, no anisotropy,
-// border or key) on a mipmapped 2D texture of 8-bit RGBA words (kSrgb:
-// RGBA8_SRGB, decoded before filtering): the kernel's implicit-LOD path
-// for that case, operation for operation (sampler.cpp). Not inlined into the fragment kernels: one copy per
+// Filtering at the implicit level of detail without the kernel
+// (SamplerBinding::direct's kDirectTrilinear: no anisotropy, border or key;
+// any min, mag and mipmap filters) on a 2D texture of 8-bit RGBA words
+// (kSrgb: RGBA8_SRGB, decoded before filtering): the kernel's path for
+// that case, operation for operation (sampler.cpp). Not inlined into the fragment kernels: one copy per
 // target and translation unit instead of one per kernel kept the shader
 // builds about 20% shorter, at no measured cost (its arguments and result
 // stay in registers).
@@ -176,11 +176,8 @@ HWY_NOINLINE TESSERA_KERNEL_ALIGN tx::Rgba sample_trilinear(const TextureRef& t,
   auto level = [&](tx::VI lv, bool uniform, int32_t lv0) {
     tx::VI w, h, off;
     tx::level_sizes(t.level_width, t.level_height, t.level_offset, lv, uniform, lv0, &w, &h, &off);
-    if constexpr (kSrgb) {
-      return tx::bilinear_level_srgb(t.level[0].data, s.address_u, s.address_v, t.pow2, u, v, w, h, off, texels);
-    } else {
-      return tx::bilinear_level<false>(t.level[0].data, s.address_u, s.address_v, t.pow2, u, v, w, h, off, texels);
-    }
+    return tx::filter_words<kSrgb>(t.level[0].data, s.address_u, s.address_v, t.pow2, u, v, w, h, off, ch.lin,
+                                   texels);
   };
   tx::Rgba r = level(ch.hi, ch.hi_uniform, ch.hi0);
   if (ch.blend) mix_levels(r, level(ch.lo, ch.lo_uniform, ch.lo0), ch.delta);

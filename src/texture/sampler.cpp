@@ -161,13 +161,16 @@ uint64_t take_texel_count() {
 }
 
 uint8_t direct_modes(const SamplerDesc& s) {
-  if (s.max_anisotropy > 1.0f || s.mag_filter != s.min_filter || s.color_key_enable ||
-      s.address_u == AddressMode::kClampToBorder || s.address_v == AddressMode::kClampToBorder)
+  if (s.max_anisotropy > 1.0f || s.color_key_enable || s.address_u == AddressMode::kClampToBorder ||
+      s.address_v == AddressMode::kClampToBorder)
     return 0;
+  // The level of detail matters (mipmaps, or a filter for each side of
+  // lambda = 0): sample() takes its inline path with mips.
+  const bool lod = s.mipmap_mode != MipmapMode::kNone || s.mag_filter != s.min_filter;
+  if (s.mag_filter != s.min_filter) return kDirectTrilinear;
   const uint8_t filter = s.min_filter == Filter::kLinear ? kDirectLinear : kDirectNearest;
-  const bool trilinear = filter == kDirectLinear && s.mipmap_mode == MipmapMode::kLinear;
   return uint8_t(filter | (s.mipmap_mode == MipmapMode::kNone ? kDirectAnyLevels : 0) |
-                 (trilinear ? kDirectTrilinear : 0));
+                 (lod ? kDirectTrilinear : 0));
 }
 
 namespace {

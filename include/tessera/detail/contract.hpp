@@ -326,7 +326,7 @@ struct TextureBinding {
 inline constexpr uint8_t kDirectNearest = 1;  // min and mag filter nearest
 inline constexpr uint8_t kDirectLinear = 2;   // min and mag filter linear
 inline constexpr uint8_t kDirectAnyLevels = 4;  // mipmap mode none: level 0 of any chain
-inline constexpr uint8_t kDirectTrilinear = 8;  // both filters and the mipmap mode linear
+inline constexpr uint8_t kDirectTrilinear = 8;  // the level of detail matters: mipmaps, or two filters
 
 struct SamplerBinding {
   SamplerDesc desc{};
@@ -334,9 +334,10 @@ struct SamplerBinding {
   // Where lambda changes nothing (one filter for both, no anisotropy; no
   // mipmaps, or a texture of one level) and nothing needs the general
   // kernel (no border, no colour key): kDirectNearest or kDirectLinear,
-  // with kDirectAnyLevels where the mipmap mode is none, or with
-  // kDirectTrilinear where it is linear (the shader then filters a
-  // mipmapped texture inline too). Else 0.
+  // with kDirectAnyLevels where the mipmap mode is none; and
+  // kDirectTrilinear where the level of detail matters (mipmaps, or
+  // different min and mag filters, which also leave out the first two):
+  // the shader then filters at the implicit level inline too. Else 0.
   uint8_t direct = 0;
 };
 

@@ -430,47 +430,69 @@ HWY_INLINE Rgba bilinear_level(const uint8_t* base, AddressMode au, AddressMode 
                                0);
 }
 
-// The same for RGBA8_SRGB words: each texel decoded, then filtered in
-// float as sampler.cpp's filter_at filters every format but RGBA8 and
-// BGRA8, operation for operation (the four words read in two half-width
-// gathers where each pair is adjacent, which reads the same words).
-HWY_INLINE Rgba bilinear_level_srgb(const uint8_t* base, AddressMode au, AddressMode av, bool pow2, VF u, VF v, VI w,
-                                    VI h, VI level_off, uint64_t& texels) {
+// One level of 8-bit RGBA words (kSrgb: RGBA8_SRGB) with each lane's own
+// filter: bilinear where `lin` is set, nearest elsewhere (a sampler whose
+// min and mag filters differ, lambda choosing per lane). sampler.cpp's
+// filter_at for that case, operation for operation: the nearest-only
+// path, the texel-centre shortcut, the integer filter for RGBA8 (whose
+// nearest lanes come out as their texel) and the float one for sRGB
+// (whose nearest lanes take their first texel).
+template <bool kSrgb>
+HWY_INLINE Rgba filter_words(const uint8_t* base, AddressMode au, AddressMode av, bool pow2, VF u, VF v, VI w, VI h,
+                             VI level_off, MF lin, uint64_t& texels) {
   const D d;
   const DI di;
   const VI row = hn::ShiftLeft<2>(w);
-  const VF half = hn::Set(d, 0.5f);
+  const VF half = hn::IfThenElseZero(lin, hn::Set(d, 0.5f));
   const VF wf = hn::ConvertTo(d, w), hf = hn::ConvertTo(d, h);
   MI unused = hn::FirstN(di, 0);
+  auto decode = [](VI words) { return kSrgb ? decode_srgb8(words) : decode_rgba8<false>(words); };
+  auto words_at = [&](VI i, VI j) {
+    VI words;
+    if (!coherent_words(base, level_off, row, i, j, &words)) {
+      const VI off = hn::Add(hn::Add(level_off, hn::Mul(j, row)), hn::ShiftLeft<2>(i));
+      words = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(base), off);
+    }
+    return words;
+  };
+  if (hn::AllFalse(d, lin)) {
+    VI i, j;
+    axis<false>(au, pow2, u, w, wf, half, &i, nullptr, nullptr, &unused, nullptr);
+    axis<false>(av, pow2, v, h, hf, half, &j, nullptr, nullptr, &unused, nullptr);
+    texels += hn::Lanes(d);
+    return decode(words_at(i, j));
+  }
   VI ia, ib, ja, jb;
   VF a, b;
   axis<true>(au, pow2, u, w, wf, half, &ia, &ib, &a, &unused, &unused);
   axis<true>(av, pow2, v, h, hf, half, &ja, &jb, &b, &unused, &unused);
+  a = hn::IfThenElseZero(lin, a);
+  b = hn::IfThenElseZero(lin, b);
   if (hn::AllTrue(d, hn::And(hn::Eq(a, hn::Zero(d)), hn::Eq(b, hn::Zero(d))))) {
     texels += hn::Lanes(d);
-    VI words;
-    if (!coherent_words(base, level_off, row, ia, ja, &words)) {
-      const VI off = hn::Add(hn::Add(level_off, hn::Mul(ja, row)), hn::ShiftLeft<2>(ia));
-      words = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(base), off);
-    }
-    return decode_srgb8(words);
+    return decode(words_at(ia, ja));
   }
   texels += 4 * hn::Lanes(d);
   const VI ra = hn::Add(level_off, hn::Mul(ja, row)), rb = hn::Add(level_off, hn::Mul(jb, row));
   const VI xa = hn::ShiftLeft<2>(ia), xb = hn::ShiftLeft<2>(ib);
-  VI w00, w10, w01, w11;
-  gather_pair(base, hn::Add(ra, xa), hn::Add(ra, xb), &w00, &w10);
-  gather_pair(base, hn::Add(rb, xa), hn::Add(rb, xb), &w01, &w11);
-  const Rgba t00 = decode_srgb8(w00), t10 = decode_srgb8(w10), t01 = decode_srgb8(w01), t11 = decode_srgb8(w11);
-  const VF one = hn::Set(d, 1.0f);
-  const VF na = hn::Sub(one, a), nb = hn::Sub(one, b);
-  Rgba r;
-  for (int k = 0; k < 4; ++k) {
-    const VF top = hn::Add(hn::Mul(t00.c[k], na), hn::Mul(t10.c[k], a));
-    const VF bottom = hn::Add(hn::Mul(t01.c[k], na), hn::Mul(t11.c[k], a));
-    r.c[k] = hn::Add(hn::Mul(top, nb), hn::Mul(bottom, b));
+  if constexpr (!kSrgb) {
+    return bilinear_rgba8<false>(base, hn::Add(ra, xa), hn::Add(ra, xb), hn::Add(rb, xa), hn::Add(rb, xb), a, b,
+                                 false, 0);
+  } else {
+    VI w00, w10, w01, w11;
+    gather_pair(base, hn::Add(ra, xa), hn::Add(ra, xb), &w00, &w10);
+    gather_pair(base, hn::Add(rb, xa), hn::Add(rb, xb), &w01, &w11);
+    const Rgba t00 = decode_srgb8(w00), t10 = decode_srgb8(w10), t01 = decode_srgb8(w01), t11 = decode_srgb8(w11);
+    const VF one = hn::Set(d, 1.0f);
+    const VF na = hn::Sub(one, a), nb = hn::Sub(one, b);
+    Rgba r;
+    for (int k = 0; k < 4; ++k) {
+      const VF top = hn::Add(hn::Mul(t00.c[k], na), hn::Mul(t10.c[k], a));
+      const VF bottom = hn::Add(hn::Mul(t01.c[k], na), hn::Mul(t11.c[k], a));
+      r.c[k] = hn::IfThenElse(lin, hn::Add(hn::Mul(top, nb), hn::Mul(bottom, b)), t00.c[k]);
+    }
+    return r;
   }
-  return r;
 }
 
 // Each lane's level size and byte offset from the 16-entry tables
