@@ -5,11 +5,14 @@
 // SIMD target.
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <limits>
 #include <set>
 #include <vector>
 
 #include "bench_scenes.hpp"
 #include "crate.hpp"
+#include "support/rng.hpp"
 #include "texture_fixture.hpp"
 
 namespace tessera::test {
@@ -180,6 +183,68 @@ TEST_F(TextureTest, InlineSamplingEqualsTheKernel) {
       EXPECT_TRUE(dev().destroy(mip_sampler));
       EXPECT_TRUE(dev().destroy(kernel_sampler));
     }
+    EXPECT_TRUE(dev().destroy(t));
+  }
+}
+
+// Float textures (RGBA32F, RGBA16F) are filtered inline too, at every
+// filter and level of detail without anisotropy; clamp-to-border sends the
+// same sampling through the kernel, and with every tap inside the texture
+// both must give the same floats. Values span signs and magnitudes, with
+// an infinity and a NaN among them, which propagate the same way.
+TEST_F(TextureTest, InlineFloatSamplingEqualsTheKernel) {
+  constexpr uint32_t kSize = 16, kTarget = 48;
+  Rng rng(7);
+  std::vector<float> values(kSize * kSize * 4);
+  for (float& v : values) v = float(rng.uniform(-2.0, 8.0));
+  values[4 * (5 * kSize + 6)] = std::numeric_limits<float>::infinity();
+  values[4 * (9 * kSize + 9) + 1] = std::numeric_limits<float>::quiet_NaN();
+  const Texture target = texture({.width = kTarget, .height = kTarget, .format = Format::kRGBA32_FLOAT});
+  auto render_float = [&](Texture t, Sampler smp, float size) {
+    PassDesc pass;
+    pass.color[0] = {.texture = target, .clear_color = {0, 0, 0, 0}};
+    // uv over the texture's middle, so that every tap of levels 0 to 2
+    // lies inside it whatever the address mode.
+    const std::vector<Draw> draws = {{quad(1, 1, 1 + size, 1 + size, {1, 1, 1, 1}, {0.34f, 0.31f, 0.66f, 0.69f}), t, smp}};
+    Status st = render(pass, kTarget, kTarget, draws);
+    EXPECT_TRUE(st) << st.error().message;
+    Bytes out(size_t(kTarget) * kTarget * 16);
+    EXPECT_TRUE(dev().read_texture(target, out));
+    return out;
+  };
+  for (Format format : {Format::kRGBA32_FLOAT, Format::kRGBA16_FLOAT}) {
+    SCOPED_TRACE(to_string(format));
+    const Texture t = texture({.width = kSize, .height = kSize, .format = format, .mip_levels = 3});
+    std::vector<std::byte> texels;
+    if (format == Format::kRGBA32_FLOAT) {
+      texels.resize(values.size() * 4);
+      std::memcpy(texels.data(), values.data(), texels.size());
+    } else {
+      for (float v : values) {
+        const uint16_t h = float_to_half(v);
+        texels.push_back(std::byte(h & 0xFF));
+        texels.push_back(std::byte(h >> 8));
+      }
+    }
+    ASSERT_TRUE(dev().write_texture(t, texels));
+    ASSERT_TRUE(dev().generate_mipmaps(t));
+    for (Filter mag : {Filter::kNearest, Filter::kLinear})
+      for (Filter min : {Filter::kNearest, Filter::kLinear})
+        for (MipmapMode mip : {MipmapMode::kNone, MipmapMode::kNearest, MipmapMode::kLinear}) {
+          SamplerDesc d{.mag_filter = mag, .min_filter = min, .mipmap_mode = mip,
+                        .address_u = AddressMode::kClampToEdge, .address_v = AddressMode::kClampToEdge};
+          const Sampler inline_sampler = must(dev().create_sampler(d));
+          d.address_u = d.address_v = AddressMode::kClampToBorder;
+          const Sampler kernel_sampler = must(dev().create_sampler(d));
+          // Magnified, and minified across levels 0 to 2.
+          for (float size : {46.0f, 5.0f, 2.0f}) {
+            const Bytes a = render_float(t, inline_sampler, size);
+            const Bytes b = render_float(t, kernel_sampler, size);
+            EXPECT_EQ(a, b) << "mag " << int(mag) << " min " << int(min) << " mip " << int(mip) << " size " << size;
+          }
+          EXPECT_TRUE(dev().destroy(inline_sampler));
+          EXPECT_TRUE(dev().destroy(kernel_sampler));
+        }
     EXPECT_TRUE(dev().destroy(t));
   }
 }

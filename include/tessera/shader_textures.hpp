@@ -155,32 +155,62 @@ HWY_INLINE void mix_levels(tx::Rgba& r, const tx::Rgba& lo, tx::VF delta) {
   for (int k = 0; k < 4; ++k) r.c[k] = hn::Add(hn::Mul(r.c[k], nd), hn::Mul(lo.c[k], delta));
 }
 
-// Filtering at the implicit level of detail without the kernel
-// (SamplerBinding::direct's kDirectTrilinear: no anisotropy, border or key;
-// any min, mag and mipmap filters) on a 2D texture of 8-bit RGBA words
-// (kSrgb: RGBA8_SRGB, decoded before filtering): the kernel's path for
-// that case, operation for operation (sampler.cpp). Not inlined into the fragment kernels: one copy per
+// What the inline path reads (TextureBinding::direct): 8-bit RGBA words
+// (RGBA8, BGRA8 read as RGBA and swapped by the caller), RGBA8_SRGB, or
+// float texels.
+enum class InlineTexels { kWords = 1, kSrgb = 3, kFloat = 4, kHalf = 5 };
+
+// Filtering without the kernel (SamplerBinding::direct != 0: no
+// anisotropy, border or key; any min, mag and mipmap filters) on a 2D
+// texture the inline path reads, at the implicit level of detail or at
+// *lod: the kernel's path for that case, operation for operation
+// (sampler.cpp). Not inlined into the fragment kernels: one copy per
 // target and translation unit instead of one per kernel kept the shader
 // builds about 20% shorter, at no measured cost (its arguments and result
 // stay in registers).
-template <bool kSrgb>
-HWY_NOINLINE TESSERA_KERNEL_ALIGN tx::Rgba sample_trilinear(const TextureRef& t, const SamplerDesc& s, tx::VF u,
-                                                            tx::VF v, uint64_t& texels) {
+template <InlineTexels kTexels>
+HWY_NOINLINE TESSERA_KERNEL_ALIGN tx::Rgba sample_levels(const TextureRef& t, const SamplerDesc& s, tx::VF u,
+                                                         tx::VF v, const tx::VF* lod, uint64_t& texels) {
   const tx::D d;
-  const tx::VF dudx = dFdx(Float<tx::D>(u)).v, dvdx = dFdx(Float<tx::D>(v)).v;
-  const tx::VF dudy = dFdy(Float<tx::D>(u)).v, dvdy = dFdy(Float<tx::D>(v)).v;
-  tx::VF rx2, ry2;
-  footprint_lengths(t.level_width[0], t.level_height[0], dudx, dvdx, dudy, dvdy, &rx2, &ry2);
-  const tx::VF lambda = finish_lambda(s, isotropic_lambda(rx2, ry2), hn::Zero(d));
-  const LevelChoice ch = choose_levels(s, int32_t(t.levels) - 1, lambda);
+  tx::VF raw;
+  if (lod != nullptr) {
+    raw = *lod;
+  } else {
+    const tx::VF dudx = dFdx(Float<tx::D>(u)).v, dvdx = dFdx(Float<tx::D>(v)).v;
+    const tx::VF dudy = dFdy(Float<tx::D>(u)).v, dvdy = dFdy(Float<tx::D>(v)).v;
+    tx::VF rx2, ry2;
+    footprint_lengths(t.level_width[0], t.level_height[0], dudx, dvdx, dudy, dvdy, &rx2, &ry2);
+    raw = isotropic_lambda(rx2, ry2);
+  }
+  const LevelChoice ch = choose_levels(s, int32_t(t.levels) - 1, finish_lambda(s, raw, hn::Zero(d)));
   auto level = [&](tx::VI lv, bool uniform, int32_t lv0) {
     tx::VI w, h, off;
     tx::level_sizes(t.level_width, t.level_height, t.level_offset, lv, uniform, lv0, &w, &h, &off);
-    return tx::filter_words<kSrgb>(t.level[0].data, s.address_u, s.address_v, t.pow2, u, v, w, h, off, ch.lin,
-                                   texels);
+    const uint8_t* base = t.level[0].data;
+    if constexpr (kTexels == InlineTexels::kFloat || kTexels == InlineTexels::kHalf) {
+      return tx::filter_floats<kTexels == InlineTexels::kHalf>(base, s.address_u, s.address_v, t.pow2, u, v, w, h,
+                                                               off, ch.lin, texels);
+    } else {
+      return tx::filter_words<kTexels == InlineTexels::kSrgb>(base, s.address_u, s.address_v, t.pow2, u, v, w, h,
+                                                              off, ch.lin, texels);
+    }
   };
   tx::Rgba r = level(ch.hi, ch.hi_uniform, ch.hi0);
   if (ch.blend) mix_levels(r, level(ch.lo, ch.lo_uniform, ch.lo0), ch.delta);
+  return r;
+}
+
+// sample_levels for the texture's kind; BGRA8 swapped back to RGBA.
+HWY_INLINE tx::Rgba sample_inline(const TextureRef& t, const SamplerDesc& s, tx::VF u, tx::VF v, const tx::VF* lod) {
+  uint64_t& texels = tessera::detail::t_texels_sampled;
+  switch (t.direct) {
+    case 3: return sample_levels<InlineTexels::kSrgb>(t, s, u, v, lod, texels);
+    case 4: return sample_levels<InlineTexels::kFloat>(t, s, u, v, lod, texels);
+    case 5: return sample_levels<InlineTexels::kHalf>(t, s, u, v, lod, texels);
+    default: break;
+  }
+  tx::Rgba r = sample_levels<InlineTexels::kWords>(t, s, u, v, lod, texels);
+  if (t.direct == 2) std::swap(r.c[0], r.c[2]);  // BGRA8
   return r;
 }
 }  // namespace detail_tex
@@ -225,7 +255,7 @@ Vec4<D> sample(const TextureRef& t, const SamplerRef& s, const Vec2<D>& uv) {
   if constexpr (std::is_same_v<D, Lanes>) {
     namespace tx = tessera::detail::HWY_NAMESPACE::texel;
     const uint8_t sd = s.direct;
-    if (t.direct != 0 && t.direct != 3 &&
+    if (t.direct != 0 && t.direct < 3 &&
         (sd & (tessera::detail::kDirectNearest | tessera::detail::kDirectLinear)) != 0 &&
         (t.levels == 1 || (sd & tessera::detail::kDirectAnyLevels) != 0)) {
       const auto au = s.desc.address_u, av = s.desc.address_v;
@@ -236,11 +266,8 @@ Vec4<D> sample(const TextureRef& t, const SamplerRef& s, const Vec2<D>& uv) {
       if (t.direct == 2) std::swap(r.c[0], r.c[2]);  // BGRA8
       return Vec4<D>(Float<D>(r.c[0]), Float<D>(r.c[1]), Float<D>(r.c[2]), Float<D>(r.c[3]));
     }
-    if (t.direct != 0 && (sd & tessera::detail::kDirectTrilinear) != 0) {
-      tx::Rgba r = t.direct == 3
-                       ? detail_tex::sample_trilinear<true>(t, s.desc, uv.x.v, uv.y.v, tessera::detail::t_texels_sampled)
-                       : detail_tex::sample_trilinear<false>(t, s.desc, uv.x.v, uv.y.v, tessera::detail::t_texels_sampled);
-      if (t.direct == 2) std::swap(r.c[0], r.c[2]);  // BGRA8
+    if (t.direct != 0 && sd != 0) {
+      const tx::Rgba r = detail_tex::sample_inline(t, s.desc, uv.x.v, uv.y.v, nullptr);
       return Vec4<D>(Float<D>(r.c[0]), Float<D>(r.c[1]), Float<D>(r.c[2]), Float<D>(r.c[3]));
     }
   }
@@ -250,9 +277,16 @@ template <class D>
 Vec4<D> sample(const TextureRef& t, const SamplerRef& s, const Vec3<D>& uvw) {
   return sample_impl<D>(t, s, uvw, tessera::detail::SampleOp::kImplicit, nullptr, nullptr, nullptr, nullptr);
 }
-// At an explicit level of detail (lambda before the sampler's bias and clamps).
+// At an explicit level of detail (lambda before the sampler's bias and
+// clamps); inline on the textures and samplers sample() reads inline.
 template <class D, class V>
 Vec4<D> sample_lod(const TextureRef& t, const SamplerRef& s, const V& coord, Float<D> lod) {
+  if constexpr (std::is_same_v<D, Lanes> && std::is_same_v<V, Vec2<D>>) {
+    if (t.direct != 0 && s.direct != 0) {
+      const auto r = detail_tex::sample_inline(t, s.desc, coord.x.v, coord.y.v, &lod.v);
+      return Vec4<D>(Float<D>(r.c[0]), Float<D>(r.c[1]), Float<D>(r.c[2]), Float<D>(r.c[3]));
+    }
+  }
   return sample_impl<D>(t, s, coord, tessera::detail::SampleOp::kLod, &lod, nullptr, nullptr, nullptr);
 }
 // The implicit level of detail plus a bias.

@@ -151,6 +151,8 @@ void fill_level_tables(TextureBinding& b) {
              : b.format == Format::kRGBA8_UNORM ? 1
              : b.format == Format::kBGRA8_UNORM ? 2
              : b.format == Format::kRGBA8_SRGB  ? 3
+             : b.format == Format::kRGBA32_FLOAT ? 4
+             : b.format == Format::kRGBA16_FLOAT ? 5
                                                 : 0;
 }
 

@@ -113,36 +113,12 @@ HWY_INLINE Rgba fetch(const uint8_t* base, VI off, bool keyed = false, int32_t k
   r.c[3] = hn::Set(d, 1.0f);
   const float* fbase = reinterpret_cast<const float*>(base);
   const int32_t* ibase = reinterpret_cast<const int32_t*>(base);
-  if constexpr ((F == Format::kRGBA32_FLOAT || F == Format::kRGBA16_FLOAT) && hn::MaxLanes(di) >= 8) {
-    // Two channels (or a whole RGBA16F texel) are one 8-byte element: a
-    // gather of half as many elements, as gather_pair reads RGBA8 pairs.
-    // The same bits as one gather per channel.
-    VI even, odd;
-    texel::gather_pairs(base, off, &even, &odd);
-    if constexpr (F == Format::kRGBA32_FLOAT) {
-      r.c[0] = hn::BitCast(d, even), r.c[1] = hn::BitCast(d, odd);
-      texel::gather_pairs(base, hn::Add(off, hn::Set(di, 8)), &even, &odd);
-      r.c[2] = hn::BitCast(d, even), r.c[3] = hn::BitCast(d, odd);
-    } else {
-      r.c[0] = half_to_float(hn::And(even, hn::Set(di, 0xFFFF)));
-      r.c[1] = half_to_float(hn::And(hn::ShiftRight<16>(even), hn::Set(di, 0xFFFF)));
-      r.c[2] = half_to_float(hn::And(odd, hn::Set(di, 0xFFFF)));
-      r.c[3] = half_to_float(hn::And(hn::ShiftRight<16>(odd), hn::Set(di, 0xFFFF)));
-    }
-  } else if constexpr (F == Format::kRGBA32_FLOAT) {
-    r.c[0] = hn::GatherOffset(d, fbase, off);
-    r.c[1] = hn::GatherOffset(d, fbase, hn::Add(off, hn::Set(di, 4)));
-    r.c[2] = hn::GatherOffset(d, fbase, hn::Add(off, hn::Set(di, 8)));
-    r.c[3] = hn::GatherOffset(d, fbase, hn::Add(off, hn::Set(di, 12)));
+  if constexpr (F == Format::kRGBA32_FLOAT || F == Format::kRGBA16_FLOAT) {
+    // Two channels (or a whole RGBA16F texel) an 8-byte element: a gather
+    // of half as many elements, the same bits (texel_ops.hpp).
+    return texel::fetch_float_texels<F == Format::kRGBA16_FLOAT>(base, off);
   } else if constexpr (F == Format::kD32_FLOAT || F == Format::kD32_FLOAT_S8_UINT) {
     r.c[0] = hn::GatherOffset(d, fbase, off);
-  } else if constexpr (F == Format::kRGBA16_FLOAT) {
-    const VI w0 = hn::GatherOffset(di, ibase, off);
-    const VI w1 = hn::GatherOffset(di, ibase, hn::Add(off, hn::Set(di, 4)));
-    r.c[0] = half_to_float(hn::And(w0, hn::Set(di, 0xFFFF)));
-    r.c[1] = half_to_float(hn::And(hn::ShiftRight<16>(w0), hn::Set(di, 0xFFFF)));
-    r.c[2] = half_to_float(hn::And(w1, hn::Set(di, 0xFFFF)));
-    r.c[3] = half_to_float(hn::And(hn::ShiftRight<16>(w1), hn::Set(di, 0xFFFF)));
   } else {
     return decode_word<F>(hn::GatherOffset(di, ibase, off), keyed, key);
   }

@@ -316,8 +316,9 @@ struct TextureBinding {
   alignas(64) int32_t level_offset[16] = {};
   int32_t layer_bytes = 0;
   // The inline path of sample() (shader_textures.hpp, detail/texel_ops.hpp) reads
-  // this texture: 1 for RGBA8_UNORM, 2 for BGRA8_UNORM, 3 for RGBA8_SRGB
-  // (trilinear only), of type 2D; else 0.
+  // this texture: 1 for RGBA8_UNORM, 2 for BGRA8_UNORM, 3 for RGBA8_SRGB,
+  // 4 for RGBA32_FLOAT, 5 for RGBA16_FLOAT, of type 2D; else 0
+  // (shader_textures.hpp's InlineTexels).
   uint8_t direct = 0;
   bool pow2 = false;  // level 0's width and height are powers of two (so every level's are)
 };

@@ -430,6 +430,82 @@ HWY_INLINE Rgba bilinear_level(const uint8_t* base, AddressMode au, AddressMode 
                                0);
 }
 
+// RGBA32F (kHalf: RGBA16F) texels at byte offsets `off` from base: two
+// channels (or a whole RGBA16F texel) a gathered 8-byte element where
+// vectors hold 8 lanes or more, else one gather per 4-byte word.
+template <bool kHalf>
+HWY_INLINE Rgba fetch_float_texels(const uint8_t* base, VI off) {
+  const D d;
+  const DI di;
+  Rgba r;
+  VI w0, w1;
+  if constexpr (hn::MaxLanes(di) >= 8) {
+    gather_pairs(base, off, &w0, &w1);
+  } else {
+    w0 = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(base), off);
+    w1 = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(base), hn::Add(off, hn::Set(di, 4)));
+  }
+  if constexpr (kHalf) {
+    r.c[0] = half_to_float(hn::And(w0, hn::Set(di, 0xFFFF)));
+    r.c[1] = half_to_float(hn::And(hn::ShiftRight<16>(w0), hn::Set(di, 0xFFFF)));
+    r.c[2] = half_to_float(hn::And(w1, hn::Set(di, 0xFFFF)));
+    r.c[3] = half_to_float(hn::And(hn::ShiftRight<16>(w1), hn::Set(di, 0xFFFF)));
+  } else {
+    r.c[0] = hn::BitCast(d, w0), r.c[1] = hn::BitCast(d, w1);
+    if constexpr (hn::MaxLanes(di) >= 8) {
+      gather_pairs(base, hn::Add(off, hn::Set(di, 8)), &w0, &w1);
+    } else {
+      w0 = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(base), hn::Add(off, hn::Set(di, 8)));
+      w1 = hn::GatherOffset(di, reinterpret_cast<const int32_t*>(base), hn::Add(off, hn::Set(di, 12)));
+    }
+    r.c[2] = hn::BitCast(d, w0), r.c[3] = hn::BitCast(d, w1);
+  }
+  return r;
+}
+
+// One level of RGBA32F (kHalf: RGBA16F) texels with each lane's filter,
+// any address mode but the border: sampler.cpp's filter_at for float
+// formats, operation for operation (no texel-centre shortcut, so that a
+// neighbour's infinity or NaN shows as it does there).
+template <bool kHalf>
+HWY_INLINE Rgba filter_floats(const uint8_t* base, AddressMode au, AddressMode av, bool pow2, VF u, VF v, VI w, VI h,
+                              VI level_off, MF lin, uint64_t& texels) {
+  const D d;
+  const DI di;
+  const VI bpp = hn::Set(di, kHalf ? 8 : 16);
+  const VI row = hn::Mul(w, bpp);
+  const VF half = hn::IfThenElseZero(lin, hn::Set(d, 0.5f));
+  const VF wf = hn::ConvertTo(d, w), hf = hn::ConvertTo(d, h);
+  MI unused = hn::FirstN(di, 0);
+  auto at = [&](VI i, VI j) {
+    return fetch_float_texels<kHalf>(base, hn::Add(hn::Add(level_off, hn::Mul(j, row)), hn::Mul(i, bpp)));
+  };
+  if (hn::AllFalse(d, lin)) {
+    VI i, j;
+    axis<false>(au, pow2, u, w, wf, half, &i, nullptr, nullptr, &unused, nullptr);
+    axis<false>(av, pow2, v, h, hf, half, &j, nullptr, nullptr, &unused, nullptr);
+    texels += hn::Lanes(d);
+    return at(i, j);
+  }
+  VI ia, ib, ja, jb;
+  VF a, b;
+  axis<true>(au, pow2, u, w, wf, half, &ia, &ib, &a, &unused, &unused);
+  axis<true>(av, pow2, v, h, hf, half, &ja, &jb, &b, &unused, &unused);
+  a = hn::IfThenElseZero(lin, a);
+  b = hn::IfThenElseZero(lin, b);
+  texels += 4 * hn::Lanes(d);
+  const Rgba t00 = at(ia, ja), t10 = at(ib, ja), t01 = at(ia, jb), t11 = at(ib, jb);
+  const VF one = hn::Set(d, 1.0f);
+  const VF na = hn::Sub(one, a), nb = hn::Sub(one, b);
+  Rgba r;
+  for (int k = 0; k < 4; ++k) {
+    const VF top = hn::Add(hn::Mul(t00.c[k], na), hn::Mul(t10.c[k], a));
+    const VF bottom = hn::Add(hn::Mul(t01.c[k], na), hn::Mul(t11.c[k], a));
+    r.c[k] = hn::IfThenElse(lin, hn::Add(hn::Mul(top, nb), hn::Mul(bottom, b)), t00.c[k]);
+  }
+  return r;
+}
+
 // One level of 8-bit RGBA words (kSrgb: RGBA8_SRGB) with each lane's own
 // filter: bilinear where `lin` is set, nearest elsewhere (a sampler whose
 // min and mag filters differ, lambda choosing per lane). sampler.cpp's
