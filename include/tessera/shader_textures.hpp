@@ -172,10 +172,13 @@ template <InlineTexels kTexels>
 HWY_NOINLINE TESSERA_KERNEL_ALIGN tx::Rgba sample_levels(const TextureRef& t, const SamplerDesc& s, tx::VF u,
                                                          tx::VF v, const tx::VF* lod, uint64_t& texels) {
   const tx::D d;
-  tx::VF raw;
+  // As the kernel: where lambda decides nothing (one filter for both
+  // sides, and no mipmaps to choose from), it is not worked out.
+  const bool lod_matters = s.mag_filter != s.min_filter || (s.mipmap_mode != MipmapMode::kNone && t.levels > 1);
+  tx::VF raw = hn::Zero(d);
   if (lod != nullptr) {
     raw = *lod;
-  } else {
+  } else if (lod_matters) {
     const tx::VF dudx = dFdx(Float<tx::D>(u)).v, dvdx = dFdx(Float<tx::D>(v)).v;
     const tx::VF dudy = dFdy(Float<tx::D>(u)).v, dvdy = dFdy(Float<tx::D>(v)).v;
     tx::VF rx2, ry2;

@@ -35,14 +35,25 @@ using tessera::HWY_NAMESPACE::Mask;
 // Linear [0, 1] (clamped, NaN as 0) to the sRGB byte round(255 *
 // encode(v)): the count of kSrgbThreshold entries <= v (srgb_tables.hpp),
 // which is v's bucket's count plus one if v reaches the next threshold (a
-// bucket holds at most one): two gathers, the same bits on every target.
+// bucket holds at most one): table reads only, the same bits on every
+// target.
 HWY_INLINE hn::Vec<hn::RebindToSigned<Lanes>> linear_to_srgb8(hn::Vec<Lanes> v) {
   const Lanes d;
   const hn::RebindToSigned<Lanes> di;
   auto k = hn::Sub(hn::ShiftRight<15>(hn::BitCast(di, v)), hn::Set(di, kSrgbBucketBase));
   k = hn::Max(k, hn::Zero(di));  // below 2^-14: bucket 0, whose count is 0 and v below its threshold
-  const auto n = hn::GatherIndex(di, kSrgbBucket.data(), k);
-  const auto t = hn::GatherIndex(d, kSrgbThreshold, n);  // n <= 255: the padding entry is above 1
+  hn::Vec<decltype(di)> n;
+  hn::Vec<Lanes> t;
+  if constexpr (hn::MaxLanes(d) >= 8) {
+    // The count and its threshold side by side (kSrgbBucketPairs): one
+    // gather of 8-byte elements instead of two dependent ones.
+    hn::Vec<decltype(di)> bits;
+    texel::gather_pairs(reinterpret_cast<const uint8_t*>(kSrgbBucketPairs.data()), hn::ShiftLeft<3>(k), &n, &bits);
+    t = hn::BitCast(d, bits);
+  } else {
+    n = hn::GatherIndex(di, kSrgbBucket.data(), k);
+    t = hn::GatherIndex(d, kSrgbThreshold, n);  // n <= 255: the padding entry is above 1
+  }
   return hn::Sub(n, hn::VecFromMask(di, hn::RebindMask(di, hn::Ge(v, t))));
 }
 

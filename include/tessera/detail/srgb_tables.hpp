@@ -177,5 +177,16 @@ alignas(64) inline constexpr std::array<int32_t, kSrgbBuckets> kSrgbBucket = [] 
   }
   return t;
 }();
+// The same with each bucket's next threshold beside its count, as the
+// bits of a float: entry 2k is kSrgbBucket[k], entry 2k + 1 the bits of
+// kSrgbThreshold[kSrgbBucket[k]], so one 8-byte gather reads both.
+alignas(64) inline constexpr std::array<int32_t, 2 * kSrgbBuckets> kSrgbBucketPairs = [] {
+  std::array<int32_t, 2 * kSrgbBuckets> t{};
+  for (size_t k = 0; k < size_t(kSrgbBuckets); ++k) {
+    t[2 * k] = kSrgbBucket[k];
+    t[2 * k + 1] = int32_t(std::bit_cast<uint32_t>(kSrgbThreshold[size_t(kSrgbBucket[k])]));
+  }
+  return t;
+}();
 
 }  // namespace tessera::detail
