@@ -179,10 +179,9 @@ Status choose_fragment_kernel(const PassState& pass, DrawRecord& rec) {
   bool encodes = false;
   for (uint32_t t = 0; t < pass.desc.color_count; ++t) {
     fs.encoding[t] = encoding_of(pass.color[t]->desc.format, pipe->desc.dither);
-    // The plain write of the fast kernels does sRGB and half rounding.
+    // The plain write of the fast kernels does the half rounding.
     const TargetEncoding e = fs.encoding[t];
-    encodes = encodes || (t < fs.color_count && e != TargetEncoding::kNone && e != TargetEncoding::kSRGB &&
-                          e != TargetEncoding::kRGBA16F);
+    encodes = encodes || (t < fs.color_count && e != TargetEncoding::kNone && e != TargetEncoding::kRGBA16F);
   }
   fs.logic_op = pipe->desc.logic_op;
   for (uint32_t t = 0; t < kMaxColorTargets; ++t)

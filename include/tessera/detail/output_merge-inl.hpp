@@ -58,8 +58,8 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<Lanes>> linear_to_srgb8(hn::Vec<Lanes> v) 
 }
 
 // The plain write: what blend_color stores without blending, masks or
-// logic ops, for the encodings the fast kernels take (kNone, kSRGB on
-// 8-bit RGBA, kRGBA16F on float tiles).
+// logic ops, for the encodings the fast kernels take (kNone, and kRGBA16F
+// on float tiles; an 8-bit tile's test of sRGB cost its fill scenes 5%).
 template <ColorLayout CL>
 inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE::Vec4<Lanes>& c,
                         hn::Mask<Lanes> live, TargetEncoding encoding) {
@@ -89,17 +89,8 @@ inline void store_color(void* plane, size_t index, const tessera::HWY_NAMESPACE:
       hn::StoreU(hn::IfThenElse(live, v, hn::LoadU(d, p)), d, p);
     }
   } else if constexpr (CL == ColorLayout::kRGBA8) {
-    hn::Vec<decltype(di)> q[3];
-    if (encoding == TargetEncoding::kSRGB) {
-      // As blend_color: NaN to 0, clamped, then the encoder.
-      for (int ch = 0; ch < 3; ++ch) {
-        const auto x = hn::IfThenZeroElse(hn::IsNaN(c[ch].v), c[ch].v);
-        q[ch] = linear_to_srgb8(hn::Min(hn::Max(x, hn::Zero(d)), hn::Set(d, 1.0f)));
-      }
-    } else {
-      for (int ch = 0; ch < 3; ++ch) q[ch] = to_u8(c[ch]);
-    }
-    auto packed = hn::Or(hn::Or(q[0], hn::ShiftLeft<8>(q[1])), hn::Or(hn::ShiftLeft<16>(q[2]), hn::ShiftLeft<24>(to_u8(c.w))));
+    auto packed = hn::Or(hn::Or(to_u8(c.x), hn::ShiftLeft<8>(to_u8(c.y))),
+                         hn::Or(hn::ShiftLeft<16>(to_u8(c.z)), hn::ShiftLeft<24>(to_u8(c.w))));
     int32_t* p = static_cast<int32_t*>(plane) + index;
     if (hn::AllTrue(d, live)) {
       hn::StoreU(packed, di, p);
