@@ -78,18 +78,9 @@ HWY_INLINE Rgba filter_at(Ctx& c, VF u, VF v, VI w, VI h, VI level_off, MF lin, 
   const Rgba t10 = tap<F>(c, level_off, row, ib, ja, hn::Or(bi1, bj0), ref);
   const Rgba t01 = tap<F>(c, level_off, row, ia, jb, hn::Or(bi0, bj1), ref);
   const Rgba t11 = tap<F>(c, level_off, row, ib, jb, hn::Or(bi1, bj1), ref);
-  const VF one_f = hn::Set(d, 1.0f);
-  const VF na = hn::Sub(one_f, a), nb = hn::Sub(one_f, b);
-  Rgba r;
-  for (int k = 0; k < 4; ++k) {
-    const VF top = hn::Add(hn::Mul(t00.c[k], na), hn::Mul(t10.c[k], a));
-    const VF bottom = hn::Add(hn::Mul(t01.c[k], na), hn::Mul(t11.c[k], a));
-    r.c[k] = hn::Add(hn::Mul(top, nb), hn::Mul(bottom, b));
-  }
   // Nearest lanes take t00 itself (a = b = 0 gives it too, except where a
   // texel is infinite or NaN).
-  for (int k = 0; k < 4; ++k) r.c[k] = hn::IfThenElse(lin, r.c[k], t00.c[k]);
-  return r;
+  return texel::mix_bilinear(t00, t10, t01, t11, a, b, lin);
 }
 // filter_at on each lane's level. layer_off: each lane's layer, in bytes.
 // `uniform`: every lane's level is `level0`, read without a table lookup.

@@ -430,6 +430,23 @@ HWY_INLINE Rgba bilinear_level(const uint8_t* base, AddressMode au, AddressMode 
                                0);
 }
 
+// The float bilinear filter of four texels with weights a (across) and b
+// (down), rows first: ((t00 (1 - a) + t10 a) (1 - b) + (t01 (1 - a) + t11
+// a) b); lanes outside `lin` take t00 itself. sampler.cpp's filter_at and
+// the inline level filters share it.
+HWY_INLINE Rgba mix_bilinear(const Rgba& t00, const Rgba& t10, const Rgba& t01, const Rgba& t11, VF a, VF b, MF lin) {
+  const D d;
+  const VF one = hn::Set(d, 1.0f);
+  const VF na = hn::Sub(one, a), nb = hn::Sub(one, b);
+  Rgba r;
+  for (int k = 0; k < 4; ++k) {
+    const VF top = hn::Add(hn::Mul(t00.c[k], na), hn::Mul(t10.c[k], a));
+    const VF bottom = hn::Add(hn::Mul(t01.c[k], na), hn::Mul(t11.c[k], a));
+    r.c[k] = hn::IfThenElse(lin, hn::Add(hn::Mul(top, nb), hn::Mul(bottom, b)), t00.c[k]);
+  }
+  return r;
+}
+
 // RGBA32F (kHalf: RGBA16F) texels at byte offsets `off` from base: two
 // channels (or a whole RGBA16F texel) a gathered 8-byte element where
 // vectors hold 8 lanes or more, else one gather per 4-byte word.
@@ -495,15 +512,7 @@ HWY_INLINE Rgba filter_floats(const uint8_t* base, AddressMode au, AddressMode a
   b = hn::IfThenElseZero(lin, b);
   texels += 4 * hn::Lanes(d);
   const Rgba t00 = at(ia, ja), t10 = at(ib, ja), t01 = at(ia, jb), t11 = at(ib, jb);
-  const VF one = hn::Set(d, 1.0f);
-  const VF na = hn::Sub(one, a), nb = hn::Sub(one, b);
-  Rgba r;
-  for (int k = 0; k < 4; ++k) {
-    const VF top = hn::Add(hn::Mul(t00.c[k], na), hn::Mul(t10.c[k], a));
-    const VF bottom = hn::Add(hn::Mul(t01.c[k], na), hn::Mul(t11.c[k], a));
-    r.c[k] = hn::IfThenElse(lin, hn::Add(hn::Mul(top, nb), hn::Mul(bottom, b)), t00.c[k]);
-  }
-  return r;
+  return mix_bilinear(t00, t10, t01, t11, a, b, lin);
 }
 
 // One level of 8-bit RGBA words (kSrgb: RGBA8_SRGB) with each lane's own
@@ -559,15 +568,7 @@ HWY_INLINE Rgba filter_words(const uint8_t* base, AddressMode au, AddressMode av
     gather_pair(base, hn::Add(ra, xa), hn::Add(ra, xb), &w00, &w10);
     gather_pair(base, hn::Add(rb, xa), hn::Add(rb, xb), &w01, &w11);
     const Rgba t00 = decode_srgb8(w00), t10 = decode_srgb8(w10), t01 = decode_srgb8(w01), t11 = decode_srgb8(w11);
-    const VF one = hn::Set(d, 1.0f);
-    const VF na = hn::Sub(one, a), nb = hn::Sub(one, b);
-    Rgba r;
-    for (int k = 0; k < 4; ++k) {
-      const VF top = hn::Add(hn::Mul(t00.c[k], na), hn::Mul(t10.c[k], a));
-      const VF bottom = hn::Add(hn::Mul(t01.c[k], na), hn::Mul(t11.c[k], a));
-      r.c[k] = hn::IfThenElse(lin, hn::Add(hn::Mul(top, nb), hn::Mul(bottom, b)), t00.c[k]);
-    }
-    return r;
+    return mix_bilinear(t00, t10, t01, t11, a, b, lin);
   }
 }
 
