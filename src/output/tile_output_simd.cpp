@@ -54,8 +54,7 @@ TESSERA_KERNEL_ALIGN void ToneMapTile(const float* tile, size_t sample_floats, u
   auto clamp01 = [&](hn::Vec<Lanes> x) { return hn::Min(hn::Max(hn::IfThenZeroElse(hn::IsNaN(x), x), zero), one); };
   for (size_t b = 0; b < blocks; ++b) {
     if (clear != nullptr && block_is(tile + b * 64, sample_floats, samples, clear)) {
-      hn::StoreU(hn::Set(di, int32_t(clear_out)), di, reinterpret_cast<int32_t*>(out + b * kBlockPixels));
-      for (size_t k = n; k < size_t(kBlockPixels); k += n)
+      for (size_t k = 0; k < size_t(kBlockPixels); k += n)
         hn::StoreU(hn::Set(di, int32_t(clear_out)), di, reinterpret_cast<int32_t*>(out + b * kBlockPixels + k));
       continue;
     }
