@@ -17,12 +17,13 @@ import re
 import shlex
 import shutil
 import statistics
-import struct
 import subprocess
 import sys
 import tempfile
 import time
 import zlib
+
+from png_io import decode_png
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEFAULT_TESSERA = os.path.join("build", "release", "apps", "tessera", "tessera")
@@ -51,121 +52,6 @@ def is_fill(scene):
 
 
 # ---- PNG decoding -------------------------------------------------------------
-
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-
-
-def _swar_masks(length):
-    low = int.from_bytes(b"\x7f" * length, "little")
-    return low, low ^ int.from_bytes(b"\xff" * length, "little")
-
-
-def _add_bytes(a, b, low, high):
-    # Byte-wise a + b mod 256 on whole rows held as integers: add the low 7
-    # bits of each byte (no carry can cross a byte), then xor in the top bits.
-    return ((a & low) + (b & low)) ^ ((a ^ b) & high)
-
-
-def _unfilter(filtered, width, height, bpp):
-    """Undoes PNG's per-row filters; returns the raw pixel bytes."""
-    stride = width * bpp
-    if len(filtered) < (stride + 1) * height:
-        raise ValueError("image data is shorter than its size says")
-    low, high = _swar_masks(stride)
-    full = low | high
-    out = bytearray(stride * height)
-    prior = bytes(stride)
-    pos = 0
-    for y in range(height):
-        ftype = filtered[pos]
-        row = filtered[pos + 1:pos + 1 + stride]
-        pos += stride + 1
-        if ftype == 0:  # None
-            cur = row
-        elif ftype == 1:  # Sub: a running sum per channel, as a log-step scan
-            x = int.from_bytes(row, "little")
-            shift = bpp
-            while shift < stride:
-                x = _add_bytes(x, (x << (8 * shift)) & full, low, high)
-                shift *= 2
-            cur = x.to_bytes(stride, "little")
-        elif ftype == 2:  # Up
-            cur = _add_bytes(int.from_bytes(row, "little"), int.from_bytes(prior, "little"),
-                             low, high).to_bytes(stride, "little")
-        elif ftype == 3:  # Average: floor((left + up) / 2); sequential
-            r = bytearray(row)
-            for i in range(bpp):
-                r[i] = (r[i] + (prior[i] >> 1)) & 0xFF
-            for i in range(bpp, stride):
-                r[i] = (r[i] + ((r[i - bpp] + prior[i]) >> 1)) & 0xFF
-            cur = bytes(r)
-        elif ftype == 4:  # Paeth: left, up or up-left, whichever is nearest left + up - upleft
-            r = bytearray(row)
-            for i in range(bpp):
-                r[i] = (r[i] + prior[i]) & 0xFF
-            for i in range(bpp, stride):
-                a = r[i - bpp]
-                b = prior[i]
-                c = prior[i - bpp]
-                pa = b - c if b > c else c - b
-                pb = a - c if a > c else c - a
-                pc = a + b - c - c
-                if pc < 0:
-                    pc = -pc
-                if pa <= pb and pa <= pc:
-                    pred = a
-                elif pb <= pc:
-                    pred = b
-                else:
-                    pred = c
-                r[i] = (r[i] + pred) & 0xFF
-            cur = bytes(r)
-        else:
-            raise ValueError("unknown PNG filter type %d in row %d" % (ftype, y))
-        out[y * stride:(y + 1) * stride] = cur
-        prior = cur
-    return bytes(out)
-
-
-class Image:
-    def __init__(self, width, height, channels, pixels):
-        self.width, self.height, self.channels, self.pixels = width, height, channels, pixels
-
-    def rgb_planes(self):
-        """The R, G and B bytes of every pixel, one bytes object per channel."""
-        n = self.channels
-        return [self.pixels[c::n] for c in range(3)]
-
-
-def decode_png(data):
-    """8-bit RGB or RGBA, non-interlaced (what both renderers write)."""
-    if data[:8] != PNG_SIGNATURE:
-        raise ValueError("not a PNG file")
-    pos = 8
-    header = None
-    idat = []
-    while pos + 8 <= len(data):
-        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
-        body = data[pos + 8:pos + 8 + length]
-        if len(body) != length:
-            raise ValueError("truncated %s chunk" % kind.decode("latin-1"))
-        pos += 12 + length
-        if kind == b"IHDR":
-            header = struct.unpack(">IIBBBBB", body)
-        elif kind == b"IDAT":
-            idat.append(body)
-        elif kind == b"IEND":
-            break
-    if header is None:
-        raise ValueError("no IHDR chunk")
-    width, height, depth, color_type, _, _, interlace = header
-    if depth != 8 or color_type not in (2, 6) or interlace != 0:
-        raise ValueError("only 8-bit RGB or RGBA non-interlaced PNGs are read (this one: depth %d, colour type %d,"
-                         " interlace %d)" % (depth, color_type, interlace))
-    channels = 4 if color_type == 6 else 3
-    raw = zlib.decompress(b"".join(idat))
-    return Image(width, height, channels, _unfilter(raw, width, height, channels))
-
 
 _decoded = {}  # file digest -> Image: the same bytes are decoded once
 
